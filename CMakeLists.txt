@@ -1,0 +1,65 @@
+cmake_minimum_required(VERSION 3.25)
+project(semex VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_FLAGS_RELEASE "-O2 -DNDEBUG")
+
+option(SEMEX_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(SEMEX_BUILD_BENCHMARKS "Build the profiling/ benchmarks" ON)
+set(SEMEX_SANITIZE "" CACHE STRING "Sanitizers to build with: '', 'address,undefined' or 'thread'")
+
+if(SEMEX_SANITIZE)
+  add_compile_options(-fsanitize=${SEMEX_SANITIZE} -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=${SEMEX_SANITIZE})
+endif()
+
+list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(TBB REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(spdlog REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(Threads REQUIRED)
+include(OpenCVModules)
+
+set(SEMEX_WARNINGS -Wall -Wextra -Wpedantic)
+
+# Core library: every area of src/. Sources are globbed per area so a new file in an area
+# needs no CMake edit; CONFIGURE_DEPENDS re-globs on each build.
+file(GLOB_RECURSE SEMEX_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+add_library(semex_core ${SEMEX_CORE_SOURCES})
+target_include_directories(semex_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_compile_options(semex_core PRIVATE ${SEMEX_WARNINGS})
+target_compile_definitions(semex_core PUBLIC SEMEX_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+target_link_libraries(semex_core
+  PUBLIC Eigen3::Eigen semex_opencv_core semex_opencv_imgproc semex_opencv_imgcodecs
+         yaml-cpp spdlog::spdlog TBB::tbb Threads::Threads
+  PRIVATE nlohmann_json::nlohmann_json)
+
+# Runtime library: the commands and (later) stage threads and queues; the CLI is a thin main.
+file(GLOB_RECURSE SEMEX_PIPELINE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/pipeline/*.cpp)
+list(FILTER SEMEX_PIPELINE_SOURCES EXCLUDE REGEX "pipeline/app/main\\.cpp$")
+add_library(semex_pipeline ${SEMEX_PIPELINE_SOURCES})
+target_include_directories(semex_pipeline PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_options(semex_pipeline PRIVATE ${SEMEX_WARNINGS})
+target_link_libraries(semex_pipeline PUBLIC semex_core CLI11::CLI11 nlohmann_json::nlohmann_json)
+
+add_executable(semex pipeline/app/main.cpp)
+target_compile_options(semex PRIVATE ${SEMEX_WARNINGS})
+target_link_libraries(semex PRIVATE semex_pipeline)
+
+if(SEMEX_BUILD_BENCHMARKS)
+  add_subdirectory(profiling)
+endif()
+
+if(SEMEX_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

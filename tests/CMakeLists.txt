@@ -1,0 +1,23 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# One test executable per area keeps link times down; each file under unit/<area>/ joins it.
+function(semex_add_test_area area)
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/*.cpp)
+  if(NOT sources)
+    return()
+  endif()
+  string(REPLACE "/" "_" name ${area})
+  add_executable(semex_test_${name} ${sources})
+  target_compile_options(semex_test_${name} PRIVATE ${SEMEX_WARNINGS})
+  target_include_directories(semex_test_${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(semex_test_${name} PRIVATE semex_pipeline GTest::gtest GTest::gtest_main)
+  target_compile_definitions(semex_test_${name} PRIVATE
+    SEMEX_CLI_PATH="$<TARGET_FILE:semex>")
+  add_dependencies(semex_test_${name} semex)
+  gtest_discover_tests(semex_test_${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${name})
+endfunction()
+
+foreach(area unit/core unit/sim unit/io integration)
+  semex_add_test_area(${area})
+endforeach()
