@@ -1,19 +1,52 @@
 #include "pipeline/app/cli_app.hpp"
 
+#include <spdlog/spdlog.h>
+
 #include <CLI/CLI.hpp>
 #include <iostream>
 
+#include "pipeline/app/app_config.hpp"
+#include "pipeline/app/global_options.hpp"
+#include "pipeline/app/record_command.hpp"
+#include "pipeline/app/render_command.hpp"
 #include "semex/core/errors.hpp"
 
 namespace semex::app {
 
 int run_cli(int argc, char** argv) {
-  CLI::App app{"semex: semantic exploration and mapping for drones"};
+  CLI::App app{
+      "semex: real-time volumetric-semantic exploration and mapping for drones.\n"
+      "Configuration: YAML (config/default.yaml and the files it includes); any key can be\n"
+      "overridden with --set key.path=value. Exit status: 0 ok, 1 failure, 2 usage or\n"
+      "configuration error."};
+  GlobalOptions global;
+  global.config_file = default_config_path().string();
+  app.add_option("--config", global.config_file, "Root configuration file")
+      ->capture_default_str();
+  app.add_option("--set", global.assignments,
+                 "Override a configuration key, e.g. --set camera.hfov_deg=80 (repeatable)")
+      ->expected(1)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+  app.add_flag("-v,--verbose", global.verbose, "Debug logging");
   app.require_subcommand(1);
+  app.fallthrough();
+  add_render_command(app, global);
+  add_record_command(app, global);
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? kExitOk : kExitUsage;
+    const int code = app.exit(e);
+    return code == 0 ? kExitOk : kExitUsage;
+  } catch (const ConfigError& e) {
+    spdlog::error("configuration error: {}", e.what());
+    return kExitUsage;
+  } catch (const Error& e) {
+    spdlog::error("{}", e.what());
+    return kExitFailure;
+  } catch (const std::exception& e) {
+    spdlog::error("unexpected error: {}", e.what());
+    return kExitFailure;
   }
   return kExitOk;
 }

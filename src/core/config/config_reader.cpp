@@ -150,6 +150,14 @@ std::vector<ConfigReader> ConfigReader::items(std::string_view key) const {
   return result;
 }
 
+std::vector<std::string> ConfigReader::keys() const {
+  std::vector<std::string> result;
+  const YAML::Node& view = node_;
+  if (!view.IsMap()) return result;
+  for (const auto& kv : view) result.push_back(kv.first.as<std::string>());
+  return result;
+}
+
 void ConfigReader::skip(std::string_view key) const { consumed_->insert(std::string(key)); }
 
 void ConfigReader::finish() const {

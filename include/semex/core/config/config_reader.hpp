@@ -42,6 +42,8 @@ class ConfigReader {
   [[nodiscard]] ConfigReader child(std::string_view key) const;
   // The items of a sequence of maps.
   [[nodiscard]] std::vector<ConfigReader> items(std::string_view key) const;
+  // The keys of this map in document order (for maps keyed by name, such as materials).
+  [[nodiscard]] std::vector<std::string> keys() const;
   // Marks a key as consumed without reading it (it is handled elsewhere).
   void skip(std::string_view key) const;
 

@@ -1,0 +1,7 @@
+# semex default configuration: the shipyard mission. Every key of the included files can be
+# overridden here or on the command line with --set key.path=value.
+include:
+  - classes.yaml
+  - camera.yaml
+  - vehicle.yaml
+  - scenes/shipyard.yaml

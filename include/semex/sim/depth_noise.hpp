@@ -1,0 +1,30 @@
+#pragma once
+// Seeded axial depth noise, sigma = lambda_a * r^2 (DESIGN §4). Counter-based: the sample
+// of pixel i in a frame depends only on (seed, i), never on thread scheduling.
+
+#include <cmath>
+#include <cstdint>
+
+namespace semex {
+
+[[nodiscard]] inline std::uint64_t splitmix64(std::uint64_t x) {
+  x += 0x9E3779B97F4A7C15ull;
+  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
+  x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
+  return x ^ (x >> 31);
+}
+
+// Standard normal sample for (seed, index), by Box-Muller on two hashed uniforms.
+[[nodiscard]] inline double standard_normal(std::uint64_t seed, std::uint64_t index) {
+  const std::uint64_t h1 = splitmix64(seed ^ splitmix64(index));
+  const std::uint64_t h2 = splitmix64(h1);
+  const double u1 = (static_cast<double>(h1 >> 11) + 0.5) * (1.0 / 9007199254740992.0);
+  const double u2 = static_cast<double>(h2 >> 11) * (1.0 / 9007199254740992.0);
+  return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * M_PI * u2);
+}
+
+[[nodiscard]] inline double axial_noise_sigma(double lambda_a, double range) {
+  return lambda_a * range * range;
+}
+
+}  // namespace semex

@@ -1,0 +1,34 @@
+#pragma once
+// The whole configuration of a semex run, loaded and validated once at start: any unknown
+// key, wrong type or out-of-range value anywhere is reported before anything runs.
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "semex/core/camera_config.hpp"
+#include "semex/core/class_set.hpp"
+#include "semex/core/config/config_document.hpp"
+#include "semex/sim/scene.hpp"
+#include "semex/sim/vehicle.hpp"
+
+namespace semex::app {
+
+struct AppConfig {
+  ConfigDocument document;
+  ClassSet classes;
+  CameraConfig camera;
+  VehicleConfig vehicle;
+  Scene scene;
+  int sky_class = 0;
+};
+
+// config/default.yaml of the working directory if there is one, else the source tree's.
+[[nodiscard]] std::filesystem::path default_config_path();
+
+// Loads `file`, applies the --set assignments, reads and validates every section.
+// Throws ConfigError (file + key path) on any problem.
+[[nodiscard]] AppConfig load_app_config(const std::filesystem::path& file,
+                                        const std::vector<std::string>& assignments);
+
+}  // namespace semex::app

@@ -1,0 +1,60 @@
+#include "semex/sim/material.hpp"
+
+#include <cmath>
+
+#include "semex/core/config/config_reader.hpp"
+#include "semex/core/errors.hpp"
+#include "semex/sim/colour.hpp"
+
+namespace semex {
+namespace {
+
+constexpr std::pair<TextureKind, const char*> kTextureNames[] = {
+    {TextureKind::kNone, "none"},         {TextureKind::kPaint, "paint"},
+    {TextureKind::kRust, "rust"},         {TextureKind::kConcrete, "concrete"},
+    {TextureKind::kBrick, "brick"},       {TextureKind::kMetal, "metal"}};
+
+}  // namespace
+
+const char* texture_name(TextureKind kind) {
+  for (const auto& [k, name] : kTextureNames) {
+    if (k == kind) return name;
+  }
+  return "none";
+}
+
+void Material::validate() const {
+  check_field(texture_scale > 0.01f && texture_scale < 1000.0f, "texture_scale",
+              "must be in (0.01, 1000) metres");
+  check_field(roughness >= 0.0f && roughness <= 1.0f, "roughness", "must be in [0, 1]");
+}
+
+Material Material::from_config(ConfigReader r, const std::string& name) {
+  Material m;
+  m.name = name;
+  read_srgb_colour(r, "base_colour", m.base_colour);
+  m.secondary_colour = m.base_colour * 0.5f;
+  read_srgb_colour(r, "secondary_colour", m.secondary_colour);
+  read_srgb_colour(r, "band_colour", m.band_colour);
+  std::string texture = "none";
+  r.get("texture", texture).get("texture_scale", m.texture_scale).get("roughness", m.roughness);
+  bool known = false;
+  for (const auto& [k, n] : kTextureNames) {
+    if (texture == n) {
+      m.texture = k;
+      known = true;
+    }
+  }
+  if (!known) r.fail("texture", "unknown texture '" + texture +
+                                    "' (none, paint, rust, concrete, brick, metal)");
+  if (r.has("band_below_z")) {
+    double z = 0;
+    r.get("band_below_z", z);
+    m.band_below_z = static_cast<float>(z);
+  }
+  r.finish();
+  r.validate(m);
+  return m;
+}
+
+}  // namespace semex
