@@ -1,1 +1,4 @@
-# benchmarks are added by their issues
+# Benchmarks: each prints one JSON object on stdout (figures for the issue notes).
+add_executable(semex_bench_render bench_render.cpp)
+target_compile_options(semex_bench_render PRIVATE ${SEMEX_WARNINGS})
+target_link_libraries(semex_bench_render PRIVATE semex_pipeline)

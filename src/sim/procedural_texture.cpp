@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 namespace semex {
 namespace {
@@ -64,9 +65,84 @@ float fbm(const Eigen::Vector3f& p, int octaves, std::uint32_t seed) {
   return sum / norm;
 }
 
+namespace {
+
+// fbm baked into a tileable 2D tile, so shading a pixel costs one bilinear lookup per noise
+// term instead of dozens of lattice hashes (the renderer's budget is ~60 ns per pixel).
+// The tile repeats every kPeriod texture units (kPeriod * texture_scale metres).
+class NoiseTile {
+ public:
+  static constexpr int kSize = 512;         // texels, power of two
+  static constexpr int kTexelsPerUnit = 32;  // so the tile spans kPeriod = 16 units
+  static constexpr int kPeriod = kSize / kTexelsPerUnit;
+
+  static const NoiseTile& instance() {
+    static const NoiseTile tile;  // immutable after construction; thread-safe init
+    return tile;
+  }
+
+  [[nodiscard]] float sample(float u, float v) const {
+    const float x = u * kTexelsPerUnit, y = v * kTexelsPerUnit;
+    const float fx = std::floor(x), fy = std::floor(y);
+    const int ix = static_cast<int>(fx) & (kSize - 1), iy = static_cast<int>(fy) & (kSize - 1);
+    const int jx = (ix + 1) & (kSize - 1), jy = (iy + 1) & (kSize - 1);
+    const float tx = x - fx, ty = y - fy;
+    const float a = texels_[iy * kSize + ix], b = texels_[iy * kSize + jx];
+    const float c = texels_[jy * kSize + ix], d = texels_[jy * kSize + jx];
+    return (lerp(a, b, tx) + (lerp(c, d, tx) - lerp(a, b, tx)) * ty) * (1.0f / 255.0f);
+  }
+
+ private:
+  NoiseTile() : texels_(static_cast<std::size_t>(kSize) * kSize) {
+    // Periodic value noise: lattice coordinates wrap at the octave's period, so the tile
+    // joins seamlessly with itself.
+    auto periodic = [](float u, float v, int period, std::uint32_t seed) {
+      const float fu = std::floor(u), fv = std::floor(v);
+      const int iu = static_cast<int>(fu), iv = static_cast<int>(fv);
+      auto at = [&](int a, int b) {
+        return lattice(((a % period) + period) % period, ((b % period) + period) % period, 0, seed);
+      };
+      const float tu = smooth(u - fu), tv = smooth(v - fv);
+      return lerp(lerp(at(iu, iv), at(iu + 1, iv), tu), lerp(at(iu, iv + 1), at(iu + 1, iv + 1), tu),
+                  tv);
+    };
+    for (int y = 0; y < kSize; ++y) {
+      for (int x = 0; x < kSize; ++x) {
+        const float u = static_cast<float>(x) / kTexelsPerUnit, v = static_cast<float>(y) / kTexelsPerUnit;
+        float sum = 0.0f, amplitude = 1.0f, norm = 0.0f;
+        for (int o = 0; o < 4; ++o) {
+          const int f = 1 << o;
+          sum += amplitude * periodic(u * f, v * f, kPeriod * f, 7u + o);
+          norm += amplitude;
+          amplitude *= 0.5f;
+        }
+        // Stretch the fbm's narrow distribution back towards [0, 1].
+        const float n = std::clamp((sum / norm - 0.5f) * 1.8f + 0.5f, 0.0f, 1.0f);
+        texels_[static_cast<std::size_t>(y) * kSize + x] = static_cast<std::uint8_t>(std::lround(n * 255.0f));
+      }
+    }
+  }
+  std::vector<std::uint8_t> texels_;
+};
+
+// Independent-looking noise terms from one tile: each term samples it at its own offset.
+inline float tile_noise(const Eigen::Vector2f& uv, float frequency, float offset) {
+  return NoiseTile::instance().sample(uv.x() * frequency + offset, uv.y() * frequency - 0.61f * offset);
+}
+
+// Fine grain: one hashed value per grain cell, no interpolation (at this frequency a pixel
+// spans about a cell, so smoothing would be invisible), and no tile lookup to miss cache.
+inline float grain(const Eigen::Vector2f& uv, float frequency, std::uint32_t seed) {
+  return lattice(static_cast<std::int32_t>(std::floor(uv.x() * frequency)),
+                 static_cast<std::int32_t>(std::floor(uv.y() * frequency)), 0, seed);
+}
+
+}  // namespace
+
 Eigen::Vector3f surface_albedo(const Material& m, const Eigen::Vector3f& p,
                                const Eigen::Vector3f& n) {
   const Eigen::Vector3f q = p / m.texture_scale;
+  const Eigen::Vector2f uv = planar_coords(q, n);
   Eigen::Vector3f base = m.base_colour;
   if (!std::isnan(m.band_below_z) && p.z() < m.band_below_z) base = m.band_colour;
   switch (m.texture) {
@@ -74,41 +150,39 @@ Eigen::Vector3f surface_albedo(const Material& m, const Eigen::Vector3f& p,
       return base;
     case TextureKind::kPaint: {
       // Even paint with faint large-scale blotches and fine grain.
-      const float v = 0.92f + 0.12f * fbm(q * 0.5f, 2, 11u) + 0.04f * value_noise(q * 8.0f, 12u);
+      const float v = 0.92f + 0.12f * tile_noise(uv, 0.5f, 1.3f) + 0.04f * grain(uv, 8.0f, 29u);
       return base * v;
     }
     case TextureKind::kRust: {
       // Paint broken by rust patches and vertical streaks (rust runs down).
-      const float patches = fbm(q, 4, 21u);
-      const float streaks = value_noise({q.x() * 3.0f, q.y() * 3.0f, q.z() * 0.25f}, 22u);
-      const float rust = std::clamp((patches + 0.3f * streaks - 0.70f) * 5.0f, 0.0f, 1.0f);
-      const float grain = 0.9f + 0.2f * value_noise(q * 6.0f, 23u);
-      return (base * (1.0f - rust) + m.secondary_colour * rust) * grain;
+      const float patches = tile_noise(uv, 1.0f, 3.7f);
+      const float streaks = NoiseTile::instance().sample(uv.x() * 3.0f + 5.1f, uv.y() * 0.25f);
+      const float rust = std::clamp((patches + 0.3f * streaks - 0.86f) * 5.0f, 0.0f, 1.0f);
+      const float speckle = 0.9f + 0.2f * grain(uv, 6.0f, 63u);
+      return (base * (1.0f - rust) + m.secondary_colour * rust) * speckle;
     }
     case TextureKind::kConcrete: {
-      const float v = fbm(q * 2.0f, 4, 31u);
-      const float stain = std::clamp((fbm(q * 0.3f, 2, 32u) - 0.55f) * 3.0f, 0.0f, 1.0f);
+      const float v = tile_noise(uv, 2.0f, 7.7f);
+      const float stain = std::clamp((tile_noise(uv, 0.3f, 8.9f) - 0.55f) * 3.0f, 0.0f, 1.0f);
       return (base * (0.8f + 0.35f * v)) * (1.0f - 0.4f * stain) + m.secondary_colour * 0.4f * stain;
     }
     case TextureKind::kBrick: {
-      // Running bond: bricks 1 x 0.5 texture units, mortar lines of 0.06 units.
-      const Eigen::Vector2f uv = planar_coords(q, n);
+      // Running bond: bricks 1 x 0.5 texture units, mortar lines of 0.04 / 0.08 units.
       const float row = std::floor(uv.y() * 2.0f);
       const float shifted = uv.x() + 0.5f * std::fmod(std::abs(row), 2.0f);
       const float fu = shifted - std::floor(shifted);
       const float fv = uv.y() * 2.0f - row;
       const bool mortar = fu < 0.04f || fv < 0.08f;
-      if (mortar) return m.secondary_colour * (0.9f + 0.2f * value_noise(q * 10.0f, 41u));
+      if (mortar) return m.secondary_colour * (0.9f + 0.2f * grain(uv, 10.0f, 91u));
       const float brick_tone =
           0.8f + 0.4f * lattice(static_cast<std::int32_t>(std::floor(shifted)),
                                 static_cast<std::int32_t>(row), 0, 42u);
-      return base * brick_tone * (0.9f + 0.15f * value_noise(q * 5.0f, 43u));
+      return base * brick_tone * (0.9f + 0.15f * grain(uv, 5.0f, 103u));
     }
     case TextureKind::kMetal: {
       // Corrugated panels: periodic ridges along the panel plus mild weathering.
-      const Eigen::Vector2f uv = planar_coords(q, n);
       const float ridge = 0.85f + 0.15f * std::cos(uv.x() * 2.0f * static_cast<float>(M_PI) * 4.0f);
-      const float wear = fbm(q, 3, 51u);
+      const float wear = tile_noise(uv, 1.0f, 11.9f);
       return (base * ridge) * (0.85f + 0.25f * wear);
     }
   }

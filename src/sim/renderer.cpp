@@ -40,19 +40,81 @@ int clip_near(const Eigen::Vector3d in[3], Eigen::Vector3d out[4]) {
   return n;
 }
 
-inline std::uint8_t to_display(float linear) {
-  // Simple filmic shoulder then sRGB-like gamma: highlights roll off instead of clipping.
-  const float mapped = linear / (1.0f + 0.25f * linear) * 1.25f;
-  const float g = std::pow(std::clamp(mapped, 0.0f, 1.0f), 1.0f / 2.2f);
-  return static_cast<std::uint8_t>(std::lround(g * 255.0f));
-}
+// Linear light -> 8-bit display value: a soft shoulder, then gamma 2.2. Tabulated over
+// sqrt(linear), which spends the table's resolution on the dark end where the eye needs it.
+class DisplayCurve {
+ public:
+  static constexpr int kSize = 4096;
+  static constexpr float kMaxLinear = 4.0f;
+  DisplayCurve() {
+    for (int i = 0; i < kSize; ++i) {
+      const float s = static_cast<float>(i) / (kSize - 1);
+      const float linear = s * s * kMaxLinear;
+      const float mapped = linear / (1.0f + 0.25f * linear) * 1.25f;
+      const float g = std::pow(std::clamp(mapped, 0.0f, 1.0f), 1.0f / 2.2f);
+      table_[i] = static_cast<std::uint8_t>(std::lround(g * 255.0f));
+    }
+  }
+  [[nodiscard]] std::uint8_t operator()(float linear) const {
+    const float s = std::sqrt(std::clamp(linear, 0.0f, kMaxLinear) * (1.0f / kMaxLinear));
+    return table_[static_cast<int>(s * (kSize - 1) + 0.5f)];
+  }
 
-Eigen::Vector3f sky_colour(const Lighting& l, const Eigen::Vector3f& dir) {
+ private:
+  std::uint8_t table_[kSize];
+};
+
+Eigen::Vector3f sky_colour(const Lighting& l, const Eigen::Vector3f& sun_dir,
+                           const Eigen::Vector3f& dir) {
   const float up = std::clamp(dir.z(), 0.0f, 1.0f);
   Eigen::Vector3f c = l.sky_horizon + (l.sky_zenith - l.sky_horizon) * std::sqrt(up);
-  const float sun = std::max(0.0f, dir.dot(l.sun_direction()));
-  c += l.sun_colour * (0.25f * std::pow(sun, 8.0f) + 2.0f * std::pow(sun, 600.0f));
+  const float sun = std::max(0.0f, dir.dot(sun_dir));
+  const float s2 = sun * sun, s4 = s2 * s2;
+  float glow = 0.25f * s4 * s4;                                  // wide halo
+  if (sun > 0.98f) glow += 2.0f * std::exp(600.0f * std::log(sun));  // the disc
+  c += l.sun_colour * glow;
   if (dir.z() < 0.0f) c = l.haze_colour;  // below the horizon: distant haze
+  return c;
+}
+
+// Normal at p_W on triangle `tri`: the face normal, or for smooth meshes the vertex normals
+// interpolated with p_W's barycentric weights.
+Eigen::Vector3f surface_normal(const SceneGeometry& g, int tri, const Eigen::Vector3f& p_W) {
+  Eigen::Vector3f n = g.face_normals[tri];
+  if (!g.triangle_smooth[tri]) return n;
+  const auto& ids = g.triangles[tri];
+  const Eigen::Vector3f a = g.vertices[ids[0]];
+  const Eigen::Vector3f e1 = g.vertices[ids[1]] - a, e2 = g.vertices[ids[2]] - a;
+  const Eigen::Vector3f w = p_W - a;
+  const float d00 = e1.dot(e1), d01 = e1.dot(e2), d11 = e2.dot(e2);
+  const float d20 = w.dot(e1), d21 = w.dot(e2);
+  const float den = d00 * d11 - d01 * d01;
+  if (!(den > 0.0f)) return n;
+  const float b1 = (d11 * d20 - d01 * d21) / den, b2 = (d00 * d21 - d01 * d20) / den;
+  const Eigen::Vector3f s = (1.0f - b1 - b2) * g.vertex_normals[ids[0]] +
+                            b1 * g.vertex_normals[ids[1]] + b2 * g.vertex_normals[ids[2]];
+  return s.squaredNorm() > 1e-12f ? s.normalized() : n;
+}
+
+// Linear radiance of a surface point: hemisphere ambient + sun (with shadow) + a Blinn
+// highlight whose sharpness grows as roughness falls.
+Eigen::Vector3f shade(const SceneGeometry& g, int tri, const Material& m, const Lighting& light,
+                      const Eigen::Vector3f& sun, const ShadowMap& shadows, const Eigen::Vector3f& p_W,
+                      const Eigen::Vector3f& view) {
+  Eigen::Vector3f n = surface_normal(g, tri, p_W);
+  if (n.dot(view) < 0.0f) n = -n;  // seen from behind (open meshes): light that side
+  const Eigen::Vector3f albedo = surface_albedo(m, p_W, n);
+  const float n_dot_l = std::max(0.0f, n.dot(sun));
+  const float lit = n_dot_l > 0.0f ? shadows.visibility(p_W, n) : 0.0f;
+  const float sky_share = 0.75f + 0.25f * n.z();  // surfaces facing up see more sky
+  const Eigen::Vector3f sun_rgb = light.sun_colour * light.sun_intensity;
+  Eigen::Vector3f c = albedo.cwiseProduct(light.ambient * sky_share + sun_rgb * (n_dot_l * lit));
+  const float gloss = 1.0f - m.roughness;
+  if (lit > 0.0f && gloss > 0.0f) {
+    const float x = std::max(0.0f, n.dot((sun + view).normalized()));
+    const float k = 8.0f + 120.0f * gloss * gloss;
+    c += sun_rgb * (gloss * gloss * x / (k - k * x + x));  // Schlick's cheap pow(x, k)
+  }
   return c;
 }
 
@@ -153,11 +215,11 @@ RenderedImages Renderer::render(const Eigen::Isometry3d& T_W_C, std::uint64_t se
   std::vector<float> inv_z(static_cast<std::size_t>(W) * H, 0.0f);
   std::vector<std::int32_t> tri_id(inv_z.size(), -1);
   const Lighting& light = scene_.lighting;
-  const Eigen::Vector3f sun = light.sun_direction();
-  const Eigen::Vector3f sun_rgb = light.sun_colour * light.sun_intensity;
   const Eigen::Matrix3f R_W_C = T_W_C.linear().cast<float>();
   const Eigen::Vector3f cam_Wf = cam_W.cast<float>();
   const double lambda_a = camera_config_.depth_noise_lambda_a;
+  const Eigen::Vector3f sun = light.sun_direction();
+  static const DisplayCurve to_display;  // immutable table, built once
 
   const int n_bands = (H + kBandRows - 1) / kBandRows;
   tbb::parallel_for(0, n_bands, [&](int band) {
@@ -171,54 +233,24 @@ RenderedImages Renderer::render(const Eigen::Isometry3d& T_W_C, std::uint64_t se
       auto* bgr = out.bgr.ptr<cv::Vec3b>(v);
       auto* depth = out.depth.ptr<float>(v);
       auto* label = out.labels.ptr<std::uint8_t>(v);
+      const float ray_y = static_cast<float>((v - camera_.cy) / camera_.fy);
       for (int u = 0; u < W; ++u) {
         const std::size_t i = static_cast<std::size_t>(v) * W + u;
-        const Eigen::Vector3d ray_C = camera_.ray(u, v);
+        const Eigen::Vector3f ray_C(static_cast<float>((u - camera_.cx) / camera_.fx), ray_y, 1.0f);
         const int tri = tri_id[i];
         Eigen::Vector3f colour;
         if (tri < 0) {
-          colour = sky_colour(light, (R_W_C * ray_C.cast<float>()).normalized());
+          colour = sky_colour(light, sun, (R_W_C * ray_C).normalized());
           depth[u] = 0.0f;
           label[u] = static_cast<std::uint8_t>(sky_class_);
         } else {
-          const double z = 1.0 / inv_z[i];
-          const Eigen::Vector3d p_C = ray_C * z;
-          const double range = p_C.norm();
-          const Eigen::Vector3f p_W = R_W_C * p_C.cast<float>() + cam_Wf;
-          const Eigen::Vector3f view = (cam_Wf - p_W) / static_cast<float>(range);
+          const float z = 1.0f / inv_z[i];
+          const float range = ray_C.norm() * z;
+          const Eigen::Vector3f p_W = R_W_C * (ray_C * z) + cam_Wf;
+          const Eigen::Vector3f view = (cam_Wf - p_W) / range;
           const SceneObject& object = scene_.objects[g.triangle_object[tri]];
-          Eigen::Vector3f n = g.face_normals[tri];
-          if (g.triangle_smooth[tri]) {
-            // Barycentric weights of p_W on the triangle interpolate the vertex normals.
-            const auto& ids = g.triangles[tri];
-            const Eigen::Vector3f a = g.vertices[ids[0]];
-            const Eigen::Vector3f e1 = g.vertices[ids[1]] - a, e2 = g.vertices[ids[2]] - a;
-            const Eigen::Vector3f w = p_W - a;
-            const float d00 = e1.dot(e1), d01 = e1.dot(e2), d11 = e2.dot(e2);
-            const float d20 = w.dot(e1), d21 = w.dot(e2);
-            const float den = d00 * d11 - d01 * d01;
-            if (den > 0.0f) {
-              const float b1 = (d11 * d20 - d01 * d21) / den, b2 = (d00 * d21 - d01 * d20) / den;
-              const Eigen::Vector3f s = (1.0f - b1 - b2) * g.vertex_normals[ids[0]] +
-                                        b1 * g.vertex_normals[ids[1]] +
-                                        b2 * g.vertex_normals[ids[2]];
-              if (s.squaredNorm() > 1e-12f) n = s.normalized();
-            }
-          }
-          if (n.dot(view) < 0.0f) n = -n;  // seen from behind (open meshes): light that side
-          const Material& m = scene_.materials[object.material];
-          const Eigen::Vector3f albedo = surface_albedo(m, p_W, n);
-          const float n_dot_l = std::max(0.0f, n.dot(sun));
-          const float lit = n_dot_l > 0.0f ? shadows_.visibility(p_W, n) : 0.0f;
-          // Hemisphere ambient: surfaces facing up see more sky.
-          const float sky_share = 0.75f + 0.25f * n.z();
-          const Eigen::Vector3f h = (sun + view).normalized();
-          const float gloss = 1.0f - m.roughness;
-          const float spec = lit * gloss * gloss *
-                             std::pow(std::max(0.0f, n.dot(h)), 8.0f + 120.0f * gloss * gloss);
-          colour = albedo.cwiseProduct(light.ambient * sky_share + sun_rgb * (n_dot_l * lit)) +
-                   sun_rgb * spec;
-          const float fog = std::exp(-light.haze_density * static_cast<float>(range));
+          colour = shade(g, tri, scene_.materials[object.material], light, sun, shadows_, p_W, view);
+          const float fog = std::exp(-light.haze_density * range);
           colour = colour * fog + light.haze_colour * (1.0f - fog);
           label[u] = static_cast<std::uint8_t>(object.class_id);
           if (range >= camera_.min_range && range <= camera_.max_range) {

@@ -14,13 +14,16 @@ namespace semex {
   return x ^ (x >> 31);
 }
 
-// Standard normal sample for (seed, index), by Box-Muller on two hashed uniforms.
+// Standard normal sample for (seed, index). Box-Muller yields two independent normals per
+// pair of uniforms; indices 2k and 2k+1 share the pair (cos and sin), halving the cost.
 [[nodiscard]] inline double standard_normal(std::uint64_t seed, std::uint64_t index) {
-  const std::uint64_t h1 = splitmix64(seed ^ splitmix64(index));
+  const std::uint64_t h1 = splitmix64(seed ^ splitmix64(index >> 1));
   const std::uint64_t h2 = splitmix64(h1);
   const double u1 = (static_cast<double>(h1 >> 11) + 0.5) * (1.0 / 9007199254740992.0);
   const double u2 = static_cast<double>(h2 >> 11) * (1.0 / 9007199254740992.0);
-  return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * M_PI * u2);
+  const double r = std::sqrt(-2.0 * std::log(u1));
+  const double a = 2.0 * M_PI * u2;
+  return (index & 1u) ? r * std::sin(a) : r * std::cos(a);
 }
 
 [[nodiscard]] inline double axial_noise_sigma(double lambda_a, double range) {

@@ -1,0 +1,165 @@
+#include "semex/sim/waypoint_file.hpp"
+
+#include <array>
+#include <charconv>
+#include <cmath>
+#include <fstream>
+#include <optional>
+#include <string>
+#include <system_error>
+
+#include "semex/core/errors.hpp"
+
+namespace semex {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr std::array<const char*, 4> kFieldNames = {"x", "y", "z", "yaw_deg"};
+
+bool is_space(char c) {
+  return c == ' ' || c == '\t' || c == '\r' || c == '\n' || c == '\v' || c == '\f';
+}
+
+std::string_view trim(std::string_view s) {
+  while (!s.empty() && is_space(s.front())) s.remove_prefix(1);
+  while (!s.empty() && is_space(s.back())) s.remove_suffix(1);
+  return s;
+}
+
+// Splits on commas when there is one (so an empty field between two commas is caught as
+// an error rather than silently skipped), else on runs of whitespace.
+std::vector<std::string_view> split_fields(std::string_view text) {
+  std::vector<std::string_view> fields;
+  if (text.find(',') != std::string_view::npos) {
+    std::size_t start = 0;
+    while (true) {
+      const std::size_t comma = text.find(',', start);
+      fields.push_back(trim(text.substr(start, comma - start)));
+      if (comma == std::string_view::npos) break;
+      start = comma + 1;
+    }
+  } else {
+    std::size_t i = 0;
+    while (i < text.size()) {
+      while (i < text.size() && is_space(text[i])) ++i;
+      const std::size_t start = i;
+      while (i < text.size() && !is_space(text[i])) ++i;
+      if (i > start) fields.push_back(text.substr(start, i - start));
+    }
+  }
+  return fields;
+}
+
+// Locale-independent (std::from_chars), the whole field must be the number.
+std::optional<std::string> parse_number(std::string_view field, double& out) {
+  if (field.empty()) return "empty field";
+  std::string_view digits = field;
+  if (digits.front() == '+') digits.remove_prefix(1);  // from_chars rejects a leading '+'
+  const char* const end = digits.data() + digits.size();
+  const auto [ptr, ec] = std::from_chars(digits.data(), end, out);
+  if (ec == std::errc::result_out_of_range) return "'" + std::string(field) + "' is out of range";
+  if (ec != std::errc() || ptr != end) return "'" + std::string(field) + "' is not a number";
+  if (!std::isfinite(out)) return "'" + std::string(field) + "' is not finite";
+  return std::nullopt;
+}
+
+// Fills `out` from "x y z yaw_deg" or "x,y,z,yaw_deg"; returns what is wrong otherwise.
+std::optional<std::string> parse_waypoint(std::string_view text, Waypoint& out) {
+  const std::vector<std::string_view> fields = split_fields(text);
+  if (fields.size() != kFieldNames.size()) {
+    return "expected 4 fields (x y z yaw_deg), found " + std::to_string(fields.size());
+  }
+  std::array<double, 4> values{};
+  for (std::size_t i = 0; i < fields.size(); ++i) {
+    if (auto error = parse_number(fields[i], values[i])) {
+      return "field " + std::to_string(i + 1) + " (" + kFieldNames[i] + "): " + *error;
+    }
+  }
+  out.position = Eigen::Vector3d(values[0], values[1], values[2]);
+  out.yaw = values[3] * kPi / 180.0;
+  return std::nullopt;
+}
+
+// Shortest text that reads back as the same double.
+std::string format_number(double v) {
+  std::array<char, 64> buffer{};
+  const auto [ptr, ec] = std::to_chars(buffer.data(), buffer.data() + buffer.size(), v);
+  return ec == std::errc() ? std::string(buffer.data(), ptr) : std::to_string(v);
+}
+
+}  // namespace
+
+std::vector<Waypoint> read_waypoint_file(const std::filesystem::path& file) {
+  std::error_code ec;
+  if (!std::filesystem::exists(file, ec)) throw IoError(file, "waypoint file does not exist");
+  if (std::filesystem::is_directory(file, ec)) {
+    throw IoError(file, "is a directory, not a waypoint file");
+  }
+  std::ifstream in(file);
+  if (!in) throw IoError(file, "cannot open waypoint file");
+
+  std::vector<Waypoint> waypoints;
+  std::string line;
+  std::size_t line_number = 0;
+  while (std::getline(in, line)) {
+    ++line_number;
+    std::string_view text = line;
+    if (line_number == 1 && text.starts_with("\xEF\xBB\xBF")) text.remove_prefix(3);  // BOM
+    if (const auto hash = text.find('#'); hash != std::string_view::npos) {
+      text = text.substr(0, hash);
+    }
+    text = trim(text);
+    if (text.empty()) continue;
+    Waypoint w;
+    if (auto error = parse_waypoint(text, w)) throw IoError(file, line_number, *error);
+    waypoints.push_back(w);
+  }
+  if (in.bad()) throw IoError(file, "read error");
+  if (waypoints.empty()) {
+    throw IoError(file, "no waypoints (the file holds only blank lines and comments)");
+  }
+  return waypoints;
+}
+
+void write_waypoint_file(const std::filesystem::path& file,
+                         const std::vector<Waypoint>& waypoints) {
+  for (std::size_t i = 0; i < waypoints.size(); ++i) {
+    if (!waypoints[i].position.allFinite() || !std::isfinite(waypoints[i].yaw)) {
+      throw IoError(file, "waypoint " + std::to_string(i) + " is not finite");
+    }
+  }
+  std::filesystem::path tmp = file;
+  tmp += ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::trunc);
+    if (!out) throw IoError(file, "cannot open for writing (" + tmp.string() + ")");
+    out << "# x y z yaw_deg (metres in the world frame, yaw about z in degrees)\n";
+    for (const Waypoint& w : waypoints) {
+      out << format_number(w.position.x()) << ' ' << format_number(w.position.y()) << ' '
+          << format_number(w.position.z()) << ' ' << format_number(w.yaw * 180.0 / kPi) << '\n';
+    }
+    out.flush();
+    if (!out) {
+      std::error_code ignored;
+      std::filesystem::remove(tmp, ignored);
+      throw IoError(file, "write error");
+    }
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, file, ec);
+  if (ec) {
+    std::error_code ignored;
+    std::filesystem::remove(tmp, ignored);
+    throw IoError(file, "cannot replace the file: " + ec.message());
+  }
+}
+
+Waypoint parse_pose_argument(std::string_view text) {
+  Waypoint w;
+  if (auto error = parse_waypoint(trim(text), w)) {
+    throw Error("pose '" + std::string(text) + "': " + *error + "; expected x,y,z,yaw_deg");
+  }
+  return w;
+}
+
+}  // namespace semex
