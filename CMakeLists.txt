@@ -15,7 +15,7 @@ option(SEMEX_BUILD_BENCHMARKS "Build the profiling/ benchmarks" ON)
 set(SEMEX_SANITIZE "" CACHE STRING "Sanitizers to build with: '', 'address,undefined' or 'thread'")
 
 if(SEMEX_SANITIZE)
-  add_compile_options(-fsanitize=${SEMEX_SANITIZE} -fno-omit-frame-pointer -g)
+  add_compile_options(-fsanitize=${SEMEX_SANITIZE} -fno-sanitize-recover=all -fno-omit-frame-pointer -g)
   add_link_options(-fsanitize=${SEMEX_SANITIZE})
 endif()
 

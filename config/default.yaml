@@ -4,4 +4,5 @@ include:
   - classes.yaml
   - camera.yaml
   - vehicle.yaml
+  - domain_randomization.yaml
   - scenes/shipyard.yaml

@@ -9,6 +9,7 @@
 #include "semex/core/camera_config.hpp"
 #include "semex/core/class_set.hpp"
 #include "semex/core/config/config_document.hpp"
+#include "semex/sim/domain_randomization.hpp"
 #include "semex/sim/scene.hpp"
 #include "semex/sim/vehicle.hpp"
 
@@ -20,6 +21,7 @@ struct AppConfig {
   CameraConfig camera;
   VehicleConfig vehicle;
   Scene scene;
+  DomainRandomizationConfig randomization;
   int sky_class = 0;
 };
 

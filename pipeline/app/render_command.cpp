@@ -4,12 +4,14 @@
 
 #include <cmath>
 #include <memory>
+#include <optional>
 
 #include "pipeline/app/app_config.hpp"
 #include "pipeline/app/depth_visualization.hpp"
 #include "pipeline/app/global_options.hpp"
 #include "semex/io/atomic_write.hpp"
 #include "semex/io/depth_encoding.hpp"
+#include "semex/sim/domain_randomization.hpp"
 #include "semex/sim/renderer.hpp"
 #include "semex/sim/waypoint_file.hpp"
 
@@ -20,6 +22,7 @@ struct RenderOptions {
   std::string pose;
   std::string out_dir = "out/render";
   std::uint64_t seed = 1;
+  std::optional<std::uint64_t> randomize;  // domain randomisation seed
 };
 
 void run_render(const GlobalOptions& global, const RenderOptions& opt) {
@@ -28,7 +31,10 @@ void run_render(const GlobalOptions& global, const RenderOptions& opt) {
                                          : parse_pose_argument(opt.pose);
   const Eigen::Isometry3d T_W_B =
       Eigen::Translation3d(pose.position) * Eigen::AngleAxisd(pose.yaw, Eigen::Vector3d::UnitZ());
-  const Renderer renderer(config.scene, config.camera, config.sky_class);
+  const Scene scene = opt.randomize
+                          ? randomize_appearance(config.scene, config.randomization, *opt.randomize)
+                          : config.scene;
+  const Renderer renderer(scene, config.camera, config.sky_class);
   const RenderedImages images = renderer.render_body(T_W_B, opt.seed);
 
   const std::filesystem::path out(opt.out_dir);
@@ -56,6 +62,9 @@ void add_render_command(CLI::App& app, const GlobalOptions& global) {
                   "default viewpoint)");
   cmd->add_option("--out", opt->out_dir, "Output directory")->capture_default_str();
   cmd->add_option("--seed", opt->seed, "Seed of the depth noise")->capture_default_str();
+  cmd->add_option("--randomize", opt->randomize,
+                  "Render a domain-randomised variant (materials, light, haze, exposure) with "
+                  "this seed, per the domain_randomization config");
   cmd->callback([&global, opt] { run_render(global, *opt); });
 }
 

@@ -1,0 +1,157 @@
+#include "semex/sim/ground_truth.hpp"
+
+#include <gtest/gtest.h>
+
+#include <set>
+
+#include "pipeline/app/app_config.hpp"
+#include "semex/core/errors.hpp"
+#include "semex/sim/domain_randomization.hpp"
+#include "semex/sim/primitive_meshes.hpp"
+
+namespace semex {
+namespace {
+
+SceneObject box_object(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, int class_id) {
+  SceneObject o;
+  o.shape = ShapeKind::kBox;
+  o.class_id = class_id;
+  o.centre = 0.5 * (lo + hi);
+  o.half = 0.5 * (hi - lo);
+  return o;
+}
+
+void add_box(Scene& s, const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, int class_id) {
+  SceneObject o = box_object(lo, hi, class_id);
+  s.add_object(o, make_box_mesh(o.centre, o.half, 0.0));
+}
+
+// A 4 x 4 x 2 m workspace over a floor (class 1), with a 0.8 m box (class 2) resting on it
+// at x, y in [1.1, 1.9], 0.9 m tall. At 0.5 m resolution (hand count):
+// - floor top z = 0 lies in voxel layer iz = 0: 8 x 8 = 64 voxels, of which the four with
+//   ix, iy in {2, 3} mostly hold the box's sides, so they take class 2 (by sample count);
+// - the box's sides and top (z up to 0.9) add layer iz = 1 over ix, iy in {2, 3}: 4 voxels;
+// - the box's bottom and the floor under it are hidden, every floor face outside the
+//   workspace is dropped. Total 68: 60 floor, 8 box.
+Scene floor_and_box_scene() {
+  Scene s;
+  s.workspace.min = Eigen::Vector3f(0, 0, 0);
+  s.workspace.max = Eigen::Vector3f(4, 4, 2);
+  s.materials.push_back(Material{});
+  add_box(s, {-1, -1, -1}, {5, 5, 0}, 1);
+  add_box(s, {1.1, 1.1, 0.0}, {1.9, 1.9, 0.9}, 2);
+  s.build();
+  return s;
+}
+
+TEST(GroundTruth, CountsSurfaceVoxelsOfFloorAndBoxByHand) {
+  const Scene scene = floor_and_box_scene();
+  const GroundTruthSurface gt = compute_surface_voxels(scene, 0.5);
+  ASSERT_EQ(gt.voxels.size(), 68u);
+  const auto counts = gt.count_per_class(3);
+  EXPECT_EQ(counts[0], 0u);
+  EXPECT_EQ(counts[1], 60u);
+  EXPECT_EQ(counts[2], 8u);
+  for (const auto& v : gt.voxels) {
+    const bool under_box = v.index.x() >= 2 && v.index.x() <= 3 && v.index.y() >= 2 &&
+                           v.index.y() <= 3;
+    EXPECT_EQ(v.class_id, under_box ? 2 : 1) << v.index.transpose();
+    EXPECT_GE(v.index.z(), 0);
+    EXPECT_LE(v.index.z(), under_box ? 1 : 0);
+  }
+}
+
+TEST(GroundTruth, VoxelsAreSortedUniqueAndInsideTheWorkspace) {
+  const Scene scene = floor_and_box_scene();
+  const GroundTruthSurface gt = compute_surface_voxels(scene, 0.25);
+  std::set<std::tuple<int, int, int>> seen;
+  for (std::size_t i = 0; i < gt.voxels.size(); ++i) {
+    const auto& idx = gt.voxels[i].index;
+    EXPECT_TRUE(seen.insert({idx.x(), idx.y(), idx.z()}).second);
+    if (i > 0) {
+      const auto& p = gt.voxels[i - 1].index;
+      EXPECT_TRUE(std::tie(p.x(), p.y(), p.z()) < std::tie(idx.x(), idx.y(), idx.z()));
+    }
+    EXPECT_TRUE(scene.workspace.contains(gt.centre(gt.voxels[i]).cast<float>()));
+  }
+}
+
+TEST(GroundTruth, HidesFacesRestingOnOtherObjects) {
+  // A second box stacked exactly on the first: the touching faces are hidden, so the
+  // layer between them holds only the side faces, and no voxel at the contact plane z = 0.9
+  // takes a sample from a top or bottom face (checked by comparing with the single box).
+  Scene s;
+  s.workspace.min = Eigen::Vector3f(0, 0, 0);
+  s.workspace.max = Eigen::Vector3f(4, 4, 4);
+  s.materials.push_back(Material{});
+  add_box(s, {-1, -1, -1}, {5, 5, 0}, 1);
+  add_box(s, {1.1, 1.1, 0.0}, {1.9, 1.9, 0.9}, 2);
+  add_box(s, {1.1, 1.1, 0.9}, {1.9, 1.9, 1.8}, 3);
+  s.build();
+  const GroundTruthSurface gt = compute_surface_voxels(s, 0.5);
+  // Layers over the stack: iz 0 (box 2 sides), 1 (z 0.5..1.0: box 2 to 0.9, box 3 from 0.9),
+  // 2 (box 3 sides), 3 (box 3 top at 1.8 -> iz 3). 4 columns each.
+  std::size_t stack_voxels = 0;
+  for (const auto& v : gt.voxels) {
+    if (v.index.x() >= 2 && v.index.x() <= 3 && v.index.y() >= 2 && v.index.y() <= 3) {
+      ++stack_voxels;
+      if (v.index.z() >= 2) EXPECT_EQ(v.class_id, 3);
+      if (v.index.z() == 0) EXPECT_EQ(v.class_id, 2);
+    }
+  }
+  EXPECT_EQ(stack_voxels, 16u);
+  // Layer iz = 1 holds 0.4 m of box 2 sides and 0.1 m of box 3 sides: box 2 wins.
+  for (const auto& v : gt.voxels) {
+    if (v.index.z() == 1) EXPECT_EQ(v.class_id, 2);
+  }
+}
+
+TEST(GroundTruth, RejectsNonPositiveResolution) {
+  const Scene scene = floor_and_box_scene();
+  EXPECT_THROW((void)compute_surface_voxels(scene, 0.0), Error);
+  EXPECT_THROW((void)compute_surface_voxels(scene, -1.0), Error);
+}
+
+TEST(GroundTruth, ShipyardHasEveryMappableClass) {
+  const auto config = app::load_app_config(SEMEX_SOURCE_DIR "/config/default.yaml", {});
+  const GroundTruthSurface gt = compute_surface_voxels(config.scene, 0.4);
+  const auto counts = gt.count_per_class(config.classes.size());
+  EXPECT_EQ(counts[*config.classes.find("sky")], 0u);
+  // Floor: 145 x 30 m at 0.4 m is ~27,000 voxels, less what stands on it.
+  EXPECT_GT(counts[*config.classes.find("floor")], 20000u);
+  EXPECT_LT(counts[*config.classes.find("floor")], 28000u);
+  EXPECT_GT(counts[*config.classes.find("vessel")], 5000u);
+  EXPECT_GT(counts[*config.classes.find("harbor_wall")], 5000u);
+  EXPECT_GT(counts[*config.classes.find("unknown")], 500u);
+}
+
+TEST(DomainRandomization, IsSeededAndChangesOnlyAppearance) {
+  const auto config = app::load_app_config(SEMEX_SOURCE_DIR "/config/default.yaml", {});
+  const Scene a = randomize_appearance(config.scene, config.randomization, 7);
+  const Scene b = randomize_appearance(config.scene, config.randomization, 7);
+  const Scene c = randomize_appearance(config.scene, config.randomization, 8);
+  EXPECT_EQ(a.lighting.sun_azimuth_deg, b.lighting.sun_azimuth_deg);
+  EXPECT_NE(a.lighting.sun_azimuth_deg, c.lighting.sun_azimuth_deg);
+  EXPECT_TRUE(a.materials[0].base_colour.isApprox(b.materials[0].base_colour));
+  EXPECT_FALSE(a.materials[0].base_colour.isApprox(c.materials[0].base_colour));
+  EXPECT_EQ(&a.geometry(), &config.scene.geometry());  // geometry shared, not rebuilt
+  EXPECT_GE(a.lighting.sun_elevation_deg, config.randomization.sun_elevation_min_deg);
+  EXPECT_LE(a.lighting.sun_elevation_deg, config.randomization.sun_elevation_max_deg);
+  EXPECT_LE(a.lighting.haze_density, config.randomization.haze_density_max);
+}
+
+TEST(DomainRandomization, SwitchesOffLeaveThatAspectAlone) {
+  const auto config = app::load_app_config(SEMEX_SOURCE_DIR "/config/default.yaml", {});
+  DomainRandomizationConfig off = config.randomization;
+  off.lighting = false;
+  off.texture_colours = false;
+  const Scene a = randomize_appearance(config.scene, off, 3);
+  EXPECT_EQ(a.lighting.sun_azimuth_deg, config.scene.lighting.sun_azimuth_deg);
+  EXPECT_TRUE(a.materials[2].base_colour.isApprox(config.scene.materials[2].base_colour));
+  // Haze still randomised; the same seed draws the same haze as with every switch on.
+  const Scene all_on = randomize_appearance(config.scene, config.randomization, 3);
+  EXPECT_EQ(a.lighting.haze_density, all_on.lighting.haze_density);
+}
+
+}  // namespace
+}  // namespace semex
