@@ -131,10 +131,13 @@ SEMEX_INSTANTIATE(Array3d)
 #undef SEMEX_INSTANTIATE
 
 ConfigReader ConfigReader::child(std::string_view key) const {
-  YAML::Node node = lookup(key);
-  if (node && !node.IsNull() && !node.IsMap()) fail(key, "expected a map of keys");
-  if (!node || node.IsNull()) node = YAML::Node(YAML::NodeType::Map);
-  return ConfigReader(node, key_path(key), origins_, base_directory_);
+  const YAML::Node node = lookup(key);
+  const bool present = node.IsDefined() && !node.IsNull();
+  if (present && !node.IsMap()) fail(key, "expected a map of keys");
+  // A missing key reads as an empty map, so the defaults apply. (Never assign to `node`
+  // here: yaml-cpp throws when assigning through the handle of a missing key.)
+  return ConfigReader(present ? node : YAML::Node(YAML::NodeType::Map), key_path(key), origins_,
+                      base_directory_);
 }
 
 std::vector<ConfigReader> ConfigReader::items(std::string_view key) const {
