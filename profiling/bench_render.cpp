@@ -81,8 +81,8 @@ int main(int argc, char** argv) {
   out["min_ms"] = ms.front();
   out["max_ms"] = ms.back();
   out["valid_depth_fraction"] =
-      static_cast<double>(valid_depth) / (static_cast<double>(frames) * config.camera.width *
-                                          config.camera.height);
+      static_cast<double>(valid_depth) /
+      (static_cast<double>(frames) * config.camera.width * config.camera.height);
   std::cout << out.dump() << std::endl;
   return 0;
 }

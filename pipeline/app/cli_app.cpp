@@ -21,8 +21,7 @@ int run_cli(int argc, char** argv) {
       "configuration error."};
   GlobalOptions global;
   global.config_file = default_config_path().string();
-  app.add_option("--config", global.config_file, "Root configuration file")
-      ->capture_default_str();
+  app.add_option("--config", global.config_file, "Root configuration file")->capture_default_str();
   app.add_option("--set", global.assignments,
                  "Override a configuration key, e.g. --set camera.hfov_deg=80 (repeatable)")
       ->expected(1)

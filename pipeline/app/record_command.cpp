@@ -49,8 +49,9 @@ void run_record(const GlobalOptions& global, const RecordOptions& opt) {
   vehicle.set_path({path.begin() + 1, path.end()});
   const Flight flight = vehicle.fly(config.camera.rate_hz, flight_timeout(path, config.vehicle));
   if (!flight.done) {
-    spdlog::warn("the flight did not reach every waypoint within its time bound; recording "
-                 "what was flown");
+    spdlog::warn(
+        "the flight did not reach every waypoint within its time bound; recording "
+        "what was flown");
   }
 
   TumWriteOptions write_options;

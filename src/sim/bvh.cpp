@@ -26,7 +26,8 @@ inline bool ray_box(const Aabb& b, const Eigen::Vector3f& o, const Eigen::Vector
 
 }  // namespace
 
-Bvh::Bvh(const std::vector<Eigen::Vector3f>& vertices, const std::vector<Eigen::Vector3i>& triangles)
+Bvh::Bvh(const std::vector<Eigen::Vector3f>& vertices,
+         const std::vector<Eigen::Vector3i>& triangles)
     : vertices_(&vertices), triangles_(&triangles) {
   const int n = static_cast<int>(triangles.size());
   order_.resize(n);

@@ -11,8 +11,8 @@ namespace {
 
 void check_range(float lo, float hi, const char* field, float floor_value, float ceiling) {
   check_field(lo >= floor_value && hi <= ceiling && lo <= hi, field,
-              "range must satisfy " + std::to_string(floor_value) + " <= min <= max <= " +
-                  std::to_string(ceiling));
+              "range must satisfy " + std::to_string(floor_value) +
+                  " <= min <= max <= " + std::to_string(ceiling));
 }
 
 }  // namespace

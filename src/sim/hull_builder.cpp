@@ -117,7 +117,8 @@ TriangleMesh build_hull_mesh(const HullParams& p) {
     m.normals.emplace_back(0.f, 0.f, 1.f);
   }
   for (int i = 0; i + 1 < n_st; ++i) {
-    const int a = deck0 + 2 * i, b = deck0 + 2 * i + 1, c = deck0 + 2 * i + 3, d = deck0 + 2 * i + 2;
+    const int a = deck0 + 2 * i, b = deck0 + 2 * i + 1, c = deck0 + 2 * i + 3,
+              d = deck0 + 2 * i + 2;
     add_oriented(m, a, b, c, Eigen::Vector3d::UnitZ());
     add_oriented(m, a, c, d, Eigen::Vector3d::UnitZ());
   }

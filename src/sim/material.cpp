@@ -10,9 +10,9 @@ namespace semex {
 namespace {
 
 constexpr std::pair<TextureKind, const char*> kTextureNames[] = {
-    {TextureKind::kNone, "none"},         {TextureKind::kPaint, "paint"},
-    {TextureKind::kRust, "rust"},         {TextureKind::kConcrete, "concrete"},
-    {TextureKind::kBrick, "brick"},       {TextureKind::kMetal, "metal"}};
+    {TextureKind::kNone, "none"},   {TextureKind::kPaint, "paint"},
+    {TextureKind::kRust, "rust"},   {TextureKind::kConcrete, "concrete"},
+    {TextureKind::kBrick, "brick"}, {TextureKind::kMetal, "metal"}};
 
 }  // namespace
 
@@ -45,8 +45,9 @@ Material Material::from_config(ConfigReader r, const std::string& name) {
       known = true;
     }
   }
-  if (!known) r.fail("texture", "unknown texture '" + texture +
-                                    "' (none, paint, rust, concrete, brick, metal)");
+  if (!known)
+    r.fail("texture",
+           "unknown texture '" + texture + "' (none, paint, rust, concrete, brick, metal)");
   if (r.has("band_below_z")) {
     double z = 0;
     r.get("band_below_z", z);

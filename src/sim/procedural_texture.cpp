@@ -72,7 +72,7 @@ namespace {
 // The tile repeats every kPeriod texture units (kPeriod * texture_scale metres).
 class NoiseTile {
  public:
-  static constexpr int kSize = 512;         // texels, power of two
+  static constexpr int kSize = 512;          // texels, power of two
   static constexpr int kTexelsPerUnit = 32;  // so the tile spans kPeriod = 16 units
   static constexpr int kPeriod = kSize / kTexelsPerUnit;
 
@@ -103,12 +103,13 @@ class NoiseTile {
         return lattice(((a % period) + period) % period, ((b % period) + period) % period, 0, seed);
       };
       const float tu = smooth(u - fu), tv = smooth(v - fv);
-      return lerp(lerp(at(iu, iv), at(iu + 1, iv), tu), lerp(at(iu, iv + 1), at(iu + 1, iv + 1), tu),
-                  tv);
+      return lerp(lerp(at(iu, iv), at(iu + 1, iv), tu),
+                  lerp(at(iu, iv + 1), at(iu + 1, iv + 1), tu), tv);
     };
     for (int y = 0; y < kSize; ++y) {
       for (int x = 0; x < kSize; ++x) {
-        const float u = static_cast<float>(x) / kTexelsPerUnit, v = static_cast<float>(y) / kTexelsPerUnit;
+        const float u = static_cast<float>(x) / kTexelsPerUnit,
+                    v = static_cast<float>(y) / kTexelsPerUnit;
         float sum = 0.0f, amplitude = 1.0f, norm = 0.0f;
         for (int o = 0; o < 4; ++o) {
           const int f = 1 << o;
@@ -118,7 +119,8 @@ class NoiseTile {
         }
         // Stretch the fbm's narrow distribution back towards [0, 1].
         const float n = std::clamp((sum / norm - 0.5f) * 1.8f + 0.5f, 0.0f, 1.0f);
-        texels_[static_cast<std::size_t>(y) * kSize + x] = static_cast<std::uint8_t>(std::lround(n * 255.0f));
+        texels_[static_cast<std::size_t>(y) * kSize + x] =
+            static_cast<std::uint8_t>(std::lround(n * 255.0f));
       }
     }
   }
@@ -127,7 +129,8 @@ class NoiseTile {
 
 // Independent-looking noise terms from one tile: each term samples it at its own offset.
 inline float tile_noise(const Eigen::Vector2f& uv, float frequency, float offset) {
-  return NoiseTile::instance().sample(uv.x() * frequency + offset, uv.y() * frequency - 0.61f * offset);
+  return NoiseTile::instance().sample(uv.x() * frequency + offset,
+                                      uv.y() * frequency - 0.61f * offset);
 }
 
 // Fine grain: one hashed value per grain cell, no interpolation (at this frequency a pixel
@@ -164,7 +167,8 @@ Eigen::Vector3f surface_albedo(const Material& m, const Eigen::Vector3f& p,
     case TextureKind::kConcrete: {
       const float v = tile_noise(uv, 2.0f, 7.7f);
       const float stain = std::clamp((tile_noise(uv, 0.3f, 8.9f) - 0.55f) * 3.0f, 0.0f, 1.0f);
-      return (base * (0.8f + 0.35f * v)) * (1.0f - 0.4f * stain) + m.secondary_colour * 0.4f * stain;
+      return (base * (0.8f + 0.35f * v)) * (1.0f - 0.4f * stain) +
+             m.secondary_colour * 0.4f * stain;
     }
     case TextureKind::kBrick: {
       // Running bond: bricks 1 x 0.5 texture units, mortar lines of 0.04 / 0.08 units.
@@ -174,9 +178,8 @@ Eigen::Vector3f surface_albedo(const Material& m, const Eigen::Vector3f& p,
       const float fv = uv.y() * 2.0f - row;
       const bool mortar = fu < 0.04f || fv < 0.08f;
       if (mortar) return m.secondary_colour * (0.9f + 0.2f * grain(uv, 10.0f, 91u));
-      const float brick_tone =
-          0.8f + 0.4f * lattice(static_cast<std::int32_t>(std::floor(shifted)),
-                                static_cast<std::int32_t>(row), 0, 42u);
+      const float brick_tone = 0.8f + 0.4f * lattice(static_cast<std::int32_t>(std::floor(shifted)),
+                                                     static_cast<std::int32_t>(row), 0, 42u);
       return base * brick_tone * (0.9f + 0.15f * grain(uv, 5.0f, 103u));
     }
     case TextureKind::kMetal: {

@@ -24,8 +24,8 @@ struct ScreenTriangle {
 
 // Builds a ScreenTriangle if any pixel centre of a width x height image may lie inside.
 [[nodiscard]] inline bool make_screen_triangle(const ScreenVertex& a, const ScreenVertex& b,
-                                               const ScreenVertex& c, int id, int width,
-                                               int height, ScreenTriangle& out) {
+                                               const ScreenVertex& c, int id, int width, int height,
+                                               ScreenTriangle& out) {
   const double min_x = std::min({a.x, b.x, c.x}), max_x = std::max({a.x, b.x, c.x});
   const double min_y = std::min({a.y, b.y, c.y}), max_y = std::max({a.y, b.y, c.y});
   if (max_x < 0.0 || min_x > width - 1 || max_y < 0.0 || min_y > height - 1) return false;

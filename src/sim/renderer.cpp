@@ -70,7 +70,7 @@ Eigen::Vector3f sky_colour(const Lighting& l, const Eigen::Vector3f& sun_dir,
   Eigen::Vector3f c = l.sky_horizon + (l.sky_zenith - l.sky_horizon) * std::sqrt(up);
   const float sun = std::max(0.0f, dir.dot(sun_dir));
   const float s2 = sun * sun, s4 = s2 * s2;
-  float glow = 0.25f * s4 * s4;                                  // wide halo
+  float glow = 0.25f * s4 * s4;                                      // wide halo
   if (sun > 0.98f) glow += 2.0f * std::exp(600.0f * std::log(sun));  // the disc
   c += l.sun_colour * glow;
   if (dir.z() < 0.0f) c = l.haze_colour;  // below the horizon: distant haze
@@ -99,8 +99,8 @@ Eigen::Vector3f surface_normal(const SceneGeometry& g, int tri, const Eigen::Vec
 // Linear radiance of a surface point: hemisphere ambient + sun (with shadow) + a Blinn
 // highlight whose sharpness grows as roughness falls.
 Eigen::Vector3f shade(const SceneGeometry& g, int tri, const Material& m, const Lighting& light,
-                      const Eigen::Vector3f& sun, const ShadowMap& shadows, const Eigen::Vector3f& p_W,
-                      const Eigen::Vector3f& view) {
+                      const Eigen::Vector3f& sun, const ShadowMap& shadows,
+                      const Eigen::Vector3f& p_W, const Eigen::Vector3f& view) {
   Eigen::Vector3f n = surface_normal(g, tri, p_W);
   if (n.dot(view) < 0.0f) n = -n;  // seen from behind (open meshes): light that side
   const Eigen::Vector3f albedo = surface_albedo(m, p_W, n);
@@ -249,7 +249,8 @@ RenderedImages Renderer::render(const Eigen::Isometry3d& T_W_C, std::uint64_t se
           const Eigen::Vector3f p_W = R_W_C * (ray_C * z) + cam_Wf;
           const Eigen::Vector3f view = (cam_Wf - p_W) / range;
           const SceneObject& object = scene_.objects[g.triangle_object[tri]];
-          colour = shade(g, tri, scene_.materials[object.material], light, sun, shadows_, p_W, view);
+          colour =
+              shade(g, tri, scene_.materials[object.material], light, sun, shadows_, p_W, view);
           const float fog = std::exp(-light.haze_density * range);
           colour = colour * fog + light.haze_colour * (1.0f - fog);
           label[u] = static_cast<std::uint8_t>(object.class_id);

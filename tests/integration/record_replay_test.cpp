@@ -33,8 +33,8 @@ class RecordReplay : public ::testing::Test {
   void TearDown() override { fs::remove_all(dir_); }
 
   int run(const std::string& args) {
-    const std::string cmd = std::string(SEMEX_CLI_PATH) + " " + args + " > " +
-                            (dir_ / "log.txt").string() + " 2>&1";
+    const std::string cmd =
+        std::string(SEMEX_CLI_PATH) + " " + args + " > " + (dir_ / "log.txt").string() + " 2>&1";
     const int status = std::system(cmd.c_str());
     return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   }
@@ -54,9 +54,8 @@ TEST_F(RecordReplay, RecordedSequenceReadsBackAsTheRenderedFlight) {
     out << "# short test flight\n30 4 3 90\n30 5.5 3 90\n30 5.5 3 120\n";
   }
   const fs::path seq = dir_ / "seq";
-  ASSERT_EQ(run("record --waypoints " + waypoints.string() + " --out " + seq.string() +
-                " --seed 3"),
-            0)
+  ASSERT_EQ(
+      run("record --waypoints " + waypoints.string() + " --out " + seq.string() + " --seed 3"), 0)
       << log();
 
   const auto reader = TumSequenceReader::open(seq);
@@ -95,12 +94,11 @@ TEST_F(RecordReplay, RefusesToOverwriteASequenceUnlessAsked) {
     out << "30 4 3 90\n30 4.2 3 90\n";
   }
   const fs::path seq = dir_ / "seq";
-  ASSERT_EQ(run("record --waypoints " + waypoints.string() + " --out " + seq.string()), 0)
-      << log();
+  ASSERT_EQ(run("record --waypoints " + waypoints.string() + " --out " + seq.string()), 0) << log();
   EXPECT_EQ(run("record --waypoints " + waypoints.string() + " --out " + seq.string()), 1);
-  EXPECT_EQ(run("record --waypoints " + waypoints.string() + " --out " + seq.string() +
-                " --overwrite"),
-            0)
+  EXPECT_EQ(
+      run("record --waypoints " + waypoints.string() + " --out " + seq.string() + " --overwrite"),
+      0)
       << log();
 }
 
@@ -110,8 +108,7 @@ TEST_F(RecordReplay, BadWaypointFileIsAnErrorNamingFileAndLine) {
     std::ofstream out(waypoints);
     out << "30 4 3 90\n30 four 3 90\n";
   }
-  EXPECT_EQ(run("record --waypoints " + waypoints.string() + " --out " + (dir_ / "s").string()),
-            1);
+  EXPECT_EQ(run("record --waypoints " + waypoints.string() + " --out " + (dir_ / "s").string()), 1);
   EXPECT_NE(log().find("bad.txt:2"), std::string::npos) << log();
 }
 

@@ -32,8 +32,8 @@ struct Aabb {
 };
 
 struct RayHit {
-  float t = 0.0f;        // distance along the (unit) direction
-  int triangle = -1;     // index into the mesh's triangles
+  float t = 0.0f;     // distance along the (unit) direction
+  int triangle = -1;  // index into the mesh's triangles
 };
 
 // A plane n . x + d >= 0 is the inside half-space.

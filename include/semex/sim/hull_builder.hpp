@@ -11,15 +11,15 @@ namespace semex {
 
 struct HullParams {
   Eigen::Vector3d stern_keel{20.0, 15.0, 1.2};  // centre of the keel at the transom (world)
-  double yaw = 0.0;         // heading of the bow about z (radians); 0 = bow towards +x
-  double length = 100.0;    // stern to bow (m)
-  double beam = 16.0;       // maximum breadth (m)
-  double depth = 6.5;       // keel to deck at midships (m)
-  double bow_fraction = 0.35;    // share of the length over which the bow tapers
-  double bilge_exponent = 6.0;   // superellipse exponent: 2 = round, larger = boxier
-  double sheer = 0.8;            // deck rise at the bow (m)
-  int stations = 64;             // cross-sections along the length
-  int section_points = 12;       // points per half cross-section
+  double yaw = 0.0;             // heading of the bow about z (radians); 0 = bow towards +x
+  double length = 100.0;        // stern to bow (m)
+  double beam = 16.0;           // maximum breadth (m)
+  double depth = 6.5;           // keel to deck at midships (m)
+  double bow_fraction = 0.35;   // share of the length over which the bow tapers
+  double bilge_exponent = 6.0;  // superellipse exponent: 2 = round, larger = boxier
+  double sheer = 0.8;           // deck rise at the bow (m)
+  int stations = 64;            // cross-sections along the length
+  int section_points = 12;      // points per half cross-section
 
   void validate() const;  // throws InvalidField
 };

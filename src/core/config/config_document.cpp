@@ -80,8 +80,8 @@ void load_recursive(const std::filesystem::path& file, YAML::Node& root, Origins
       }
       const auto included = file.parent_path() / includes[i].as<std::string>();
       if (!std::filesystem::exists(included)) {
-        throw ConfigError(origin + ": include." + std::to_string(i) + ": file not found: " +
-                          included.string());
+        throw ConfigError(origin + ": include." + std::to_string(i) +
+                          ": file not found: " + included.string());
       }
       load_recursive(included, root, origins, stack);
     }

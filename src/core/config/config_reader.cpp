@@ -8,15 +8,25 @@ namespace {
 template <class T>
 const char* type_name();
 template <>
-const char* type_name<bool>() { return "a boolean (true/false)"; }
+const char* type_name<bool>() {
+  return "a boolean (true/false)";
+}
 template <>
-const char* type_name<int>() { return "an integer"; }
+const char* type_name<int>() {
+  return "an integer";
+}
 template <>
-const char* type_name<double>() { return "a number"; }
+const char* type_name<double>() {
+  return "a number";
+}
 template <>
-const char* type_name<float>() { return "a number"; }
+const char* type_name<float>() {
+  return "a number";
+}
 template <>
-const char* type_name<std::string>() { return "a string"; }
+const char* type_name<std::string>() {
+  return "a string";
+}
 
 template <class T>
 bool scalar_as(const YAML::Node& node, T& out) {

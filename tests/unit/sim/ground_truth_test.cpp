@@ -53,8 +53,8 @@ TEST(GroundTruth, CountsSurfaceVoxelsOfFloorAndBoxByHand) {
   EXPECT_EQ(counts[1], 60u);
   EXPECT_EQ(counts[2], 8u);
   for (const auto& v : gt.voxels) {
-    const bool under_box = v.index.x() >= 2 && v.index.x() <= 3 && v.index.y() >= 2 &&
-                           v.index.y() <= 3;
+    const bool under_box =
+        v.index.x() >= 2 && v.index.x() <= 3 && v.index.y() >= 2 && v.index.y() <= 3;
     EXPECT_EQ(v.class_id, under_box ? 2 : 1) << v.index.transpose();
     EXPECT_GE(v.index.z(), 0);
     EXPECT_LE(v.index.z(), under_box ? 1 : 0);

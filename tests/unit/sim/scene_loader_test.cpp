@@ -108,7 +108,7 @@ TEST_F(SceneLoader, LoadsMeshObjectsFromPlyAndObjFiles) {
   EXPECT_NEAR(s.objects[0].bounds.max.z(), 2.0f, 1e-5f);
   EXPECT_TRUE(s.objects[0].solid);
   EXPECT_TRUE(s.inside_solid({3.0f, 3.0f, 1.0f}));  // parity test on the closed mesh
-  EXPECT_FALSE(s.objects[1].solid);                  // meshes are open unless said otherwise
+  EXPECT_FALSE(s.objects[1].solid);                 // meshes are open unless said otherwise
   EXPECT_EQ(s.objects[1].class_id, 2);
 }
 
@@ -116,9 +116,10 @@ TEST_F(SceneLoader, ErrorsNameTheFileAndKeyPath) {
   EXPECT_NE(error_of("    - {type: box, class: boat, min: [0,0,0], max: [1,1,1]}\n")
                 .find("scene.objects.0.class: unknown class 'boat'"),
             std::string::npos);
-  EXPECT_NE(error_of("    - {type: box, class: floor, material: gold, min: [0,0,0], max: [1,1,1]}\n")
-                .find("scene.objects.0.material"),
-            std::string::npos);
+  EXPECT_NE(
+      error_of("    - {type: box, class: floor, material: gold, min: [0,0,0], max: [1,1,1]}\n")
+          .find("scene.objects.0.material"),
+      std::string::npos);
   EXPECT_NE(error_of("    - {type: sphere, class: floor}\n").find("scene.objects.0.type"),
             std::string::npos);
   EXPECT_NE(error_of("    - {type: box, class: floor, min: [0,0,0], max: [1,-1,1]}\n")
