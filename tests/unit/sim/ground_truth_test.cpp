@@ -95,14 +95,20 @@ TEST(GroundTruth, HidesFacesRestingOnOtherObjects) {
   for (const auto& v : gt.voxels) {
     if (v.index.x() >= 2 && v.index.x() <= 3 && v.index.y() >= 2 && v.index.y() <= 3) {
       ++stack_voxels;
-      if (v.index.z() >= 2) EXPECT_EQ(v.class_id, 3);
-      if (v.index.z() == 0) EXPECT_EQ(v.class_id, 2);
+      if (v.index.z() >= 2) {
+        EXPECT_EQ(v.class_id, 3);
+      }
+      if (v.index.z() == 0) {
+        EXPECT_EQ(v.class_id, 2);
+      }
     }
   }
   EXPECT_EQ(stack_voxels, 16u);
   // Layer iz = 1 holds 0.4 m of box 2 sides and 0.1 m of box 3 sides: box 2 wins.
   for (const auto& v : gt.voxels) {
-    if (v.index.z() == 1) EXPECT_EQ(v.class_id, 2);
+    if (v.index.z() == 1) {
+      EXPECT_EQ(v.class_id, 2);
+    }
   }
 }
 
