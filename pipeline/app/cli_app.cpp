@@ -40,6 +40,9 @@ int run_cli(int argc, char** argv) {
   } catch (const ConfigError& e) {
     spdlog::error("configuration error: {}", e.what());
     return kExitUsage;
+  } catch (const UsageError& e) {
+    spdlog::error("usage error: {}", e.what());
+    return kExitUsage;
   } catch (const Error& e) {
     spdlog::error("{}", e.what());
     return kExitFailure;

@@ -27,8 +27,14 @@ struct RenderOptions {
 
 void run_render(const GlobalOptions& global, const RenderOptions& opt) {
   AppConfig config = load_app_config(global.config_file, global.assignments);
-  const Waypoint pose =
-      opt.pose.empty() ? config.scene.default_viewpoint : parse_pose_argument(opt.pose);
+  Waypoint pose = config.scene.default_viewpoint;
+  if (!opt.pose.empty()) {
+    try {
+      pose = parse_pose_argument(opt.pose);
+    } catch (const Error& e) {
+      throw UsageError(std::string("--pose: ") + e.what());
+    }
+  }
   const Eigen::Isometry3d T_W_B =
       Eigen::Translation3d(pose.position) * Eigen::AngleAxisd(pose.yaw, Eigen::Vector3d::UnitZ());
   const Scene scene = opt.randomize
