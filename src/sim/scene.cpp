@@ -12,6 +12,7 @@ void Scene::add_object(SceneObject object, const TriangleMesh& mesh) {
 }
 
 void Scene::build() {
+  if (geometry_) return;  // built already: the geometry is immutable, a second call is a no-op
   auto g = std::make_shared<SceneGeometry>();
   objects.clear();
   for (auto& [object, mesh] : pending_) {

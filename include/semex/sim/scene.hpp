@@ -60,7 +60,8 @@ class Scene {
   std::vector<Material> materials;
   std::vector<SceneObject> objects;
 
-  // Adds an object and its mesh (world coordinates). Call build() after the last one.
+  // Adds an object and its mesh (world coordinates). Call build() after the last one;
+  // build() is idempotent and add_object() after it throws.
   void add_object(SceneObject object, const TriangleMesh& mesh);
   void build();
 
