@@ -27,7 +27,9 @@ int run_cli(int argc, char** argv) {
       ->expected(1)
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
   app.add_flag("-v,--verbose", global.verbose, "Debug logging");
-  app.require_subcommand(1);
+  // No require_subcommand(): CLI11 checks it before unknown words, so `semex frobnicate`
+  // would say "a subcommand is required" instead of naming the word.
+  app.require_subcommand(0, 1);
   app.fallthrough();
   add_render_command(app, global);
   add_record_command(app, global);
@@ -49,6 +51,10 @@ int run_cli(int argc, char** argv) {
   } catch (const std::exception& e) {
     spdlog::error("unexpected error: {}", e.what());
     return kExitFailure;
+  }
+  if (app.get_subcommands().empty()) {
+    std::cerr << app.help() << "\nerror: a subcommand is required (render, record)\n";
+    return kExitUsage;
   }
   return kExitOk;
 }

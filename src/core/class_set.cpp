@@ -46,7 +46,7 @@ ClassSet ClassSet::from_config(const ConfigReader& root) {
 
 ClassSet ClassSet::shipyard_default() {
   return ClassSet({{0, "sky", {235, 206, 135}},
-                   {1, "floor", {80, 80, 80}},
+                   {1, "floor", {128, 128, 128}},
                    {2, "vessel", {40, 40, 220}},
                    {3, "harbor_wall", {60, 180, 60}},
                    {4, "unknown", {0, 200, 230}}});

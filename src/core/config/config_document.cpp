@@ -44,6 +44,27 @@ void merge_into(YAML::Node dst, const YAML::Node& src) {
   }
 }
 
+// yaml-cpp keeps both entries of a repeated map key, and which one a lookup sees differs
+// between nested and top-level maps, so a repeated key is an error naming file and line.
+void reject_duplicate_keys(const YAML::Node& node, const std::string& path,
+                           const std::string& origin) {
+  if (node.IsMap()) {
+    std::set<std::string> seen;
+    for (const auto& kv : node) {
+      const auto key = kv.first.as<std::string>();
+      if (!seen.insert(key).second) {
+        throw ConfigError(origin + ":" + std::to_string(kv.first.Mark().line + 1) + ": " +
+                          join(path, key) + ": key given twice");
+      }
+      reject_duplicate_keys(kv.second, join(path, key), origin);
+    }
+  } else if (node.IsSequence()) {
+    for (std::size_t i = 0; i < node.size(); ++i) {
+      reject_duplicate_keys(node[i], join(path, std::to_string(i)), origin);
+    }
+  }
+}
+
 YAML::Node parse_file(const std::filesystem::path& file) {
   std::ifstream in(file);
   if (!in) throw ConfigError(file.string() + ": cannot open config file");
@@ -51,6 +72,7 @@ YAML::Node parse_file(const std::filesystem::path& file) {
     YAML::Node node = YAML::Load(in);
     if (node.IsNull()) return YAML::Node(YAML::NodeType::Map);
     if (!node.IsMap()) throw ConfigError(file.string() + ": top level must be a map of keys");
+    reject_duplicate_keys(node, "", file.string());
     return node;
   } catch (const YAML::Exception& e) {
     throw ConfigError(file.string() + ":" + std::to_string(e.mark.line + 1) +
@@ -67,9 +89,11 @@ void load_recursive(const std::filesystem::path& file, YAML::Node& root, Origins
   }
   stack.push_back(canonical);
   YAML::Node node = parse_file(file);
-  const std::string origin = file.filename().string() == file.string()
-                                 ? file.string()
-                                 : file.lexically_relative(stack.front().parent_path()).string();
+  // Files are named relative to the root file's directory (absolute paths on both sides,
+  // so a relative root such as config/default.yaml still names every file).
+  const std::string origin =
+      stack.size() == 1 ? file.filename().string()
+                        : canonical.lexically_relative(stack.front().parent_path()).string();
   if (YAML::Node includes = node["include"]) {
     if (!includes.IsSequence()) {
       throw ConfigError(origin + ": include: must be a list of file names");
@@ -109,6 +133,16 @@ std::vector<std::string> split_path(std::string_view path) {
 
 }  // namespace
 
+ConfigDocument::ConfigDocument(const ConfigDocument& other)
+    : root_(YAML::Clone(other.root_)),
+      origins_(std::make_shared<Origins>(*other.origins_)),
+      base_dir_(other.base_dir_) {}
+
+ConfigDocument& ConfigDocument::operator=(const ConfigDocument& other) {
+  if (this != &other) *this = ConfigDocument(other);
+  return *this;
+}
+
 ConfigDocument ConfigDocument::load(const std::filesystem::path& root_file) {
   if (!std::filesystem::exists(root_file)) {
     throw ConfigError(root_file.string() + ": config file not found");
@@ -131,6 +165,7 @@ ConfigDocument ConfigDocument::from_string(const std::string& yaml, std::string 
   }
   if (doc.root_.IsNull()) doc.root_ = YAML::Node(YAML::NodeType::Map);
   if (!doc.root_.IsMap()) throw ConfigError(origin + ": top level must be a map of keys");
+  reject_duplicate_keys(doc.root_, "", origin);
   doc.base_dir_ = std::filesystem::current_path();
   record_origins(doc.root_, "", origin, *doc.origins_);
   return doc;
@@ -143,6 +178,10 @@ void ConfigDocument::set(std::string_view assignment) {
   }
   const std::string key(assignment.substr(0, eq));
   const std::string text(assignment.substr(eq + 1));
+  if (text.find_first_not_of(" \t") == std::string::npos) {
+    // YAML reads an empty value as null, which would silently restore the code default.
+    throw ConfigError("--set " + key + ": empty value");
+  }
   YAML::Node value;
   try {
     value = YAML::Load(text);
@@ -179,6 +218,8 @@ void ConfigDocument::set(std::string_view assignment) {
         const YAML::Node& view = node;  // const lookup: does not create the key
         if (!view[part] || !view[part].IsDefined() || view[part].IsNull()) {
           node[part] = YAML::Node(YAML::NodeType::Map);
+          // A map that only this assignment created comes from it, not from a file.
+          (*origins_)[join(walked, part)] = "--set " + key;
         }
         YAML::Node next = node[part];
         node.reset(next);

@@ -28,6 +28,22 @@ const char* type_name<std::string>() {
   return "a string";
 }
 
+// "a list of numbers": the plural without the article.
+template <class T>
+const char* plural_name();
+template <>
+const char* plural_name<int>() {
+  return "integers";
+}
+template <>
+const char* plural_name<double>() {
+  return "numbers";
+}
+template <>
+const char* plural_name<std::string>() {
+  return "strings";
+}
+
 template <class T>
 bool scalar_as(const YAML::Node& node, T& out) {
   if (!node.IsScalar()) return false;
@@ -97,7 +113,7 @@ ConfigReader& ConfigReader::get(std::string_view key, T& out) {
                        std::is_same_v<T, std::vector<int>> ||
                        std::is_same_v<T, std::vector<std::string>>) {
     using V = typename T::value_type;
-    if (!node.IsSequence()) fail(key, std::string("expected a list of ") + type_name<V>() + "s");
+    if (!node.IsSequence()) fail(key, std::string("expected a list of ") + plural_name<V>());
     T values;
     for (std::size_t i = 0; i < node.size(); ++i) {
       V v{};

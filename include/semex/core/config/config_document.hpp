@@ -17,6 +17,14 @@ class ConfigReader;
 
 class ConfigDocument {
  public:
+  ConfigDocument() = default;
+  // Copies are deep: yaml-cpp nodes are handles, and a copy that shared its tree would see
+  // the other's --set overrides.
+  ConfigDocument(const ConfigDocument& other);
+  ConfigDocument& operator=(const ConfigDocument& other);
+  ConfigDocument(ConfigDocument&&) noexcept = default;
+  ConfigDocument& operator=(ConfigDocument&&) noexcept = default;
+
   // Loads `root_file`. A top-level `include: [a.yaml, b/c.yaml]` (paths relative to the
   // including file) is loaded first, in order, and deep-merged: later files override earlier
   // ones, and the including file's own keys override all its includes. Include cycles and
