@@ -30,6 +30,9 @@ find_package(Threads REQUIRED)
 include(OpenCVModules)
 
 set(SEMEX_WARNINGS -Wall -Wextra -Wpedantic)
+# Nothing reads errno after a math call; without it sqrt/exp/log inline to single
+# instructions instead of calls that check for domain errors (renderer hot path).
+add_compile_options(-fno-math-errno)
 
 # Core library: every area of src/. Sources are globbed per area so a new file in an area
 # needs no CMake edit; CONFIGURE_DEPENDS re-globs on each build.

@@ -27,6 +27,13 @@ inline float lattice(std::int32_t x, std::int32_t y, std::int32_t z, std::uint32
   return static_cast<float>(hash3(x, y, z, seed) >> 8) * (1.0f / 16777216.0f);
 }
 
+// floor() for texture coordinates (|x| < 2^31): without SSE4.1 the compiler calls libm's
+// floorf, which dominated the texture lookups.
+inline int fast_floor(float x) {
+  const int i = static_cast<int>(x);
+  return i - (static_cast<float>(i) > x ? 1 : 0);
+}
+
 inline float smooth(float t) { return t * t * (3.0f - 2.0f * t); }
 inline float lerp(float a, float b, float t) { return a + (b - a) * t; }
 
@@ -83,8 +90,9 @@ class NoiseTile {
 
   [[nodiscard]] float sample(float u, float v) const {
     const float x = u * kTexelsPerUnit, y = v * kTexelsPerUnit;
-    const float fx = std::floor(x), fy = std::floor(y);
-    const int ix = static_cast<int>(fx) & (kSize - 1), iy = static_cast<int>(fy) & (kSize - 1);
+    const int x0 = fast_floor(x), y0 = fast_floor(y);
+    const float fx = static_cast<float>(x0), fy = static_cast<float>(y0);
+    const int ix = x0 & (kSize - 1), iy = y0 & (kSize - 1);
     const int jx = (ix + 1) & (kSize - 1), jy = (iy + 1) & (kSize - 1);
     const float tx = x - fx, ty = y - fy;
     const float a = texels_[iy * kSize + ix], b = texels_[iy * kSize + jx];
@@ -136,8 +144,7 @@ inline float tile_noise(const Eigen::Vector2f& uv, float frequency, float offset
 // Fine grain: one hashed value per grain cell, no interpolation (at this frequency a pixel
 // spans about a cell, so smoothing would be invisible), and no tile lookup to miss cache.
 inline float grain(const Eigen::Vector2f& uv, float frequency, std::uint32_t seed) {
-  return lattice(static_cast<std::int32_t>(std::floor(uv.x() * frequency)),
-                 static_cast<std::int32_t>(std::floor(uv.y() * frequency)), 0, seed);
+  return lattice(fast_floor(uv.x() * frequency), fast_floor(uv.y() * frequency), 0, seed);
 }
 
 }  // namespace

@@ -61,8 +61,9 @@ float ShadowMap::visibility(const Eigen::Vector3f& p, const Eigen::Vector3f& n) 
   const float cos_sun = n.dot(towards_sun_);
   if (cos_sun <= 0.0f) return 0.0f;  // facing away from the sun: self-shadowed
   const float fu = (axis_u_.dot(p) - u0_) / texel_, fv = (axis_v_.dot(p) - v0_) / texel_;
-  const int u = static_cast<int>(std::lround(fu)), v = static_cast<int>(std::lround(fv));
-  if (u < 0 || v < 0 || u >= width_ || v >= height_) return 1.0f;
+  if (!(fu >= 0.0f && fv >= 0.0f)) return 1.0f;  // off the map (or NaN): lit
+  const int u = static_cast<int>(fu + 0.5f), v = static_cast<int>(fv + 0.5f);
+  if (u >= width_ || v >= height_) return 1.0f;
   // Slope-scaled bias: grazing surfaces span more depth per texel.
   const float tan_theta = std::sqrt(std::max(0.0f, 1.0f - cos_sun * cos_sun)) / cos_sun;
   const float bias = 0.03f + texel_ * std::min(tan_theta, 10.0f);
