@@ -9,6 +9,7 @@
 #include "pipeline/app/stop_signal.hpp"
 #include "semex/core/errors.hpp"
 #include "semex/io/tum_sequence_writer.hpp"
+#include "semex/sim/depth_noise.hpp"
 #include "semex/sim/renderer.hpp"
 #include "semex/sim/vehicle.hpp"
 #include "semex/sim/waypoint_file.hpp"
@@ -68,7 +69,7 @@ void run_record(const GlobalOptions& global, const RecordOptions& opt) {
     Frame frame;
     frame.id = id;
     frame.stamp = pose.stamp;
-    renderer.render_frame(pose.T_W_B, opt.seed * 1000003ull + id, frame);
+    renderer.render_frame(pose.T_W_B, frame_noise_seed(opt.seed, id), frame);
     writer.write(frame);
     ++id;
     if (id % 50 == 0) spdlog::info("recorded {} / {} frames", id, flight.poses.size());

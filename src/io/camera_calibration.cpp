@@ -6,10 +6,10 @@
 #include <string>
 #include <system_error>
 
+#include "semex/core/atomic_file.hpp"
 #include "semex/core/config/config_document.hpp"
 #include "semex/core/config/config_reader.hpp"
 #include "semex/core/errors.hpp"
-#include "semex/io/atomic_write.hpp"
 
 namespace semex {
 namespace {
@@ -88,7 +88,7 @@ void CameraCalibration::save(const std::filesystem::path& file) const {
     text += std::string("  ") + key + ": " + to_text(value) + "\n";
 
   // Complete or absent after a crash: a reader never sees half a calibration.
-  write_text_atomically(file, text);
+  write_file_atomically(file, text);
 }
 
 }  // namespace semex

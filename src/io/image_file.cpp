@@ -3,6 +3,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <system_error>
 
+#include "semex/core/atomic_file.hpp"
 #include "semex/core/errors.hpp"
 
 namespace semex {
@@ -66,6 +67,10 @@ cv::Mat read_png(const ImageRef& ref, int expected_type, cv::Size expected_size)
                                 listed_at(ref));
   }
   return image;
+}
+
+void write_png_atomically(const std::filesystem::path& file, const cv::Mat& image) {
+  replace_file_atomically(file, [&](const std::filesystem::path& tmp) { write_png(tmp, image); });
 }
 
 }  // namespace semex

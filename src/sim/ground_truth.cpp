@@ -54,6 +54,12 @@ GroundTruthSurface compute_surface_voxels(const Scene& scene, double resolution)
   if (!(resolution > 0.0) || !std::isfinite(resolution)) {
     throw Error("ground truth: resolution must be positive, got " + std::to_string(resolution));
   }
+  const float extent =
+      (scene.workspace.max.cwiseAbs().cwiseMax(scene.workspace.min.cwiseAbs())).maxCoeff();
+  if (extent / resolution >= static_cast<double>(kKeyBias) - 2.0) {
+    throw Error("ground truth: workspace too large for resolution " + std::to_string(resolution) +
+                " (voxel keys hold +-2^20 voxels per axis)");
+  }
   const SceneGeometry& g = scene.geometry();
   const double spacing = resolution / 3.0;
   const int n_tris = static_cast<int>(g.triangles.size());
@@ -82,8 +88,9 @@ GroundTruthSurface compute_surface_voxels(const Scene& scene, double resolution)
           (box.min.array() > grown.max.array()).any()) {
         continue;
       }
-      // A parallelogram grid with steps <= spacing along both edges: every point of the
-      // triangle is within `spacing` of a sample.
+      // A parallelogram grid with steps <= spacing along both edges, cut at the third edge:
+      // every point of the triangle is within about 2 * spacing of a sample (<= res / 1.5),
+      // so no voxel the surface crosses by more than a sliver is missed.
       const int nu = std::max(1, static_cast<int>(std::ceil(e1.norm() / spacing)));
       const int nv = std::max(1, static_cast<int>(std::ceil(e2.norm() / spacing)));
       std::vector<Sample> local;
@@ -92,11 +99,14 @@ GroundTruthSurface compute_surface_voxels(const Scene& scene, double resolution)
         for (int j = 0; j <= nv; ++j) {
           const double t = static_cast<double>(j) / nv;
           if (s + t > 1.0 + 1e-12) break;
-          const Eigen::Vector3d p = a + s * e1 + t * e2;
+          // The point just in front of the face decides both the voxel and visibility: a
+          // face lying exactly on a voxel boundary (a wall at y = 30 m) belongs to the voxel
+          // on its free side, where the drone sees it, whatever the resolution.
+          const Eigen::Vector3d p = a + s * e1 + t * e2 + kFrontOffset * n.cast<double>();
           if (!grown.contains(p.cast<float>())) continue;
           const Eigen::Vector3i index = voxel_index(p, resolution);
           if (!centre_in_workspace(index, resolution, scene.workspace)) continue;
-          if (scene.inside_solid(p.cast<float>() + kFrontOffset * n, object)) continue;
+          if (scene.inside_solid(p.cast<float>(), object)) continue;
           local.push_back({pack(index), class_id, 1});
         }
       }

@@ -56,7 +56,8 @@ void HullParams::validate() const {
   check_field(stations >= 4 && stations <= 1000, "stations", "must be in [4, 1000]");
   check_field(section_points >= 2 && section_points <= 200, "section_points",
               "must be in [2, 200]");
-  check_field(stern_keel.allFinite() && std::isfinite(yaw), "position", "must be finite");
+  check_field(stern_keel.allFinite(), "stern_keel", "must be finite");
+  check_field(std::isfinite(yaw), "yaw_deg", "must be finite");
 }
 
 TriangleMesh build_hull_mesh(const HullParams& p) {

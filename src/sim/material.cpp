@@ -16,13 +16,6 @@ constexpr std::pair<TextureKind, const char*> kTextureNames[] = {
 
 }  // namespace
 
-const char* texture_name(TextureKind kind) {
-  for (const auto& [k, name] : kTextureNames) {
-    if (k == kind) return name;
-  }
-  return "none";
-}
-
 void Material::validate() const {
   check_field(texture_scale > 0.01f && texture_scale < 1000.0f, "texture_scale",
               "must be in (0.01, 1000) metres");

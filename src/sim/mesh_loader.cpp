@@ -12,6 +12,7 @@
 #include <string>
 #include <system_error>
 
+#include "semex/core/atomic_file.hpp"
 #include "semex/core/errors.hpp"
 #include "semex/sim/obj_reader.hpp"
 #include "semex/sim/ply_reader.hpp"
@@ -103,16 +104,6 @@ std::string encode_ply(const TriangleMesh& mesh) {
   return out;
 }
 
-// A name next to `file` that no other writer picks: concurrent writers of the same file must
-// not share a temporary.
-fs::path temporary_for(const fs::path& file) {
-  std::random_device random;
-  const std::uint64_t tag = (static_cast<std::uint64_t>(random()) << 32) ^ random();
-  fs::path tmp = file;
-  tmp += ".tmp-" + std::to_string(tag);
-  return tmp;
-}
-
 }  // namespace
 
 TriangleMesh load_mesh(const fs::path& file) {
@@ -128,27 +119,7 @@ TriangleMesh load_mesh(const fs::path& file) {
 void write_ply(const fs::path& file, const TriangleMesh& mesh) {
   check_writable(file, mesh);
   const std::string bytes = encode_ply(mesh);
-  const fs::path tmp = temporary_for(file);
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) {
-      throw IoError(file, "cannot create " + tmp.string() + ": " + std::strerror(errno));
-    }
-    out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-    out.close();
-    if (!out) {
-      std::error_code ignored;
-      fs::remove(tmp, ignored);
-      throw IoError(file, "cannot write " + tmp.string() + " (disk full?)");
-    }
-  }
-  std::error_code ec;
-  fs::rename(tmp, file, ec);
-  if (ec) {
-    std::error_code ignored;
-    fs::remove(tmp, ignored);
-    throw IoError(file, "cannot rename " + tmp.string() + " into place: " + ec.message());
-  }
+  write_file_atomically(file, bytes);
 }
 
 }  // namespace semex

@@ -61,17 +61,4 @@ TriangleMesh make_cylinder_mesh(const Eigen::Vector3d& base, double radius, doub
   return m;
 }
 
-void append_mesh(TriangleMesh& dst, const TriangleMesh& src) {
-  const bool dst_had_normals = dst.empty() || dst.normals.size() == dst.vertices.size();
-  const bool keep_normals = dst_had_normals && src.normals.size() == src.vertices.size();
-  const int offset = static_cast<int>(dst.vertices.size());
-  dst.vertices.insert(dst.vertices.end(), src.vertices.begin(), src.vertices.end());
-  for (const auto& t : src.triangles) dst.triangles.emplace_back(t.array() + offset);
-  if (keep_normals) {
-    dst.normals.insert(dst.normals.end(), src.normals.begin(), src.normals.end());
-  } else {
-    dst.normals.clear();
-  }
-}
-
 }  // namespace semex

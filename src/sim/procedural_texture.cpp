@@ -48,30 +48,6 @@ inline Eigen::Vector2f planar_coords(const Eigen::Vector3f& p, const Eigen::Vect
 
 }  // namespace
 
-float value_noise(const Eigen::Vector3f& p, std::uint32_t seed) {
-  const float fx = std::floor(p.x()), fy = std::floor(p.y()), fz = std::floor(p.z());
-  const auto ix = static_cast<std::int32_t>(fx), iy = static_cast<std::int32_t>(fy),
-             iz = static_cast<std::int32_t>(fz);
-  const float tx = smooth(p.x() - fx), ty = smooth(p.y() - fy), tz = smooth(p.z() - fz);
-  const float c00 = lerp(lattice(ix, iy, iz, seed), lattice(ix + 1, iy, iz, seed), tx);
-  const float c10 = lerp(lattice(ix, iy + 1, iz, seed), lattice(ix + 1, iy + 1, iz, seed), tx);
-  const float c01 = lerp(lattice(ix, iy, iz + 1, seed), lattice(ix + 1, iy, iz + 1, seed), tx);
-  const float c11 =
-      lerp(lattice(ix, iy + 1, iz + 1, seed), lattice(ix + 1, iy + 1, iz + 1, seed), tx);
-  return lerp(lerp(c00, c10, ty), lerp(c01, c11, ty), tz);
-}
-
-float fbm(const Eigen::Vector3f& p, int octaves, std::uint32_t seed) {
-  float sum = 0.0f, amplitude = 1.0f, norm = 0.0f, frequency = 1.0f;
-  for (int i = 0; i < octaves; ++i) {
-    sum += amplitude * value_noise(p * frequency, seed + static_cast<std::uint32_t>(i) * 101u);
-    norm += amplitude;
-    amplitude *= 0.5f;
-    frequency *= 2.03f;
-  }
-  return sum / norm;
-}
-
 namespace {
 
 // fbm baked into a tileable 2D tile, so shading a pixel costs one bilinear lookup per noise

@@ -254,15 +254,14 @@ RenderedImages Renderer::render(const Eigen::Isometry3d& T_W_C, std::uint64_t se
           const float fog = std::exp(-light.haze_density * range);
           colour = colour * fog + light.haze_colour * (1.0f - fog);
           label[u] = static_cast<std::uint8_t>(object.class_id);
-          if (range >= camera_.min_range && range <= camera_.max_range) {
-            // Axial noise: the range along the pixel's ray gets N(0, (lambda_a r^2)^2), so
-            // the noisy point stays on the ray; depth is its optical-axis z.
-            const double noisy =
-                range + axial_noise_sigma(lambda_a, range) * standard_normal(seed, i);
-            depth[u] = static_cast<float>(z * std::max(0.0, noisy) / range);
-          } else {
-            depth[u] = 0.0f;
-          }
+          // Axial noise: the range along the pixel's ray gets N(0, (lambda_a r^2)^2), so the
+          // noisy point stays on the ray; depth is its optical-axis z. The range limits apply
+          // to what the sensor measures, so a noisy return beyond max_range is no return.
+          const double noisy =
+              range + axial_noise_sigma(lambda_a, range) * standard_normal(seed, i);
+          depth[u] = noisy >= camera_.min_range && noisy <= camera_.max_range
+                         ? static_cast<float>(z * noisy / range)
+                         : 0.0f;
         }
         colour *= light.exposure;
         bgr[u] = cv::Vec3b(to_display(colour.z()), to_display(colour.y()), to_display(colour.x()));

@@ -86,7 +86,7 @@ Shape read_mesh(ConfigReader& r) {
   double yaw_deg = 0.0, scale = 1.0;
   r.require("file", file).get("position", position).get("yaw_deg", yaw_deg).get("scale", scale);
   if (!(scale > 0.0) || !std::isfinite(scale)) r.fail("scale", "must be positive");
-  const std::string path = r.resolve_path(file);
+  const std::string path = r.resolve_path("file", file);
   try {
     s.mesh = load_mesh(path);
   } catch (const Error& e) {

@@ -28,8 +28,11 @@ ShadowMap::ShadowMap(const Scene& scene, float texel, float margin) : texel_(tex
   }
   u0_ = umin;
   v0_ = vmin;
-  width_ = std::min(8192, static_cast<int>(std::ceil((umax - umin) / texel_)) + 1);
-  height_ = std::min(8192, static_cast<int>(std::ceil((vmax - vmin) / texel_)) + 1);
+  // A large workspace coarsens the texels rather than leaving part of it unshadowed.
+  constexpr int kMaxTexels = 8192;
+  texel_ = std::max(texel_, std::max(umax - umin, vmax - vmin) / (kMaxTexels - 1));
+  width_ = static_cast<int>(std::ceil((umax - umin) / texel_)) + 1;
+  height_ = static_cast<int>(std::ceil((vmax - vmin) / texel_)) + 1;
   depth_.assign(static_cast<std::size_t>(width_) * height_, -1e30f);
   std::vector<std::int32_t> ids(depth_.size(), -1);
 

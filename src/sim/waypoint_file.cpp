@@ -5,9 +5,11 @@
 #include <cmath>
 #include <fstream>
 #include <optional>
+#include <sstream>
 #include <string>
 #include <system_error>
 
+#include "semex/core/atomic_file.hpp"
 #include "semex/core/errors.hpp"
 
 namespace semex {
@@ -128,30 +130,13 @@ void write_waypoint_file(const std::filesystem::path& file,
       throw IoError(file, "waypoint " + std::to_string(i) + " is not finite");
     }
   }
-  std::filesystem::path tmp = file;
-  tmp += ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::trunc);
-    if (!out) throw IoError(file, "cannot open for writing (" + tmp.string() + ")");
-    out << "# x y z yaw_deg (metres in the world frame, yaw about z in degrees)\n";
-    for (const Waypoint& w : waypoints) {
-      out << format_number(w.position.x()) << ' ' << format_number(w.position.y()) << ' '
-          << format_number(w.position.z()) << ' ' << format_number(w.yaw * 180.0 / kPi) << '\n';
-    }
-    out.flush();
-    if (!out) {
-      std::error_code ignored;
-      std::filesystem::remove(tmp, ignored);
-      throw IoError(file, "write error");
-    }
+  std::ostringstream out;
+  out << "# x y z yaw_deg (metres in the world frame, yaw about z in degrees)\n";
+  for (const Waypoint& w : waypoints) {
+    out << format_number(w.position.x()) << ' ' << format_number(w.position.y()) << ' '
+        << format_number(w.position.z()) << ' ' << format_number(w.yaw * 180.0 / kPi) << '\n';
   }
-  std::error_code ec;
-  std::filesystem::rename(tmp, file, ec);
-  if (ec) {
-    std::error_code ignored;
-    std::filesystem::remove(tmp, ignored);
-    throw IoError(file, "cannot replace the file: " + ec.message());
-  }
+  write_file_atomically(file, out.str());
 }
 
 Waypoint parse_pose_argument(std::string_view text) {

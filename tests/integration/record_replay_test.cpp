@@ -12,6 +12,7 @@
 #include "pipeline/app/app_config.hpp"
 #include "semex/io/depth_encoding.hpp"
 #include "semex/io/tum_sequence_reader.hpp"
+#include "semex/sim/depth_noise.hpp"
 #include "semex/sim/renderer.hpp"
 #include "semex/sim/vehicle.hpp"
 #include "semex/sim/waypoint_file.hpp"
@@ -72,10 +73,10 @@ TEST_F(RecordReplay, RecordedSequenceReadsBackAsTheRenderedFlight) {
   EXPECT_EQ(reader.camera().width, config.camera.width);
   EXPECT_EQ(reader.camera().height, config.camera.height);
 
-  for (std::size_t i = 0; i < reader.size(); i += 7) {
+  for (std::size_t i = 0; i < reader.size(); ++i) {
     const auto frame = reader.read(i);
     Frame expected;
-    renderer.render_frame(flight.poses[i].T_W_B, 3ull * 1000003ull + i, expected);
+    renderer.render_frame(flight.poses[i].T_W_B, frame_noise_seed(3, i), expected);
     EXPECT_NEAR(frame->stamp, flight.poses[i].stamp, 1e-6);
     EXPECT_TRUE(frame->T_W_C.matrix().isApprox(expected.T_W_C.matrix(), 1e-9)) << "frame " << i;
     EXPECT_EQ(cv::norm(frame->bgr, expected.bgr, cv::NORM_INF), 0.0) << "frame " << i;

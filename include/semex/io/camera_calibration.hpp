@@ -33,7 +33,7 @@ struct CameraCalibration {
   [[nodiscard]] static CameraCalibration from_config(const ConfigReader& root);
   // Loads a calibration file. Its content errors are ConfigErrors (file and key path).
   [[nodiscard]] static CameraCalibration load(const std::filesystem::path& file);
-  // Writes the file atomically (atomic_write.hpp: complete or absent). Numbers
+  // Writes the file atomically (core/atomic_file.hpp: complete or absent). Numbers
   // are written so that load() gives back the same doubles. Throws IoError.
   void save(const std::filesystem::path& file) const;
 };

@@ -22,6 +22,8 @@ void require_image_exists(const ImageRef& ref);
 
 // Writes `image` as PNG. Throws IoError naming `file` when OpenCV fails.
 void write_png(const std::filesystem::path& file, const cv::Mat& image);
+// As write_png, through a temporary file renamed into place (readers never see half a PNG).
+void write_png_atomically(const std::filesystem::path& file, const cv::Mat& image);
 
 // Reads the PNG unchanged (no colour or depth conversion) and checks it. Throws IoError:
 // - naming the index file and line when the image does not exist;

@@ -14,8 +14,8 @@ namespace semex {
   return x ^ (x >> 31);
 }
 
-// Standard normal sample for (seed, index). Box-Muller yields two independent normals per
-// pair of uniforms; indices 2k and 2k+1 share the pair (cos and sin), halving the cost.
+// Standard normal sample for (seed, index), by Box-Muller: indices 2k and 2k+1 share one
+// pair of uniforms and take its cos and sin, two independent normals.
 [[nodiscard]] inline double standard_normal(std::uint64_t seed, std::uint64_t index) {
   const std::uint64_t h1 = splitmix64(seed ^ splitmix64(index >> 1));
   const std::uint64_t h2 = splitmix64(h1);
@@ -24,6 +24,12 @@ namespace semex {
   const double r = std::sqrt(-2.0 * std::log(u1));
   const double a = 2.0 * M_PI * u2;
   return (index & 1u) ? r * std::sin(a) : r * std::cos(a);
+}
+
+// The noise seed of frame `frame_id` of a recording made with `seed`: distinct per frame,
+// so noise is independent across frames, and reproducible from (seed, frame id).
+[[nodiscard]] inline std::uint64_t frame_noise_seed(std::uint64_t seed, std::uint64_t frame_id) {
+  return splitmix64(seed) ^ splitmix64(frame_id + 0x632BE59BD9B4E019ull);
 }
 
 [[nodiscard]] inline double axial_noise_sigma(double lambda_a, double range) {

@@ -2,8 +2,10 @@
 // Ground truth for coverage metrics: the voxels (at a given resolution) that hold an
 // observable surface of the scene, each with the class of that surface.
 //
-// Voxel convention, as OctoMap keys: voxel index = floor(p / resolution) per axis, so a
-// surface lying exactly on a voxel boundary belongs to the voxel above it.
+// Voxel convention, as OctoMap keys: voxel index = floor(p / resolution) per axis. A face
+// point is taken 2 mm in front of the face, so a surface lying exactly on a voxel boundary
+// belongs to the voxel on its free side (the floor's top z = 0 to the voxel above it, a wall
+// face at y = 30 m to the voxel below it).
 //
 // Which surfaces count as observable:
 // - only voxels whose centre lies inside the workspace bounds (where the drone flies and
@@ -43,7 +45,7 @@ struct GroundTruthSurface {
           static_cast<int>(std::floor(p.z() / resolution))};
 }
 
-// Samples every triangle on a grid of spacing resolution / 3 and keeps the voxels of the
+// Samples every triangle on a grid of step resolution / 3 and keeps the voxels of the
 // observable samples; a voxel touched by several classes takes the class with the most
 // samples (ties: lower class id). Parallel over triangles (oneTBB); deterministic.
 [[nodiscard]] GroundTruthSurface compute_surface_voxels(const Scene& scene, double resolution);

@@ -12,8 +12,6 @@ class ConfigReader;
 
 enum class TextureKind { kNone, kPaint, kRust, kConcrete, kBrick, kMetal };
 
-[[nodiscard]] const char* texture_name(TextureKind kind);
-
 struct Material {
   std::string name;
   Eigen::Vector3f base_colour{0.5f, 0.5f, 0.5f};

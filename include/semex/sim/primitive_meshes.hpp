@@ -15,7 +15,4 @@ namespace semex {
 [[nodiscard]] TriangleMesh make_cylinder_mesh(const Eigen::Vector3d& base_centre, double radius,
                                               double height, int segments);
 
-// Appends `src` to `dst` (indices shifted; normals kept only if both have them or dst is empty).
-void append_mesh(TriangleMesh& dst, const TriangleMesh& src);
-
 }  // namespace semex

@@ -23,8 +23,9 @@ struct SceneObject {
   ShapeKind shape = ShapeKind::kBox;
   int class_id = 0;
   int material = 0;  // index into Scene::materials
-  // Closed solids take part in inside/outside tests (ground-truth visibility); open meshes
-  // from files may not be closed, so they are marked solid only on request.
+  // Closed, outward-wound solids: they take part in inside/outside tests (ground-truth
+  // visibility) and the renderer culls their back faces. Meshes from files may be open or
+  // badly wound, so they are solid only on request (a wrongly marked mesh renders holes).
   bool solid = true;
   // Analytic shape for fast inside tests (boxes and cylinders).
   Eigen::Vector3d centre = Eigen::Vector3d::Zero();  // box centre / cylinder base centre

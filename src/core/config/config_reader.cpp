@@ -45,6 +45,19 @@ const char* plural_name<std::string>() {
 }
 
 template <class T>
+std::string value_description() {
+  if constexpr (std::is_same_v<T, Eigen::Vector3d> || std::is_same_v<T, std::array<double, 3>>) {
+    return "a list of 3 numbers";
+  } else if constexpr (std::is_same_v<T, std::vector<double>> ||
+                       std::is_same_v<T, std::vector<int>> ||
+                       std::is_same_v<T, std::vector<std::string>>) {
+    return std::string("a list of ") + plural_name<typename T::value_type>();
+  } else {
+    return type_name<T>();
+  }
+}
+
+template <class T>
 bool scalar_as(const YAML::Node& node, T& out) {
   if (!node.IsScalar()) return false;
   try {
@@ -95,13 +108,16 @@ YAML::Node ConfigReader::lookup(std::string_view key) const {
 
 bool ConfigReader::has(std::string_view key) const {
   const YAML::Node& view = node_;
-  return view.IsMap() && view[std::string(key)].IsDefined() && !view[std::string(key)].IsNull();
+  return view.IsMap() && view[std::string(key)].IsDefined();
 }
 
 template <class T>
 ConfigReader& ConfigReader::get(std::string_view key, T& out) {
   const YAML::Node node = lookup(key);
-  if (!node || node.IsNull()) return *this;
+  if (!node.IsDefined()) return *this;
+  // `key:` with nothing after it is YAML null: an error, not the default, since the writer
+  // clearly meant to set something.
+  if (node.IsNull()) fail(key, std::string("empty value, expected ") + value_description<T>());
   if constexpr (std::is_same_v<T, Eigen::Vector3d> || std::is_same_v<T, std::array<double, 3>>) {
     if (!node.IsSequence() || node.size() != 3) fail(key, "expected a list of 3 numbers");
     for (std::size_t i = 0; i < 3; ++i) {
@@ -198,10 +214,19 @@ void ConfigReader::finish() const {
   }
 }
 
-std::string ConfigReader::resolve_path(const std::string& p) const {
+std::string ConfigReader::resolve_path(std::string_view key, const std::string& p) const {
   const std::filesystem::path path(p);
   if (path.is_absolute()) return p;
-  return (std::filesystem::path(base_directory_) / path).lexically_normal().string();
+  // Relative to the file that wrote the key (as includes are), or to the working directory
+  // for a --set on the command line.
+  const std::string origin = origin_of(key);
+  std::filesystem::path dir;
+  if (origin.rfind("--set ", 0) == 0) {
+    dir = std::filesystem::current_path();
+  } else {
+    dir = std::filesystem::path(base_directory_) / std::filesystem::path(origin).parent_path();
+  }
+  return (dir / path).lexically_normal().string();
 }
 
 }  // namespace semex

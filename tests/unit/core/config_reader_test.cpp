@@ -193,12 +193,17 @@ TEST(ConfigReaderTest, RequiredKeyMissingNamesKeyPath) {
                                   {"scene.yaml: scene.objects.0.class: required key is missing"}));
 }
 
-TEST(ConfigReaderTest, RequiredKeyThatIsNullIsMissing) {
-  const ConfigDocument doc = doc_of("camera: {width: ~}\n", "camera.yaml");
+TEST(ConfigReaderTest, EmptyValueIsAnErrorNotTheDefault) {
+  // `width:` alone is YAML null: the writer meant to set something, so it is reported
+  // rather than silently replaced by the default (required or not).
+  const ConfigDocument doc = doc_of("camera: {width: ~, height: }\n", "camera.yaml");
   ConfigReader camera = doc.reader().child("camera");
-  int width = 0;
+  int width = 7, height = 9;
   EXPECT_TRUE(throws_config_error([&] { camera.require("width", width); },
-                                  {"camera.yaml: camera.width: required key is missing"}));
+                                  {"camera.yaml: camera.width: empty value, expected an integer"}));
+  EXPECT_TRUE(throws_config_error([&] { camera.get("height", height); },
+                                  {"camera.yaml: camera.height: empty value"}));
+  EXPECT_EQ(height, 9);
 }
 
 TEST(ConfigReaderTest, MissingRequiredKeyIsNotAlsoReportedAsUnknown) {
@@ -294,11 +299,11 @@ TEST(ConfigReaderTest, CopiesShareWhatWasRead) {
   EXPECT_NO_THROW(r.finish());
 }
 
-TEST(ConfigReaderTest, HasIsTrueOnlyForKeysWithAValue) {
+TEST(ConfigReaderTest, HasIsTrueForEveryWrittenKey) {
   const ConfigDocument doc = doc_of("a: 1\nb: ~\nc: {d: 2}\n");
   const ConfigReader r = doc.reader();
   EXPECT_TRUE(r.has("a"));
-  EXPECT_FALSE(r.has("b"));
+  EXPECT_TRUE(r.has("b"));  // written, if empty: get() reports it
   EXPECT_TRUE(r.has("c"));
   EXPECT_FALSE(r.has("missing"));
   EXPECT_FALSE(r.child("c").has("c"));
@@ -344,17 +349,23 @@ TEST(ConfigReaderTest, OriginOfAKeyWithoutOwnOriginIsItsLongestRecordedPrefix) {
   EXPECT_EQ(doc.reader().origin_of("nowhere"), "config");
 }
 
-TEST(ConfigReaderTest, ResolvePathIsRelativeToTheRootFile) {
+TEST(ConfigReaderTest, ResolvePathIsRelativeToTheFileThatWroteTheKey) {
   TempDir dir;
-  dir.write("sub/scene.yaml", "scene: {name: x}\n");
-  const auto root = dir.write("root.yaml", "include: [sub/scene.yaml]\n");
-  const ConfigDocument doc = ConfigDocument::load(root);
+  dir.write("sub/scene.yaml", "scene: {name: x, file: meshes/hull.obj}\n");
+  const auto root = dir.write("root.yaml", "include: [sub/scene.yaml]\nroot_file: a.obj\n");
+  ConfigDocument doc = ConfigDocument::load(root);
   const ConfigReader scene = doc.reader().child("scene");
-  const std::filesystem::path resolved = scene.resolve_path("meshes/../meshes/hull.obj");
+  const std::filesystem::path resolved = scene.resolve_path("file", "meshes/../meshes/hull.obj");
   EXPECT_EQ(resolved.filename(), "hull.obj");
-  EXPECT_TRUE(std::filesystem::equivalent(resolved.parent_path().parent_path(), dir.path()));
   EXPECT_EQ(resolved.parent_path().filename(), "meshes");
-  EXPECT_EQ(scene.resolve_path("/abs/hull.obj"), "/abs/hull.obj");
+  EXPECT_TRUE(
+      std::filesystem::equivalent(resolved.parent_path().parent_path(), dir.path() / "sub"));
+  EXPECT_EQ(scene.resolve_path("file", "/abs/hull.obj"), "/abs/hull.obj");
+  const std::filesystem::path at_root = doc.reader().resolve_path("root_file", "a.obj");
+  EXPECT_TRUE(std::filesystem::equivalent(at_root.parent_path(), dir.path()));
+  doc.set("scene.file=here.obj");
+  EXPECT_EQ(std::filesystem::path(doc.reader().child("scene").resolve_path("file", "here.obj")),
+            std::filesystem::current_path() / "here.obj");
 }
 
 }  // namespace

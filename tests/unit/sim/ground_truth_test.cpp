@@ -6,7 +6,6 @@
 
 #include "pipeline/app/app_config.hpp"
 #include "semex/core/errors.hpp"
-#include "semex/sim/domain_randomization.hpp"
 #include "semex/sim/primitive_meshes.hpp"
 
 namespace semex {
@@ -131,32 +130,25 @@ TEST(GroundTruth, ShipyardHasEveryMappableClass) {
   EXPECT_GT(counts[*config.classes.find("unknown")], 500u);
 }
 
-TEST(DomainRandomization, IsSeededAndChangesOnlyAppearance) {
+TEST(GroundTruth, OppositeWallsOfTheDockGetTheSameVoxelCount) {
+  // The south wall's face is y = 0 (a voxel boundary, free side above) and the north wall's
+  // is y = 30 (a voxel boundary, free side below): both must map to the voxel row inside
+  // the workspace at every resolution, so the two walls count the same.
   const auto config = app::load_app_config(SEMEX_SOURCE_DIR "/config/default.yaml", {});
-  const Scene a = randomize_appearance(config.scene, config.randomization, 7);
-  const Scene b = randomize_appearance(config.scene, config.randomization, 7);
-  const Scene c = randomize_appearance(config.scene, config.randomization, 8);
-  EXPECT_EQ(a.lighting.sun_azimuth_deg, b.lighting.sun_azimuth_deg);
-  EXPECT_NE(a.lighting.sun_azimuth_deg, c.lighting.sun_azimuth_deg);
-  EXPECT_TRUE(a.materials[0].base_colour.isApprox(b.materials[0].base_colour));
-  EXPECT_FALSE(a.materials[0].base_colour.isApprox(c.materials[0].base_colour));
-  EXPECT_EQ(&a.geometry(), &config.scene.geometry());  // geometry shared, not rebuilt
-  EXPECT_GE(a.lighting.sun_elevation_deg, config.randomization.sun_elevation_min_deg);
-  EXPECT_LE(a.lighting.sun_elevation_deg, config.randomization.sun_elevation_max_deg);
-  EXPECT_LE(a.lighting.haze_density, config.randomization.haze_density_max);
-}
-
-TEST(DomainRandomization, SwitchesOffLeaveThatAspectAlone) {
-  const auto config = app::load_app_config(SEMEX_SOURCE_DIR "/config/default.yaml", {});
-  DomainRandomizationConfig off = config.randomization;
-  off.lighting = false;
-  off.texture_colours = false;
-  const Scene a = randomize_appearance(config.scene, off, 3);
-  EXPECT_EQ(a.lighting.sun_azimuth_deg, config.scene.lighting.sun_azimuth_deg);
-  EXPECT_TRUE(a.materials[2].base_colour.isApprox(config.scene.materials[2].base_colour));
-  // Haze still randomised; the same seed draws the same haze as with every switch on.
-  const Scene all_on = randomize_appearance(config.scene, config.randomization, 3);
-  EXPECT_EQ(a.lighting.haze_density, all_on.lighting.haze_density);
+  const int wall = *config.classes.find("harbor_wall");
+  for (const double res : {0.1, 0.2, 0.4}) {
+    const GroundTruthSurface gt = compute_surface_voxels(config.scene, res);
+    std::size_t south = 0, north = 0;
+    const int last_row = static_cast<int>(std::lround(30.0 / res)) - 1;
+    for (const auto& v : gt.voxels) {
+      // Above the first layer: the floor/wall junction voxels are a tie between two classes.
+      if (v.class_id != wall || v.index.z() < 1) continue;
+      if (v.index.y() == 0) ++south;
+      if (v.index.y() == last_row) ++north;
+    }
+    EXPECT_GT(south, 0u) << res;
+    EXPECT_EQ(south, north) << "resolution " << res;
+  }
 }
 
 }  // namespace

@@ -316,6 +316,32 @@ TEST(RendererRange, MaxRangeAppliesToRangeAlongTheRayNotDepth) {
   EXPECT_GT(cut, 1000);
 }
 
+TEST(RendererRange, NoisyReturnsBeyondMaxRangeAreNoReturn) {
+  // A wall at 9.8 m with lambda_a = 0.005: sigma = 0.48 m, so about a third of the centre
+  // pixels measure more than 10 m. Those must be 0 (no return), never depth > max_range.
+  CameraConfig cam = small_camera();
+  cam.depth_noise_lambda_a = 0.005;
+  Scene s = test::empty_scene();
+  add_wall(s, kHarborWall, Eigen::Vector3d(9.8, 0.0, 0.0), 0.0);
+  const Renderer r(s, cam);
+  const RenderedImages im = r.render(look_along({0, 0, 0}, Eigen::Vector3d::UnitX()), kSeed);
+  int returns = 0, dropped = 0;
+  for (int v = 0; v < cam.height; ++v) {
+    for (int u = 0; u < cam.width; ++u) {
+      const float depth = depth_at(im, u, v);
+      const double measured_range = depth * r.camera().ray(u, v).norm();
+      if (depth > 0.0f) {
+        ++returns;
+        EXPECT_LE(measured_range, cam.max_range + 1e-5) << u << "," << v;
+      } else if (9.8 * r.camera().ray(u, v).norm() < cam.max_range) {
+        ++dropped;  // true range inside, measured range outside
+      }
+    }
+  }
+  EXPECT_GT(returns, 100);
+  EXPECT_GT(dropped, 100);
+}
+
 TEST(RendererRange, SkyPixelsHaveNoDepthAndTheSkyLabel) {
   const CameraConfig cam = small_camera();
   Scene s = test::empty_scene();

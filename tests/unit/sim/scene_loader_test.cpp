@@ -25,7 +25,7 @@ scene:
   objects:
 )";
 
-Scene load(const std::string& objects, const fs::path& dir = fs::temp_directory_path()) {
+Scene load(const std::string& objects, const fs::path& dir) {
   const fs::path file = dir / "scene.yaml";
   {
     std::ofstream out(file);
@@ -38,9 +38,9 @@ Scene load(const std::string& objects, const fs::path& dir = fs::temp_directory_
   return scene;
 }
 
-std::string error_of(const std::string& objects) {
+std::string error_of(const std::string& objects, const fs::path& dir) {
   try {
-    (void)load(objects);
+    (void)load(objects, dir);
   } catch (const ConfigError& e) {
     return e.what();
   }
@@ -113,25 +113,28 @@ TEST_F(SceneLoader, LoadsMeshObjectsFromPlyAndObjFiles) {
 }
 
 TEST_F(SceneLoader, ErrorsNameTheFileAndKeyPath) {
-  EXPECT_NE(error_of("    - {type: box, class: boat, min: [0,0,0], max: [1,1,1]}\n")
+  EXPECT_NE(error_of("    - {type: box, class: boat, min: [0,0,0], max: [1,1,1]}\n", dir_)
                 .find("scene.objects.0.class: unknown class 'boat'"),
             std::string::npos);
   EXPECT_NE(
-      error_of("    - {type: box, class: floor, material: gold, min: [0,0,0], max: [1,1,1]}\n")
+      error_of("    - {type: box, class: floor, material: gold, min: [0,0,0], max: [1,1,1]}\n",
+               dir_)
           .find("scene.objects.0.material"),
       std::string::npos);
-  EXPECT_NE(error_of("    - {type: sphere, class: floor}\n").find("scene.objects.0.type"),
+  EXPECT_NE(error_of("    - {type: sphere, class: floor}\n", dir_).find("scene.objects.0.type"),
             std::string::npos);
-  EXPECT_NE(error_of("    - {type: box, class: floor, min: [0,0,0], max: [1,-1,1]}\n")
+  EXPECT_NE(error_of("    - {type: box, class: floor, min: [0,0,0], max: [1,-1,1]}\n", dir_)
                 .find("scene.objects.0.max"),
             std::string::npos);
-  EXPECT_NE(error_of("    - {type: box, class: floor, min: [0,0,0], max: [1,1,1], colour: red}\n")
-                .find("scene.objects.0.colour: unknown key"),
-            std::string::npos);
-  const std::string missing = error_of("    - {type: mesh, class: vessel, file: nowhere.ply}\n");
+  EXPECT_NE(
+      error_of("    - {type: box, class: floor, min: [0,0,0], max: [1,1,1], colour: red}\n", dir_)
+          .find("scene.objects.0.colour: unknown key"),
+      std::string::npos);
+  const std::string missing =
+      error_of("    - {type: mesh, class: vessel, file: nowhere.ply}\n", dir_);
   EXPECT_NE(missing.find("scene.yaml: scene.objects.0.file"), std::string::npos) << missing;
   EXPECT_NE(missing.find("nowhere.ply"), std::string::npos) << missing;
-  EXPECT_NE(error_of("").find("scene.objects: a scene needs at least one object"),
+  EXPECT_NE(error_of("", dir_).find("scene.objects: a scene needs at least one object"),
             std::string::npos);
 }
 

@@ -29,14 +29,15 @@ class ConfigReader {
                std::string base_directory);
 
   // Reads `key` into `out` if present (absent keeps the default). A value of the wrong
-  // type is a ConfigError. Supported: bool, int, double, float, std::string,
-  // std::vector<double|int|std::string>, Eigen::Vector3d, std::array<double, 3>.
+  // type, or an empty value (`key:` alone), is a ConfigError. Supported: bool, int, double, float,
+  // std::string, std::vector<double|int|std::string>, Eigen::Vector3d, std::array<double, 3>.
   template <class T>
   ConfigReader& get(std::string_view key, T& out);
   // As get(), but a missing key is a ConfigError.
   template <class T>
   ConfigReader& require(std::string_view key, T& out);
 
+  // True if the key is written, even with an empty value.
   [[nodiscard]] bool has(std::string_view key) const;
   // A nested map (a missing key gives an empty map, so defaults apply).
   [[nodiscard]] ConfigReader child(std::string_view key) const;
@@ -66,8 +67,9 @@ class ConfigReader {
   [[nodiscard]] std::string key_path(std::string_view key) const;
   [[nodiscard]] std::string origin_of(std::string_view key) const;
   [[nodiscard]] const std::string& path() const { return path_; }
-  // Resolves a path written in the config against the root config file's directory.
-  [[nodiscard]] std::string resolve_path(const std::string& p) const;
+  // Resolves path `p`, the value of `key`, against the directory of the file that wrote the
+  // key (the working directory when it came from --set); absolute paths stay as they are.
+  [[nodiscard]] std::string resolve_path(std::string_view key, const std::string& p) const;
 
  private:
   [[nodiscard]] YAML::Node lookup(std::string_view key) const;
