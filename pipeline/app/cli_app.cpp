@@ -26,7 +26,11 @@ int run_cli(int argc, char** argv) {
                  "Override a configuration key, e.g. --set camera.hfov_deg=80 (repeatable)")
       ->expected(1)
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
-  app.add_flag("-v,--verbose", global.verbose, "Debug logging");
+  // A callback, not a plain flag: subcommands run during parse(), so the level must be set
+  // as soon as the flag is seen (it has to come before the subcommand).
+  app.add_flag_callback(
+      "-v,--verbose", [] { spdlog::set_level(spdlog::level::debug); },
+      "Debug logging (give before the subcommand)");
   // No require_subcommand(): CLI11 checks it before unknown words, so `semex frobnicate`
   // would say "a subcommand is required" instead of naming the word.
   app.require_subcommand(0, 1);

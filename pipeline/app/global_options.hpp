@@ -17,7 +17,6 @@ class UsageError : public Error {
 struct GlobalOptions {
   std::string config_file;
   std::vector<std::string> assignments;  // --set key.path=value
-  bool verbose = false;
 };
 
 }  // namespace semex::app
