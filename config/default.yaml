@@ -5,4 +5,5 @@ include:
   - camera.yaml
   - vehicle.yaml
   - domain_randomization.yaml
+  - projection.yaml
   - scenes/shipyard.yaml

@@ -9,6 +9,7 @@
 #include "semex/core/camera_config.hpp"
 #include "semex/core/class_set.hpp"
 #include "semex/core/config/config_document.hpp"
+#include "semex/projection/projection_config.hpp"
 #include "semex/sim/domain_randomization.hpp"
 #include "semex/sim/scene.hpp"
 #include "semex/sim/vehicle.hpp"
@@ -22,6 +23,7 @@ struct AppConfig {
   VehicleConfig vehicle;
   Scene scene;
   DomainRandomizationConfig randomization;
+  ProjectionConfig projection;
   int sky_class = 0;
 };
 

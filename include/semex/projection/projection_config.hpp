@@ -1,0 +1,23 @@
+#pragma once
+// config/projection.yaml: how depth + class-probability planes become a semantic cloud.
+// Range limits are the camera's (PinholeCamera::min_range / max_range), not repeated here.
+
+namespace semex {
+
+class ConfigReader;
+
+struct ProjectionConfig {
+  int pixel_stride = 1;  // use every n-th pixel in u and v (1 = all)
+  // Edge of the world-aligned voxel grid that merges returns (metres); 0 = keep every point.
+  double downsample_voxel = 0.0;
+  // Whether no-return pixels (depth 0, NaN, +inf) clear free space up to max range.
+  bool no_return_as_free = false;
+  // Largest accepted |sum_k P_k - 1| at a pixel; beyond it the frame is rejected.
+  double probability_tolerance = 1e-3;
+
+  void validate() const;  // throws InvalidField
+  // Reads the `projection` map of the document root.
+  [[nodiscard]] static ProjectionConfig from_config(const ConfigReader& root);
+};
+
+}  // namespace semex

@@ -1,0 +1,19 @@
+#pragma once
+// Merges the returns of a semantic cloud that fall into one world-aligned voxel, so the
+// fusion sees one endpoint per voxel per frame, as DESIGN §4 applies its updates.
+
+#include <cstddef>
+
+#include "semex/projection/semantic_cloud.hpp"
+
+namespace semex {
+
+// Groups points by the voxel key floor(p / voxel) and replaces each group of two or more by
+// one point: the centroid, its range from cloud.origin_W, and the normalised geometric mean
+// of the group's class distributions (DESIGN §4). Singletons stay exactly as they are. The
+// result is sorted by voxel key (x, then y, then z), so it does not depend on input order.
+// free_ray_ends are untouched. Returns the number of points merged away; voxel <= 0 does
+// nothing and returns 0.
+std::size_t downsample_voxels(SemanticCloud& cloud, double voxel);
+
+}  // namespace semex
