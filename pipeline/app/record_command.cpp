@@ -75,8 +75,9 @@ void run_record(const GlobalOptions& global, const RecordOptions& opt) {
     if (id % 50 == 0) spdlog::info("recorded {} / {} frames", id, flight.poses.size());
   }
   writer.close();
-  spdlog::info("recorded {} frames ({:.1f} m, {:.1f} s) into {}", writer.frames_written(),
-               vehicle.path_length(), flight.poses.empty() ? 0.0 : flight.poses.back().stamp,
+  const double recorded_s = id == 0 ? 0.0 : flight.poses[id - 1].stamp - flight.poses.front().stamp;
+  spdlog::info("recorded {} of {} frames ({:.1f} s of a {:.1f} m flight) into {}",
+               writer.frames_written(), flight.poses.size(), recorded_s, vehicle.path_length(),
                opt.out_dir);
 }
 
