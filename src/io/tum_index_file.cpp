@@ -8,6 +8,7 @@
 #include <system_error>
 
 #include "semex/core/errors.hpp"
+#include "semex/core/number_parsing.hpp"
 
 namespace semex {
 namespace {
@@ -32,15 +33,13 @@ std::vector<std::string_view> split_fields(std::string_view line) {
 // Field `index` (1-based, for the message) as a finite double.
 double parse_number(std::string_view field, std::size_t index, const std::filesystem::path& file,
                     std::size_t line) {
-  std::string_view digits = field;
-  if (!digits.empty() && digits.front() == '+') digits.remove_prefix(1);  // from_chars refuses '+'
-  double value = 0.0;
-  const auto [ptr, ec] = std::from_chars(digits.data(), digits.data() + digits.size(), value);
-  if (ec != std::errc() || ptr != digits.data() + digits.size()) {
+  const std::optional<double> parsed = parse_double(field);
+  if (!parsed) {
     throw IoError(
         file, line,
         "field " + std::to_string(index) + " '" + std::string(field) + "' is not a number");
   }
+  const double value = *parsed;
   if (!std::isfinite(value)) {
     throw IoError(file, line,
                   "field " + std::to_string(index) + " '" + std::string(field) + "' is not finite");

@@ -11,6 +11,7 @@
 
 #include "semex/core/atomic_file.hpp"
 #include "semex/core/errors.hpp"
+#include "semex/core/number_parsing.hpp"
 
 namespace semex {
 namespace {
@@ -55,13 +56,14 @@ std::vector<std::string_view> split_fields(std::string_view text) {
 // Locale-independent (std::from_chars), the whole field must be the number.
 std::optional<std::string> parse_number(std::string_view field, double& out) {
   if (field.empty()) return "empty field";
-  std::string_view digits = field;
-  if (digits.front() == '+') digits.remove_prefix(1);  // from_chars rejects a leading '+'
-  const char* const end = digits.data() + digits.size();
-  const auto [ptr, ec] = std::from_chars(digits.data(), end, out);
-  if (ec == std::errc::result_out_of_range) return "'" + std::string(field) + "' is out of range";
-  if (ec != std::errc() || ptr != end) return "'" + std::string(field) + "' is not a number";
-  if (!std::isfinite(out)) return "'" + std::string(field) + "' is not finite";
+  const std::optional<double> parsed = parse_double(field);
+  if (!parsed) return "'" + std::string(field) + "' is not a number";
+  // parse_double turns overflow into +-inf; say which it was.
+  if (std::isinf(*parsed) && field.find_first_of("iI") == std::string_view::npos) {
+    return "'" + std::string(field) + "' is out of range";
+  }
+  if (!std::isfinite(*parsed)) return "'" + std::string(field) + "' is not finite";
+  out = *parsed;
   return std::nullopt;
 }
 

@@ -12,6 +12,8 @@
 #include <string_view>
 #include <system_error>
 
+#include "semex/core/number_parsing.hpp"
+
 namespace semex {
 
 // Walks `text` one line at a time, knowing the 1-based number of each line for messages.
@@ -60,34 +62,6 @@ class TextLines {
   const std::string_view token = rest.substr(begin, end - begin);
   rest.remove_prefix(end);
   return token;
-}
-
-// The whole token as a number, or nullopt when it is not one. Values beyond double's range
-// come back as +-inf (so callers report them as non-finite), underflow as 0 or a denormal.
-[[nodiscard]] inline std::optional<double> parse_double(std::string_view token) {
-  // from_chars rejects a leading '+', which some exporters write.
-  if (token.size() > 1 && token.front() == '+' && token[1] != '-') token.remove_prefix(1);
-  double value = 0.0;
-  const char* end = token.data() + token.size();
-  const auto [ptr, ec] = std::from_chars(token.data(), end, value);
-  if (ptr != end || token.empty()) return std::nullopt;
-  if (ec == std::errc::result_out_of_range) {
-    // Rare: let strtod decide between overflow (HUGE_VAL) and underflow (0 or denormal).
-    const std::string copy(token);
-    return std::strtod(copy.c_str(), nullptr);
-  }
-  if (ec != std::errc()) return std::nullopt;
-  return value;
-}
-
-// The whole token as a base-10 integer, or nullopt when it is not one or overflows.
-[[nodiscard]] inline std::optional<long long> parse_integer(std::string_view token) {
-  if (token.size() > 1 && token.front() == '+' && token[1] != '-') token.remove_prefix(1);
-  long long value = 0;
-  const char* end = token.data() + token.size();
-  const auto [ptr, ec] = std::from_chars(token.data(), end, value);
-  if (ec != std::errc() || ptr != end || token.empty()) return std::nullopt;
-  return value;
 }
 
 }  // namespace semex
