@@ -130,24 +130,33 @@ TEST(GroundTruth, ShipyardHasEveryMappableClass) {
   EXPECT_GT(counts[*config.classes.find("unknown")], 500u);
 }
 
-TEST(GroundTruth, OppositeWallsOfTheDockGetTheSameVoxelCount) {
-  // The south wall's face is y = 0 (a voxel boundary, free side above) and the north wall's
-  // is y = 30 (a voxel boundary, free side below): both must map to the voxel row inside
-  // the workspace at every resolution, so the two walls count the same.
-  const auto config = app::load_app_config(SEMEX_SOURCE_DIR "/config/default.yaml", {});
-  const int wall = *config.classes.find("harbor_wall");
-  for (const double res : {0.1, 0.2, 0.4}) {
-    const GroundTruthSurface gt = compute_surface_voxels(config.scene, res);
+TEST(GroundTruth, OppositeWallsGetTheSameVoxelCountAtEveryResolution) {
+  // A 6 x 3 x 2 m dock: the south wall's face is y = 0 and the north wall's y = 3, both on
+  // voxel boundaries at these resolutions. Each face must map to the voxel row on its free
+  // side, inside the workspace, so the two walls count the same (the shipyard's walls at
+  // y = 0 and y = 30 once differed by 100x at 0.1 m).
+  Scene s;
+  s.workspace.min = Eigen::Vector3f(0, 0, 0);
+  s.workspace.max = Eigen::Vector3f(6, 3, 2);
+  s.materials.push_back(Material{});
+  add_box(s, {-1, -1, -1}, {7, 4, 0}, 1);
+  add_box(s, {-1, -1, -1}, {7, 0, 3}, 3);
+  add_box(s, {-1, 3, -1}, {7, 4, 3}, 3);
+  s.build();
+  for (const double res : {0.1, 0.2, 0.25, 0.5}) {
+    const GroundTruthSurface gt = compute_surface_voxels(s, res);
+    const int last_row = static_cast<int>(std::lround(3.0 / res)) - 1;
     std::size_t south = 0, north = 0;
-    const int last_row = static_cast<int>(std::lround(30.0 / res)) - 1;
     for (const auto& v : gt.voxels) {
       // Above the first layer: the floor/wall junction voxels are a tie between two classes.
-      if (v.class_id != wall || v.index.z() < 1) continue;
+      if (v.class_id != 3 || v.index.z() < 1) continue;
       if (v.index.y() == 0) ++south;
       if (v.index.y() == last_row) ++north;
     }
-    EXPECT_GT(south, 0u) << res;
-    EXPECT_EQ(south, north) << "resolution " << res;
+    // Columns along x times layers above the first: (6 / res) * (2 / res - 1).
+    const auto expected = static_cast<std::size_t>(std::lround((6.0 / res) * (2.0 / res - 1.0)));
+    EXPECT_EQ(south, expected) << "resolution " << res;
+    EXPECT_EQ(north, expected) << "resolution " << res;
   }
 }
 
