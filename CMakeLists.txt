@@ -27,6 +27,7 @@ find_package(spdlog REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)
+find_package(octomap REQUIRED)
 include(OpenCVModules)
 
 set(SEMEX_WARNINGS -Wall -Wextra -Wpedantic)
@@ -40,10 +41,12 @@ file(GLOB_RECURSE SEMEX_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DI
 add_library(semex_core ${SEMEX_CORE_SOURCES})
 target_include_directories(semex_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_compile_options(semex_core PRIVATE ${SEMEX_WARNINGS})
+# OctoMap's headers warn under -Wpedantic; SYSTEM keeps our warnings about our code only.
+target_include_directories(semex_core SYSTEM PUBLIC ${OCTOMAP_INCLUDE_DIRS})
 target_compile_definitions(semex_core PUBLIC SEMEX_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 target_link_libraries(semex_core
   PUBLIC Eigen3::Eigen semex_opencv_core semex_opencv_imgproc semex_opencv_imgcodecs
-         yaml-cpp spdlog::spdlog TBB::tbb Threads::Threads
+         yaml-cpp spdlog::spdlog TBB::tbb Threads::Threads ${OCTOMAP_LIBRARIES}
   PRIVATE nlohmann_json::nlohmann_json)
 
 # Runtime library: the commands and (later) stage threads and queues; the CLI is a thin main.
