@@ -10,16 +10,10 @@
 #include "semex/core/config/config_document.hpp"
 #include "semex/core/config/config_reader.hpp"
 #include "semex/core/errors.hpp"
+#include "semex/core/number_text.hpp"
 
 namespace semex {
 namespace {
-
-std::string to_text(double value) {
-  std::array<char, 64> buf{};
-  // Shortest text that reads back as the same double; locale-independent, unlike printf.
-  const auto [ptr, ec] = std::to_chars(buf.data(), buf.data() + buf.size(), value);
-  return ec == std::errc() ? std::string(buf.data(), ptr) : std::string(".nan");
-}
 
 bool finite_positive(double v) { return std::isfinite(v) && v > 0.0; }
 
@@ -85,7 +79,7 @@ void CameraCalibration::save(const std::filesystem::path& file) const {
                                                                  {"max_range", c.max_range},
                                                                  {"depth_scale", depth_scale}}};
   for (const auto& [key, value] : values)
-    text += std::string("  ") + key + ": " + to_text(value) + "\n";
+    text += std::string("  ") + key + ": " + format_double(value) + "\n";
 
   // Complete or absent after a crash: a reader never sees half a calibration.
   write_file_atomically(file, text);

@@ -8,7 +8,7 @@
 #include <system_error>
 
 #include "semex/core/errors.hpp"
-#include "semex/core/number_parsing.hpp"
+#include "semex/core/number_text.hpp"
 
 namespace semex {
 namespace {
@@ -95,13 +95,6 @@ std::ifstream open_index(const std::filesystem::path& file) {
   return in;
 }
 
-std::string to_text(double value) {
-  std::array<char, 64> buf{};
-  // Shortest representation that reads back as exactly the same double.
-  const auto [ptr, ec] = std::to_chars(buf.data(), buf.data() + buf.size(), value);
-  return ec == std::errc() ? std::string(buf.data(), ptr) : std::string("nan");
-}
-
 }  // namespace
 
 TumImageIndex parse_image_index(std::istream& in, const std::filesystem::path& file) {
@@ -135,8 +128,8 @@ TumPoseIndex parse_groundtruth(std::istream& in, const std::filesystem::path& fi
         const double norm = q.norm();
         if (std::abs(norm - 1.0) > kQuaternionNormTolerance) {
           throw IoError(file, line,
-                        "quaternion (qx qy qz qw) has norm " + to_text(norm) +
-                            ", expected 1 within " + to_text(kQuaternionNormTolerance));
+                        "quaternion (qx qy qz qw) has norm " + format_double(norm) +
+                            ", expected 1 within " + format_double(kQuaternionNormTolerance));
         }
         entry.rotation = q.normalized();
         entry.line = line;
@@ -185,7 +178,7 @@ std::string format_pose_line(double stamp, const Eigen::Isometry3d& T_W_C) {
   std::string line = format_stamp(stamp);
   for (const double v : {t.x(), t.y(), t.z(), q.x(), q.y(), q.z(), q.w()}) {
     line += ' ';
-    line += to_text(v);
+    line += format_double(v);
   }
   return line;
 }

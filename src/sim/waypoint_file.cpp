@@ -11,7 +11,7 @@
 
 #include "semex/core/atomic_file.hpp"
 #include "semex/core/errors.hpp"
-#include "semex/core/number_parsing.hpp"
+#include "semex/core/number_text.hpp"
 
 namespace semex {
 namespace {
@@ -84,13 +84,6 @@ std::optional<std::string> parse_waypoint(std::string_view text, Waypoint& out) 
   return std::nullopt;
 }
 
-// Shortest text that reads back as the same double.
-std::string format_number(double v) {
-  std::array<char, 64> buffer{};
-  const auto [ptr, ec] = std::to_chars(buffer.data(), buffer.data() + buffer.size(), v);
-  return ec == std::errc() ? std::string(buffer.data(), ptr) : std::to_string(v);
-}
-
 }  // namespace
 
 std::vector<Waypoint> read_waypoint_file(const std::filesystem::path& file) {
@@ -135,8 +128,8 @@ void write_waypoint_file(const std::filesystem::path& file,
   std::ostringstream out;
   out << "# x y z yaw_deg (metres in the world frame, yaw about z in degrees)\n";
   for (const Waypoint& w : waypoints) {
-    out << format_number(w.position.x()) << ' ' << format_number(w.position.y()) << ' '
-        << format_number(w.position.z()) << ' ' << format_number(w.yaw * 180.0 / kPi) << '\n';
+    out << format_double(w.position.x()) << ' ' << format_double(w.position.y()) << ' '
+        << format_double(w.position.z()) << ' ' << format_double(w.yaw * 180.0 / kPi) << '\n';
   }
   write_file_atomically(file, out.str());
 }

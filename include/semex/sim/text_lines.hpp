@@ -12,7 +12,7 @@
 #include <string_view>
 #include <system_error>
 
-#include "semex/core/number_parsing.hpp"
+#include "semex/core/number_text.hpp"
 
 namespace semex {
 

@@ -1,8 +1,10 @@
 #pragma once
-// Locale-independent parsing of numbers in text files (std::from_chars): mesh files,
-// sequence index files, waypoint files. The whole token must be the number; a leading '+'
-// (which some exporters write, and from_chars refuses) is accepted.
+// Numbers in text files (mesh files, sequence index files, calibration and waypoint files),
+// locale-independent (std::from_chars / std::to_chars), unlike printf and iostreams.
+// Parsing: the whole token must be the number; a leading '+' (which some exporters write,
+// and from_chars refuses) is accepted.
 
+#include <array>
 #include <charconv>
 #include <cstdlib>
 #include <optional>
@@ -38,6 +40,13 @@ namespace semex {
   const auto [ptr, ec] = std::from_chars(token.data(), end, value);
   if (ec != std::errc() || ptr != end || token.empty()) return std::nullopt;
   return value;
+}
+
+// The shortest text that reads back as exactly the same double ("nan", "inf" for those).
+[[nodiscard]] inline std::string format_double(double value) {
+  std::array<char, 64> buf{};  // any double's shortest form fits in 24 characters
+  const auto [ptr, ec] = std::to_chars(buf.data(), buf.data() + buf.size(), value);
+  return ec == std::errc() ? std::string(buf.data(), ptr) : std::string("nan");
 }
 
 }  // namespace semex
