@@ -13,6 +13,8 @@
 #include <string>
 #include <system_error>
 
+#include "support/temp_dir.hpp"
+
 namespace {
 
 struct RunResult {
@@ -59,18 +61,6 @@ bool contains(const std::string& text, const std::string& part) {
 
 class CliConfigErrorsTest : public ::testing::Test {
  protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = std::filesystem::temp_directory_path() /
-           ("semex_cli_" + std::string(info->name()) + "_" + std::to_string(::getpid()));
-    std::filesystem::remove_all(dir_);
-    std::filesystem::create_directories(dir_);
-  }
-  void TearDown() override {
-    std::error_code ec;
-    std::filesystem::remove_all(dir_, ec);
-  }
-
   std::filesystem::path write(const std::string& relative, const std::string& text) const {
     const auto file = dir_ / relative;
     std::filesystem::create_directories(file.parent_path());
@@ -83,7 +73,8 @@ class CliConfigErrorsTest : public ::testing::Test {
     return run_semex("render --out " + quoted((dir_ / "out").string()) + " " + extra);
   }
 
-  std::filesystem::path dir_;
+  semex::test::TempDir temp_;  // removed with everything in it after the test
+  const std::filesystem::path dir_ = temp_.path();
 };
 
 TEST_F(CliConfigErrorsTest, HelpExitsZeroAndListsTheSubcommands) {

@@ -16,6 +16,7 @@
 #include "semex/sim/renderer.hpp"
 #include "semex/sim/vehicle.hpp"
 #include "semex/sim/waypoint_file.hpp"
+#include "support/temp_dir.hpp"
 
 namespace semex {
 namespace {
@@ -24,15 +25,6 @@ namespace fs = std::filesystem;
 
 class RecordReplay : public ::testing::Test {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("semex_record_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
   int run(const std::string& args) {
     const std::string cmd =
         std::string(SEMEX_CLI_PATH) + " " + args + " > " + (dir_ / "log.txt").string() + " 2>&1";
@@ -44,7 +36,8 @@ class RecordReplay : public ::testing::Test {
     return {std::istreambuf_iterator<char>(in), {}};
   }
 
-  fs::path dir_;
+  test::TempDir temp_;  // removed with everything in it after the test
+  const std::filesystem::path dir_ = temp_.path();
 };
 
 TEST_F(RecordReplay, RecordedSequenceReadsBackAsTheRenderedFlight) {

@@ -1,6 +1,6 @@
 #pragma once
-// Helpers for the configuration tests: a fresh temporary directory per test for YAML
-// fixtures, and a check that a call throws semex::ConfigError whose message names
+// Helpers for the configuration tests (temporary directories come from
+// support/temp_dir.hpp): a check that a call throws semex::ConfigError whose message names
 // everything it should (file, key path, reason).
 
 #include <gtest/gtest.h>
@@ -14,47 +14,9 @@
 #include <system_error>
 
 #include "semex/core/errors.hpp"
+#include "support/temp_dir.hpp"
 
 namespace semex::test {
-
-// A directory under the system's temp directory, unique to the running test and process,
-// removed with everything in it when the object goes.
-class TempDir {
- public:
-  TempDir() {
-    static int counter = 0;
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    std::string name = "semex_cfg_";
-    if (info != nullptr) name += std::string(info->test_suite_name()) + "_" + info->name() + "_";
-    name += std::to_string(::getpid()) + "_" + std::to_string(counter++);
-    for (char& c : name) {
-      if (c == '/') c = '_';  // parameterised test names
-    }
-    path_ = std::filesystem::temp_directory_path() / name;
-    std::filesystem::remove_all(path_);
-    std::filesystem::create_directories(path_);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    std::filesystem::remove_all(path_, ec);
-  }
-  TempDir(const TempDir&) = delete;
-  TempDir& operator=(const TempDir&) = delete;
-
-  [[nodiscard]] const std::filesystem::path& path() const { return path_; }
-
-  // Writes `text` to `relative` (parent directories are created) and returns its path.
-  std::filesystem::path write(const std::string& relative, const std::string& text) const {
-    const auto file = path_ / relative;
-    std::filesystem::create_directories(file.parent_path());
-    std::ofstream out(file, std::ios::trunc);
-    out << text;
-    return file;
-  }
-
- private:
-  std::filesystem::path path_;
-};
 
 [[nodiscard]] inline bool contains(std::string_view text, std::string_view part) {
   return text.find(part) != std::string_view::npos;

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "semex/core/errors.hpp"
+#include "support/temp_dir.hpp"
 
 namespace semex {
 namespace {
@@ -15,18 +16,6 @@ namespace {
 // A fresh directory per test (tests run in parallel processes), removed afterwards.
 class CameraCalibrationTest : public ::testing::Test {
  protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = std::filesystem::temp_directory_path() /
-           ("semex_io_" + std::string(info->name()) + "_" + std::to_string(::getpid()));
-    std::filesystem::remove_all(dir_);
-    std::filesystem::create_directories(dir_);
-  }
-  void TearDown() override {
-    std::error_code ec;
-    std::filesystem::remove_all(dir_, ec);
-  }
-
   std::filesystem::path write(const std::string& text) {
     const auto file = dir_ / "calibration.yaml";
     std::ofstream(file) << text;
@@ -43,7 +32,8 @@ class CameraCalibrationTest : public ::testing::Test {
     return "";
   }
 
-  std::filesystem::path dir_;
+  test::TempDir temp_;  // removed with everything in it after the test
+  const std::filesystem::path dir_ = temp_.path();
 };
 
 constexpr const char* kValid =

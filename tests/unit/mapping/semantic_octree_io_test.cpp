@@ -12,6 +12,7 @@
 
 #include "semex/core/errors.hpp"
 #include "semex/mapping/semantic_octree.hpp"
+#include "support/temp_dir.hpp"
 
 namespace semex {
 namespace {
@@ -45,14 +46,6 @@ void expect_io_error_naming(const fs::path& file, int expected_classes) {
 
 class SemanticOcTreeIoTest : public ::testing::Test {
  protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() / ("semex_semantic_octree_" + std::string(info->name()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
   // K = 4: a pruned block of 8 equal voxels, occupied voxels of different classes, a free
   // voxel, an occupied voxel never given a class.
   static SemanticOcTree make_tree() {
@@ -74,7 +67,8 @@ class SemanticOcTreeIoTest : public ::testing::Test {
     return tree;
   }
 
-  fs::path dir_;
+  test::TempDir temp_;  // removed with everything in it after the test
+  const std::filesystem::path dir_ = temp_.path();
 };
 
 TEST_F(SemanticOcTreeIoTest, RoundTripKeepsOccupancyAndClassDataAtEveryLeaf) {

@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "semex/core/errors.hpp"
+#include "support/temp_dir.hpp"
 
 namespace semex {
 namespace {
@@ -213,15 +214,6 @@ std::string ply_cube_with_extras(Format format) {
 
 class MeshLoaderTest : public ::testing::Test {
  protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() /
-           ("semex_mesh_" + std::string(info->name()) + "_" + std::to_string(::getpid()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
   fs::path write(const std::string& name, const std::string& bytes) const {
     const fs::path file = dir_ / name;
     std::ofstream out(file, std::ios::binary);
@@ -245,7 +237,8 @@ class MeshLoaderTest : public ::testing::Test {
     return {};
   }
 
-  fs::path dir_;
+  test::TempDir temp_;  // removed with everything in it after the test
+  const std::filesystem::path dir_ = temp_.path();
 };
 
 #define EXPECT_CONTAINS(text, part) \

@@ -11,6 +11,7 @@
 #include "semex/core/errors.hpp"
 #include "semex/sim/mesh_loader.hpp"
 #include "semex/sim/primitive_meshes.hpp"
+#include "support/temp_dir.hpp"
 
 namespace semex {
 namespace {
@@ -49,12 +50,8 @@ std::string error_of(const std::string& objects, const fs::path& dir) {
 
 class SceneLoader : public ::testing::Test {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("semex_scene_" + std::to_string(::getpid()));
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  fs::path dir_;
+  test::TempDir temp_;  // removed with everything in it after the test
+  const std::filesystem::path dir_ = temp_.path();
 };
 
 TEST_F(SceneLoader, BuildsBoxesCylindersAndHullsWithTheirClasses) {

@@ -11,6 +11,7 @@
 #include <string>
 
 #include "semex/core/errors.hpp"
+#include "support/temp_dir.hpp"
 
 namespace semex {
 namespace {
@@ -24,18 +25,6 @@ double deg(double d) { return d * kPi / 180.0; }
 // same time.
 class WaypointFileTest : public ::testing::Test {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("semex_waypoint_file_test_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override {
-    std::error_code ignored;
-    fs::remove_all(dir_, ignored);
-  }
-
   fs::path write(const std::string& name, const std::string& text) const {
     const fs::path p = dir_ / name;
     std::ofstream(p, std::ios::binary) << text;
@@ -57,7 +46,8 @@ class WaypointFileTest : public ::testing::Test {
     return (dir_ / "bad.txt").string() + ":" + std::to_string(line) + ":";
   }
 
-  fs::path dir_;
+  test::TempDir temp_;  // removed with everything in it after the test
+  const std::filesystem::path dir_ = temp_.path();
 };
 
 TEST_F(WaypointFileTest, ParsesCommentsCommasAndBlankLines) {
