@@ -6,4 +6,5 @@ include:
   - vehicle.yaml
   - domain_randomization.yaml
   - projection.yaml
+  - mapping.yaml
   - scenes/shipyard.yaml

@@ -2,3 +2,7 @@
 add_executable(semex_bench_render bench_render.cpp)
 target_compile_options(semex_bench_render PRIVATE ${SEMEX_WARNINGS})
 target_link_libraries(semex_bench_render PRIVATE semex_pipeline)
+
+add_executable(semex_bench_map bench_map.cpp)
+target_compile_options(semex_bench_map PRIVATE ${SEMEX_WARNINGS})
+target_link_libraries(semex_bench_map PRIVATE semex_pipeline)

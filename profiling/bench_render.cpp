@@ -14,21 +14,9 @@
 #include <nlohmann/json.hpp>
 #include <vector>
 
+#include "bench_support.hpp"
 #include "pipeline/app/app_config.hpp"
 #include "semex/sim/renderer.hpp"
-
-namespace {
-
-// Percentile of sorted samples by linear interpolation between closest ranks.
-double percentile(const std::vector<double>& sorted, double q) {
-  if (sorted.empty()) return 0.0;
-  const double pos = q * static_cast<double>(sorted.size() - 1);
-  const auto lo = static_cast<std::size_t>(std::floor(pos));
-  const auto hi = std::min(lo + 1, sorted.size() - 1);
-  return sorted[lo] + (pos - static_cast<double>(lo)) * (sorted[hi] - sorted[lo]);
-}
-
-}  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"Render benchmark: ms per 512 x 288 frame"};
@@ -44,22 +32,12 @@ int main(int argc, char** argv) {
   const auto config = semex::app::load_app_config(config_file, {});
   const semex::Renderer renderer(config.scene, config.camera, config.sky_class);
 
-  // A loop around the vessel at 3 m, looking half the time at the hull and half along the
-  // path, so views range from hull close-ups to long views down the dock.
-  const auto& ws = config.scene.workspace;
-  const Eigen::Vector3d centre = 0.5 * (ws.min + ws.max).cast<double>();
-  const double ax = 0.42 * (ws.max.x() - ws.min.x()), ay = 0.37 * (ws.max.y() - ws.min.y());
   std::vector<double> ms;
   ms.reserve(frames);
   std::size_t valid_depth = 0;
   for (int i = 0; i < warmup + frames; ++i) {
-    const double a = 2.0 * M_PI * i / (warmup + frames);
-    const Eigen::Vector3d p(centre.x() + ax * std::cos(a), centre.y() + ay * std::sin(a), 3.0);
-    const double along = a + M_PI / 2.0;
-    const double inward = std::atan2(centre.y() - p.y(), centre.x() - p.x());
-    const double yaw = (i / 10) % 2 == 0 ? along : inward;
     const Eigen::Isometry3d T_W_B =
-        Eigen::Translation3d(p) * Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ());
+        semex::bench::loop_pose(config.scene.workspace, i, warmup + frames);
     const auto t0 = std::chrono::steady_clock::now();
     const semex::RenderedImages images = renderer.render_body(T_W_B, static_cast<std::uint64_t>(i));
     const auto t1 = std::chrono::steady_clock::now();
@@ -76,8 +54,8 @@ int main(int argc, char** argv) {
   out["threads"] = threads;
   out["frames"] = frames;
   out["triangles"] = config.scene.geometry().triangles.size();
-  out["median_ms"] = percentile(ms, 0.5);
-  out["p95_ms"] = percentile(ms, 0.95);
+  out["median_ms"] = semex::bench::percentile(ms, 0.5);
+  out["p95_ms"] = semex::bench::percentile(ms, 0.95);
   out["min_ms"] = ms.front();
   out["max_ms"] = ms.back();
   out["valid_depth_fraction"] =

@@ -14,7 +14,7 @@ std::filesystem::path default_config_path() {
 
 AppConfig load_app_config(const std::filesystem::path& file,
                           const std::vector<std::string>& assignments) {
-  AppConfig c{ConfigDocument::load(file), {}, {}, {}, {}, {}, {}, 0};
+  AppConfig c{ConfigDocument::load(file), {}, {}, {}, {}, {}, {}, {}, 0};
   c.document.set_all(assignments);
   const ConfigReader root = c.document.reader();
   c.classes = ClassSet::from_config(root);
@@ -23,6 +23,7 @@ AppConfig load_app_config(const std::filesystem::path& file,
   c.scene = load_scene(root, c.classes);
   c.randomization = DomainRandomizationConfig::from_config(root);
   c.projection = ProjectionConfig::from_config(root);
+  c.mapping = MappingConfig::from_config(root, c.camera.depth_noise_lambda_a);
   root.finish();
   const auto sky = c.classes.find("sky");
   if (!sky) root.fail("classes", "a class named 'sky' is needed for pixels that hit nothing");

@@ -9,6 +9,7 @@
 #include "semex/core/camera_config.hpp"
 #include "semex/core/class_set.hpp"
 #include "semex/core/config/config_document.hpp"
+#include "semex/mapping/mapping_config.hpp"
 #include "semex/projection/projection_config.hpp"
 #include "semex/sim/domain_randomization.hpp"
 #include "semex/sim/scene.hpp"
@@ -24,6 +25,7 @@ struct AppConfig {
   Scene scene;
   DomainRandomizationConfig randomization;
   ProjectionConfig projection;
+  MappingConfig mapping;
   int sky_class = 0;
 };
 

@@ -240,6 +240,10 @@ bool SemanticOcTree::read_nodes(SemanticOcTreeNode* node, unsigned depth, std::i
 }
 
 void SemanticOcTree::integrate_at_leaf(SemanticOcTreeNode& node, const ClassArray& ll) const {
+  integrate_at_leaf(node, ll.data());
+}
+
+void SemanticOcTree::integrate_at_leaf(SemanticOcTreeNode& node, const float* ll) const {
   const int num = num_classes_;
   ClassArray l = node.log_probs_;
   if (!node.observed_) std::fill_n(l.begin(), num, -std::log(static_cast<float>(num)));
@@ -283,6 +287,60 @@ bool SemanticOcTree::integrate_recurs(SemanticOcTreeNode* node, const octomap::O
   if (!integrate_recurs(getNodeChild(node, idx), key, depth + 1, ll)) return false;
   if (!pruneNode(node)) node->updateOccupancyChildren();
   return true;
+}
+
+void SemanticOcTree::apply_sorted_updates(std::span<const VoxelUpdate> updates,
+                                          std::span<const float> class_rows) {
+  if (updates.empty()) return;
+  const std::size_t rows = class_rows.size() / static_cast<std::size_t>(num_classes_);
+  for (std::size_t i = 0; i < updates.size(); ++i) {
+    if (i > 0 && !(updates[i - 1].morton < updates[i].morton)) {
+      throw std::invalid_argument("apply_sorted_updates: updates not sorted by morton code");
+    }
+    if (updates[i].class_row >= 0 && static_cast<std::size_t>(updates[i].class_row) >= rows) {
+      throw std::invalid_argument("apply_sorted_updates: class_row beyond class_rows");
+    }
+  }
+  bool created = false;
+  if (root == nullptr) {
+    root = new SemanticOcTreeNode();
+    ++tree_size;
+    created = true;
+  }
+  apply_recurs(root, created, 0, updates.data(), updates.data() + updates.size(),
+               class_rows.data());
+}
+
+void SemanticOcTree::apply_recurs(SemanticOcTreeNode* node, bool just_created, unsigned depth,
+                                  const VoxelUpdate* begin, const VoxelUpdate* end,
+                                  const float* class_rows) {
+  if (depth == tree_depth) {  // one voxel: `begin` is its only update (keys are unique)
+    updateNodeLogOdds(node, begin->log_odds);
+    if (begin->class_row >= 0) {
+      integrate_at_leaf(*node,
+                        class_rows + static_cast<std::ptrdiff_t>(begin->class_row) * num_classes_);
+    }
+    return;
+  }
+  // Sorted morton codes group the voxels of each child together, children in index order.
+  const unsigned shift = 3 * (tree_depth - 1 - depth);
+  for (const VoxelUpdate* it = begin; it != end;) {
+    const auto pos = static_cast<unsigned>((it->morton >> shift) & 7u);
+    const VoxelUpdate* group_end = it + 1;
+    while (group_end != end && ((group_end->morton >> shift) & 7u) == pos) ++group_end;
+    bool created = false;
+    if (!nodeChildExists(node, pos)) {
+      if (!nodeHasChildren(node) && !just_created) {
+        expandNode(node);  // a pruned leaf: its children inherit its data, as updateNode does
+      } else {
+        createNodeChild(node, pos);
+        created = true;
+      }
+    }
+    apply_recurs(getNodeChild(node, pos), created, depth + 1, it, group_end, class_rows);
+    it = group_end;
+  }
+  if (!pruneNode(node)) node->updateOccupancyChildren();
 }
 
 void SemanticOcTree::save(const std::filesystem::path& file) const {

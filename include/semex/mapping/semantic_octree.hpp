@@ -10,11 +10,19 @@
 #include <filesystem>
 #include <iosfwd>
 #include <memory>
+#include <span>
 #include <string>
 
 #include "semex/mapping/semantic_node.hpp"
 
 namespace semex {
+
+// One voxel's change in a batch (SemanticOcTree::apply_sorted_updates).
+struct VoxelUpdate {
+  std::uint64_t morton = 0;     // morton_code(key) of the voxel (semex/mapping/voxel_key.hpp)
+  float log_odds = 0.0f;        // added to the voxel's occupancy log-odds, then clamped
+  std::int32_t class_row = -1;  // row of K class log-likelihoods to fuse; -1 = none
+};
 
 class SemanticOcTree : public octomap::OccupancyOcTreeBase<SemanticOcTreeNode> {
  public:
@@ -65,6 +73,17 @@ class SemanticOcTree : public octomap::OccupancyOcTreeBase<SemanticOcTreeNode> {
   [[nodiscard]] bool integrate_class_log_likelihood(const octomap::OcTreeKey& key,
                                                     const ClassArray& log_likelihood);
 
+  // The batch writer of the fusion: applies every update in one depth-first walk, so each
+  // inner node on the way is visited once (not once per voxel, as updateNode does), written
+  // after its children (max-occupancy rule, class-aware pruning) in a single pass. Voxels
+  // are created as needed; pruned leaves are expanded. `updates` must be sorted by morton
+  // code with each voxel once (throws std::invalid_argument otherwise, changing nothing);
+  // class_rows holds K floats per class_row index (log-likelihoods, as
+  // integrate_class_log_likelihood takes). Equivalent to calling updateNode(key, log_odds)
+  // and then integrate_class_log_likelihood for each update in turn.
+  void apply_sorted_updates(std::span<const VoxelUpdate> updates,
+                            std::span<const float> class_rows);
+
   // -- files --------------------------------------------------------------------------------
 
   // Binary .ot (OctoMap's AbstractOcTree::write format), written atomically.
@@ -97,6 +116,9 @@ class SemanticOcTree : public octomap::OccupancyOcTreeBase<SemanticOcTreeNode> {
   bool integrate_recurs(SemanticOcTreeNode* node, const octomap::OcTreeKey& key, unsigned depth,
                         const ClassArray& ll);
   void integrate_at_leaf(SemanticOcTreeNode& node, const ClassArray& ll) const;
+  void integrate_at_leaf(SemanticOcTreeNode& node, const float* ll) const;
+  void apply_recurs(SemanticOcTreeNode* node, bool just_created, unsigned depth,
+                    const VoxelUpdate* begin, const VoxelUpdate* end, const float* class_rows);
 
   int num_classes_;
   float log_floor_;

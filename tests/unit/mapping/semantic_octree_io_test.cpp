@@ -12,19 +12,15 @@
 
 #include "semex/core/errors.hpp"
 #include "semex/mapping/semantic_octree.hpp"
+#include "support/class_log_probs.hpp"
 #include "support/temp_dir.hpp"
 
 namespace semex {
 namespace {
 
-namespace fs = std::filesystem;
+using test::log_of;
 
-ClassArray log_of(std::initializer_list<float> p) {
-  ClassArray l{};
-  int k = 0;
-  for (float v : p) l[k++] = std::log(v);
-  return l;
-}
+namespace fs = std::filesystem;
 
 std::string read_bytes(const fs::path& file) {
   std::ifstream in(file, std::ios::binary);

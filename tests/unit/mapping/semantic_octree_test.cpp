@@ -8,15 +8,12 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "support/class_log_probs.hpp"
+
 namespace semex {
 namespace {
 
-ClassArray log_of(std::initializer_list<float> p) {
-  ClassArray l{};
-  int k = 0;
-  for (float v : p) l[k++] = std::log(v);
-  return l;
-}
+using test::log_of;
 
 // The 8 depth-16 voxels that share one depth-15 parent.
 std::array<octomap::OcTreeKey, 8> siblings() {

@@ -1,0 +1,49 @@
+#pragma once
+// config/mapping.yaml: the semantic octree and how frames are fused into it (DESIGN §4).
+
+#include <string_view>
+
+namespace semex {
+
+class ConfigReader;
+
+enum class FusionMode {
+  // Plain hit/miss exactly as OctoMap's insertPointCloud(discretize = true): the parity
+  // baseline. Uses octomap_prob_hit / octomap_prob_miss, no classes.
+  kOctomap,
+  // The paper's sensor model: CDF endpoint probability, p_free along the rays. No classes.
+  kGeometric,
+  // Geometric plus the Bayes class fusion at endpoint voxels.
+  kSemantic,
+};
+
+[[nodiscard]] std::string_view to_string(FusionMode mode);
+
+struct MappingConfig {
+  double resolution = 0.4;  // voxel edge (m), the paper's
+  FusionMode mode = FusionMode::kSemantic;
+  // Traversed voxels: p_free (DESIGN §4). Endpoints: min(p_in(r), p_hit_max), where p_in is
+  // the mass of N(r, sigma_a(r)^2) inside one voxel. 0.7 is OctoMap's hit probability: a
+  // single close return moves a voxel as far as OctoMap would, a far one less, and one
+  // whose p_in <= 0.5 (about 7.7 m at 0.4 m and lambda_a 0.005) not at all.
+  double p_free = 0.4;
+  double p_hit_max = 0.7;
+  // Axial noise sigma_a = lambda_a * r^2 the fusion assumes. Filled from the camera's
+  // depth_noise_lambda_a: the model must be the sensor's. 0 = exact depth (p_in = 1).
+  double depth_noise_lambda_a = 0.005;
+  double octomap_prob_hit = 0.7;   // `octomap` mode only (OctoMap's defaults)
+  double octomap_prob_miss = 0.4;  // `octomap` mode only
+  double clamp_min = 0.12;         // occupancy probability clamping (paper)
+  double clamp_max = 0.97;
+  double occupied_threshold = 0.7;  // P_occ: "occupied" above it (paper)
+  // Lower bound of every stored class probability, so the map can change its mind.
+  double class_probability_floor = 1e-3;
+
+  void validate() const;  // throws InvalidField
+  // Reads the `mapping` map of the document root; depth_noise_lambda_a comes from the
+  // camera section (camera.depth_noise_lambda_a), which must be read separately.
+  [[nodiscard]] static MappingConfig from_config(const ConfigReader& root,
+                                                 double camera_depth_noise_lambda_a);
+};
+
+}  // namespace semex

@@ -1,0 +1,38 @@
+#pragma once
+// Shared by the benchmark programs: percentiles of sorted samples and the fixed flight
+// through the default shipyard that every benchmark renders its frames along.
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include "semex/sim/scene.hpp"
+
+namespace semex::bench {
+
+// Percentile of sorted samples by linear interpolation between closest ranks.
+[[nodiscard]] inline double percentile(const std::vector<double>& sorted, double q) {
+  if (sorted.empty()) return 0.0;
+  const double pos = q * static_cast<double>(sorted.size() - 1);
+  const auto lo = static_cast<std::size_t>(std::floor(pos));
+  const auto hi = std::min(lo + 1, sorted.size() - 1);
+  return sorted[lo] + (pos - static_cast<double>(lo)) * (sorted[hi] - sorted[lo]);
+}
+
+// Body pose i of n on a loop around the vessel at 3 m, looking for ten frames along the path
+// and ten at the hull in turn, so views range from hull close-ups to long views down the dock.
+[[nodiscard]] inline Eigen::Isometry3d loop_pose(const Aabb& workspace, int i, int n) {
+  const Eigen::Vector3d lo = workspace.min.cast<double>();
+  const Eigen::Vector3d hi = workspace.max.cast<double>();
+  const Eigen::Vector3d centre = 0.5 * (lo + hi);
+  const double ax = 0.42 * (hi.x() - lo.x()), ay = 0.37 * (hi.y() - lo.y());
+  const double a = 2.0 * M_PI * i / n;
+  const Eigen::Vector3d p(centre.x() + ax * std::cos(a), centre.y() + ay * std::sin(a), 3.0);
+  const double along = a + M_PI / 2.0;
+  const double inward = std::atan2(centre.y() - p.y(), centre.x() - p.x());
+  const double yaw = (i / 10) % 2 == 0 ? along : inward;
+  return Eigen::Translation3d(p) * Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ());
+}
+
+}  // namespace semex::bench

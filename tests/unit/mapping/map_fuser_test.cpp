@@ -1,0 +1,279 @@
+// MapFuser on hand-made clouds: the CDF endpoint model, p_free, clamping, occupied wins,
+// one update per voxel per frame, the semantic product, free rays and every rejection.
+
+#include "semex/mapping/map_fuser.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <vector>
+
+#include "semex/mapping/voxel_key.hpp"
+namespace semex {
+namespace {
+
+constexpr float kMiss = -0.4054651f;  // log-odds of p_free = 0.4 (and OctoMap's prob_miss)
+constexpr float kHit = 0.8472979f;    // log-odds of 0.7
+
+MappingConfig config_for(FusionMode mode, double p_hit_max = 0.95) {
+  MappingConfig c;
+  c.mode = mode;
+  c.resolution = 0.4;
+  c.p_hit_max = p_hit_max;
+  c.depth_noise_lambda_a = 0.005;
+  return c;
+}
+
+// A cloud from `origin` with the given returns, each with distribution `probs[i]` (K = the
+// size of the first distribution; empty = no classes).
+SemanticCloud cloud_of(const Eigen::Vector3f& origin, const std::vector<Eigen::Vector3f>& points,
+                       const std::vector<std::vector<float>>& probs = {}) {
+  SemanticCloud c;
+  c.frame_id = 7;
+  c.origin_W = origin;
+  c.points = points;
+  for (const auto& p : points) c.ranges.push_back((p - origin).norm());
+  c.num_classes = probs.empty() ? 0 : static_cast<int>(probs.front().size());
+  for (const auto& row : probs) c.probs.insert(c.probs.end(), row.begin(), row.end());
+  return c;
+}
+
+// The voxel (key x = kKeyOffset + i, y = z = kKeyOffset) on the x axis row through 0.2.
+const SemanticOcTreeNode* row_voxel(const SemanticOcTree& tree, int i) {
+  return tree.search(
+      octomap::OcTreeKey(static_cast<octomap::key_type>(kKeyOffset + i), kKeyOffset, kKeyOffset));
+}
+
+TEST(MapFuser, FusesEndpointWithCdfModel) {
+  MapFuser fuser(config_for(FusionMode::kGeometric), 3);
+  auto tree = make_semantic_octree(fuser.config(), 3);
+  // Range 4.8 m: sigma = 0.1152, p_in = erf(0.4 / (2 sqrt2 sigma)) = 0.9174558.
+  const FusionResult r = fuser.fuse(cloud_of({0.2f, 0.2f, 0.2f}, {{5.0f, 0.2f, 0.2f}}), *tree);
+  ASSERT_TRUE(r.ok()) << r.detail;
+  ASSERT_NE(row_voxel(*tree, 12), nullptr);
+  EXPECT_NEAR(row_voxel(*tree, 12)->getLogOdds(), 2.4082706f, 1e-5f);
+  for (int i = 0; i < 12; ++i) {
+    ASSERT_NE(row_voxel(*tree, i), nullptr) << i;
+    EXPECT_FLOAT_EQ(row_voxel(*tree, i)->getLogOdds(), kMiss) << i;
+  }
+  EXPECT_EQ(row_voxel(*tree, 13), nullptr);
+  EXPECT_EQ(r.stats.points, 1u);
+  EXPECT_EQ(r.stats.endpoint_voxels, 1u);
+  EXPECT_EQ(r.stats.occupied_updates, 1u);
+  EXPECT_EQ(r.stats.free_updates, 12u);
+  EXPECT_EQ(r.stats.rays, 1u);
+  EXPECT_EQ(r.stats.class_updates, 0u);  // geometric mode: no classes
+}
+
+TEST(MapFuser, HitProbabilityIsCappedByPHitMax) {
+  MapFuser fuser(config_for(FusionMode::kGeometric, 0.7), 3);
+  auto tree = make_semantic_octree(fuser.config(), 3);
+  ASSERT_TRUE(fuser.fuse(cloud_of({0.2f, 0.2f, 0.2f}, {{5.0f, 0.2f, 0.2f}}), *tree).ok());
+  EXPECT_FLOAT_EQ(row_voxel(*tree, 12)->getLogOdds(), kHit);
+}
+
+TEST(MapFuser, NearestReturnInAVoxelSetsItsHitProbability) {
+  MapFuser fuser(config_for(FusionMode::kGeometric), 3);
+  auto tree = make_semantic_octree(fuser.config(), 3);
+  // Both in voxel x in [6.8, 7.2): ranges 7.0 (p_in 0.5857) and 6.9 (p_in 0.5992).
+  ASSERT_TRUE(
+      fuser.fuse(cloud_of({0.1f, 0.2f, 0.2f}, {{7.1f, 0.2f, 0.2f}, {7.0f, 0.2f, 0.2f}}), *tree)
+          .ok());
+  EXPECT_NEAR(row_voxel(*tree, 17)->getLogOdds(), 0.4020542f, 1e-5f);
+}
+
+TEST(MapFuser, UninformativeEndpointIsNeitherHitNorCleared) {
+  MapFuser fuser(config_for(FusionMode::kGeometric), 3);
+  auto tree = make_semantic_octree(fuser.config(), 3);
+  // Range 8.0 m: p_in = 0.468 <= 0.5. The second return, 9 m away on the same line, has its
+  // ray through the first one's voxel (x key 20), which must stay untouched.
+  const FusionResult r =
+      fuser.fuse(cloud_of({0.1f, 0.2f, 0.2f}, {{8.1f, 0.2f, 0.2f}, {9.1f, 0.2f, 0.2f}}), *tree);
+  ASSERT_TRUE(r.ok());
+  EXPECT_EQ(row_voxel(*tree, 20), nullptr);
+  EXPECT_EQ(row_voxel(*tree, 22), nullptr);
+  EXPECT_FLOAT_EQ(row_voxel(*tree, 19)->getLogOdds(), kMiss);
+  EXPECT_FLOAT_EQ(row_voxel(*tree, 21)->getLogOdds(), kMiss);
+  EXPECT_EQ(r.stats.uninformative_endpoints, 2u);
+  EXPECT_EQ(r.stats.occupied_updates, 0u);
+}
+
+TEST(MapFuser, OccupiedWinsOverFreeInOneFrame) {
+  MapFuser fuser(config_for(FusionMode::kOctomap), 3);
+  auto tree = make_semantic_octree(fuser.config(), 3);
+  // The ray to x = 5.1 (key 12) passes through the voxel of the return at x = 2.1 (key 5).
+  ASSERT_TRUE(
+      fuser.fuse(cloud_of({0.1f, 0.2f, 0.2f}, {{2.1f, 0.2f, 0.2f}, {5.1f, 0.2f, 0.2f}}), *tree)
+          .ok());
+  EXPECT_FLOAT_EQ(row_voxel(*tree, 5)->getLogOdds(), kHit);
+  EXPECT_FLOAT_EQ(row_voxel(*tree, 12)->getLogOdds(), kHit);
+  for (int i : {0, 4, 6, 11}) EXPECT_FLOAT_EQ(row_voxel(*tree, i)->getLogOdds(), kMiss) << i;
+}
+
+TEST(MapFuser, OneUpdatePerVoxelPerFrame) {
+  MapFuser fuser(config_for(FusionMode::kOctomap), 3);
+  auto tree = make_semantic_octree(fuser.config(), 3);
+  std::vector<Eigen::Vector3f> points;
+  for (int i = 0; i < 50; ++i)
+    points.emplace_back(3.21f + 0.005f * static_cast<float>(i), 0.25f, 0.3f);
+  const FusionResult r = fuser.fuse(cloud_of({0.1f, 0.2f, 0.2f}, points), *tree);
+  ASSERT_TRUE(r.ok());
+  EXPECT_EQ(r.stats.endpoint_voxels, 1u);
+  EXPECT_EQ(r.stats.rays, 1u);
+  EXPECT_FLOAT_EQ(row_voxel(*tree, 8)->getLogOdds(), kHit);
+}
+
+TEST(MapFuser, LogOddsAreClamped) {
+  MapFuser fuser(config_for(FusionMode::kOctomap), 3);
+  auto tree = make_semantic_octree(fuser.config(), 3);
+  const SemanticCloud cloud = cloud_of({0.1f, 0.2f, 0.2f}, {{2.1f, 0.2f, 0.2f}});
+  for (int frame = 0; frame < 4; ++frame) ASSERT_TRUE(fuser.fuse(cloud, *tree).ok());
+  EXPECT_NEAR(row_voxel(*tree, 5)->getLogOdds(), 4 * kHit, 1e-5f);   // 3.389 < 3.476
+  EXPECT_NEAR(row_voxel(*tree, 2)->getLogOdds(), 4 * kMiss, 1e-5f);  // -1.622 > -1.992
+  ASSERT_TRUE(fuser.fuse(cloud, *tree).ok());
+  EXPECT_NEAR(row_voxel(*tree, 5)->getLogOdds(), 3.4760987f, 1e-5f);   // clamp_max 0.97
+  EXPECT_NEAR(row_voxel(*tree, 2)->getLogOdds(), -1.9924302f, 1e-5f);  // clamp_min 0.12
+}
+
+TEST(MapFuser, FusesClassesByNormalisedGeometricMeanThenBayesProduct) {
+  MapFuser fuser(config_for(FusionMode::kSemantic), 3);
+  auto tree = make_semantic_octree(fuser.config(), 3);
+  const Eigen::Vector3f origin(0.1f, 0.2f, 0.2f);
+  // Two returns in voxel x key 8 (3.2 .. 3.6 m): geometric mean of [.7 .2 .1] and [.5 .3 .2]
+  // normalised = [0.6049296, 0.2504646, 0.1446058]; the prior is uniform.
+  const FusionResult r = fuser.fuse(cloud_of(origin, {{3.3f, 0.2f, 0.2f}, {3.4f, 0.3f, 0.2f}},
+                                             {{0.7f, 0.2f, 0.1f}, {0.5f, 0.3f, 0.2f}}),
+                                    *tree);
+  ASSERT_TRUE(r.ok()) << r.detail;
+  EXPECT_EQ(r.stats.class_updates, 1u);
+  ClassArray p = row_voxel(*tree, 8)->probabilities(3);
+  EXPECT_NEAR(p[0], 0.6049296f, 2e-6f);
+  EXPECT_NEAR(p[1], 0.2504646f, 2e-6f);
+  EXPECT_NEAR(p[2], 0.1446058f, 2e-6f);
+  // Next frame, [.2 .6 .2]: posterior = normalised product = [0.4030367, 0.5006191, 0.0963442].
+  ASSERT_TRUE(fuser.fuse(cloud_of(origin, {{3.3f, 0.2f, 0.2f}}, {{0.2f, 0.6f, 0.2f}}), *tree).ok());
+  p = row_voxel(*tree, 8)->probabilities(3);
+  EXPECT_NEAR(p[0], 0.4030367f, 2e-6f);
+  EXPECT_NEAR(p[1], 0.5006191f, 2e-6f);
+  EXPECT_NEAR(p[2], 0.0963442f, 2e-6f);
+  EXPECT_EQ(row_voxel(*tree, 8)->most_likely(3), 1);
+  // Traversed voxels get no class update.
+  EXPECT_FALSE(row_voxel(*tree, 3)->observed());
+}
+
+TEST(MapFuser, ClassFloorLetsTheMapChangeItsMind) {
+  MapFuser fuser(config_for(FusionMode::kSemantic), 3);
+  auto tree = make_semantic_octree(fuser.config(), 3);
+  const Eigen::Vector3f origin(0.1f, 0.2f, 0.2f);
+  for (int i = 0; i < 20; ++i) {
+    ASSERT_TRUE(
+        fuser.fuse(cloud_of(origin, {{3.3f, 0.2f, 0.2f}}, {{0.98f, 0.01f, 0.01f}}), *tree).ok());
+  }
+  const auto& lp = row_voxel(*tree, 8)->log_probabilities();
+  EXPECT_NEAR(lp[1], std::log(1e-3f), 1e-5f);  // floored, not -92
+  int frames = 0;
+  while (row_voxel(*tree, 8)->most_likely(3) != 1 && frames < 10) {
+    ASSERT_TRUE(
+        fuser.fuse(cloud_of(origin, {{3.3f, 0.2f, 0.2f}}, {{0.01f, 0.98f, 0.01f}}), *tree).ok());
+    ++frames;
+  }
+  // From the floor: log(0.998/0.001) = 6.9 to overcome, 4.58 per frame: two frames.
+  EXPECT_EQ(frames, 2);
+}
+
+TEST(MapFuser, FreeRaysClearUpToTheirEndAndHitNothing) {
+  MapFuser fuser(config_for(FusionMode::kGeometric), 3);
+  auto tree = make_semantic_octree(fuser.config(), 3);
+  SemanticCloud cloud = cloud_of({0.1f, 0.2f, 0.2f}, {});
+  cloud.free_ray_ends = {{4.1f, 0.2f, 0.2f}};  // key 10
+  const FusionResult r = fuser.fuse(cloud, *tree);
+  ASSERT_TRUE(r.ok());
+  for (int i = 0; i < 10; ++i) EXPECT_FLOAT_EQ(row_voxel(*tree, i)->getLogOdds(), kMiss) << i;
+  EXPECT_EQ(row_voxel(*tree, 10), nullptr);
+  EXPECT_EQ(r.stats.rays, 1u);
+  EXPECT_EQ(r.stats.occupied_updates, 0u);
+}
+
+TEST(MapFuser, RejectsACloudWithAnotherClassCount) {
+  MapFuser fuser(config_for(FusionMode::kSemantic), 3);
+  auto tree = make_semantic_octree(fuser.config(), 3);
+  const FusionResult r =
+      fuser.fuse(cloud_of({0.1f, 0.2f, 0.2f}, {{2.1f, 0.2f, 0.2f}}, {{0.5f, 0.5f}}), *tree);
+  EXPECT_EQ(r.reason, FusionReject::kWrongClassCount);
+  EXPECT_NE(r.detail.find("frame 7"), std::string::npos) << r.detail;
+  EXPECT_EQ(tree->size(), 0u);  // nothing written
+}
+
+TEST(MapFuser, RejectsABadOrigin) {
+  MapFuser fuser(config_for(FusionMode::kGeometric), 3);
+  auto tree = make_semantic_octree(fuser.config(), 3);
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  FusionResult r = fuser.fuse(cloud_of({nan, 0.2f, 0.2f}, {{2.1f, 0.2f, 0.2f}}), *tree);
+  EXPECT_EQ(r.reason, FusionReject::kBadOrigin);
+  r = fuser.fuse(cloud_of({1e5f, 0.2f, 0.2f}, {{2.1f, 0.2f, 0.2f}}), *tree);  // beyond 13 km
+  EXPECT_EQ(r.reason, FusionReject::kBadOrigin);
+  EXPECT_EQ(to_string(r.reason), "bad_origin");
+  EXPECT_EQ(tree->size(), 0u);
+}
+
+TEST(MapFuser, CountsReturnsOutsideTheMapAndFusesTheRest) {
+  MapFuser fuser(config_for(FusionMode::kOctomap), 3);
+  auto tree = make_semantic_octree(fuser.config(), 3);
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  const float inf = std::numeric_limits<float>::infinity();
+  const FusionResult r =
+      fuser.fuse(cloud_of({0.1f, 0.2f, 0.2f},
+                          {{nan, 0.2f, 0.2f}, {2.1f, 0.2f, 0.2f}, {inf, 0, 0}, {2e4f, 0, 0}}),
+                 *tree);
+  ASSERT_TRUE(r.ok());
+  EXPECT_EQ(r.stats.points_outside_map, 3u);
+  EXPECT_FLOAT_EQ(row_voxel(*tree, 5)->getLogOdds(), kHit);
+}
+
+TEST(MapFuser, RejectsAFrameTooLargeForTheWindow) {
+  MappingConfig c = config_for(FusionMode::kOctomap);
+  c.resolution = 0.01;  // keys span +-327 m
+  MapFuser fuser(c, 3);
+  auto tree = make_semantic_octree(c, 3);
+  const FusionResult r = fuser.fuse(
+      cloud_of({0.0f, 0.0f, 0.0f}, {{300.0f, 0.0f, 0.0f}, {0.0f, 300.0f, 0.0f}, {0, 0, 300.0f}}),
+      *tree);
+  EXPECT_EQ(r.reason, FusionReject::kExtentTooLarge);
+  EXPECT_NE(r.detail.find("coarser resolution"), std::string::npos) << r.detail;
+}
+
+TEST(MapFuser, ApplyRefusesATreeOfAnotherResolutionOrClassCount) {
+  MapFuser fuser(config_for(FusionMode::kOctomap), 3);
+  SemanticOcTree coarse(0.8, 3);
+  SemanticOcTree other_k(0.4, 4);
+  ASSERT_TRUE(fuser.prepare(cloud_of({0.1f, 0.2f, 0.2f}, {{2.1f, 0.2f, 0.2f}})).ok());
+  EXPECT_THROW(fuser.apply(coarse), std::invalid_argument);
+  EXPECT_THROW(fuser.apply(other_k), std::invalid_argument);
+}
+
+TEST(MapFuser, EmptyCloudChangesNothing) {
+  MapFuser fuser(config_for(FusionMode::kSemantic), 3);
+  auto tree = make_semantic_octree(fuser.config(), 3);
+  SemanticCloud cloud = cloud_of({0.1f, 0.2f, 0.2f}, {});
+  cloud.num_classes = 3;
+  const FusionResult r = fuser.fuse(cloud, *tree);
+  ASSERT_TRUE(r.ok()) << r.detail;
+  EXPECT_EQ(tree->size(), 0u);
+}
+
+TEST(MakeSemanticOctree, TakesTheConfigsThresholds) {
+  MappingConfig c;
+  c.clamp_min = 0.2;
+  c.clamp_max = 0.9;
+  c.occupied_threshold = 0.6;
+  auto tree = make_semantic_octree(c, 5);
+  EXPECT_NEAR(tree->getClampingThresMin(), 0.2, 1e-6);
+  EXPECT_NEAR(tree->getClampingThresMax(), 0.9, 1e-6);
+  EXPECT_NEAR(tree->getOccupancyThres(), 0.6, 1e-6);
+  EXPECT_NEAR(tree->log_floor(), std::log(1e-3f), 1e-6f);
+  EXPECT_EQ(tree->num_classes(), 5);
+}
+
+}  // namespace
+}  // namespace semex
