@@ -7,6 +7,7 @@
 
 #include "pipeline/app/app_config.hpp"
 #include "pipeline/app/global_options.hpp"
+#include "pipeline/app/map_command.hpp"
 #include "pipeline/app/record_command.hpp"
 #include "pipeline/app/render_command.hpp"
 #include "semex/core/errors.hpp"
@@ -37,6 +38,7 @@ int run_cli(int argc, char** argv) {
   app.fallthrough();
   add_render_command(app, global);
   add_record_command(app, global);
+  add_map_command(app, global);
 
   try {
     app.parse(argc, argv);

@@ -7,12 +7,11 @@
 #include "pipeline/app/app_config.hpp"
 #include "pipeline/app/global_options.hpp"
 #include "pipeline/app/stop_signal.hpp"
+#include "pipeline/app/waypoint_flight.hpp"
 #include "semex/core/errors.hpp"
 #include "semex/io/tum_sequence_writer.hpp"
 #include "semex/sim/depth_noise.hpp"
 #include "semex/sim/renderer.hpp"
-#include "semex/sim/vehicle.hpp"
-#include "semex/sim/waypoint_file.hpp"
 
 namespace semex::app {
 namespace {
@@ -25,35 +24,11 @@ struct RecordOptions {
   bool no_labels = false;
 };
 
-// Generous bound on the flight time: every leg at a quarter of v_max plus every turn at a
-// quarter of the yaw rate, so a feasible path always completes and a stuck one still ends.
-double flight_timeout(const std::vector<Waypoint>& path, const VehicleConfig& v) {
-  double t = 10.0;
-  for (std::size_t i = 1; i < path.size(); ++i) {
-    t += 4.0 * (path[i].position - path[i - 1].position).norm() / v.v_max;
-    t += 4.0 * M_PI / v.yaw_rate_max();
-  }
-  return t;
-}
-
 void run_record(const GlobalOptions& global, const RecordOptions& opt) {
   AppConfig config = load_app_config(global.config_file, global.assignments);
-  const std::vector<Waypoint> path = read_waypoint_file(opt.waypoints);
-  for (const auto& w : path) {
-    if (!config.scene.workspace.contains(w.position.cast<float>())) {
-      spdlog::warn("waypoint ({:.2f}, {:.2f}, {:.2f}) lies outside the workspace", w.position.x(),
-                   w.position.y(), w.position.z());
-    }
-  }
+  const WaypointFlight flown = fly_waypoint_file(config, opt.waypoints);
+  const Flight& flight = flown.flight;
   const Renderer renderer(config.scene, config.camera, config.sky_class);
-  Vehicle vehicle(config.vehicle, path.front());
-  vehicle.set_path({path.begin() + 1, path.end()});
-  const Flight flight = vehicle.fly(config.camera.rate_hz, flight_timeout(path, config.vehicle));
-  if (!flight.done) {
-    spdlog::warn(
-        "the flight did not reach every waypoint within its time bound; recording "
-        "what was flown");
-  }
 
   TumWriteOptions write_options;
   write_options.overwrite = opt.overwrite;
@@ -77,7 +52,7 @@ void run_record(const GlobalOptions& global, const RecordOptions& opt) {
   writer.close();
   const double recorded_s = id == 0 ? 0.0 : flight.poses[id - 1].stamp - flight.poses.front().stamp;
   spdlog::info("recorded {} of {} frames ({:.1f} s of a {:.1f} m flight) into {}",
-               writer.frames_written(), flight.poses.size(), recorded_s, vehicle.path_length(),
+               writer.frames_written(), flight.poses.size(), recorded_s, flown.path_length,
                opt.out_dir);
 }
 

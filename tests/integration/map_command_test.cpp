@@ -1,0 +1,79 @@
+// `semex map` end to end: the real binary flies a short path, fuses it and writes a map that
+// loads back with the configured classes, the exports, the pictures and the report; bad
+// arguments fail with a message naming what is wrong.
+
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+
+#include "semex/mapping/semantic_octree.hpp"
+#include "support/temp_dir.hpp"
+
+namespace semex {
+namespace {
+
+namespace fs = std::filesystem;
+
+class MapCommand : public ::testing::Test {
+ protected:
+  int run(const std::string& args) {
+    const std::string cmd =
+        std::string(SEMEX_CLI_PATH) + " " + args + " > " + (dir_ / "log.txt").string() + " 2>&1";
+    const int status = std::system(cmd.c_str());
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  }
+  std::string log() const {
+    std::ifstream in(dir_ / "log.txt");
+    return {std::istreambuf_iterator<char>(in), {}};
+  }
+  fs::path waypoints() const {
+    const fs::path file = dir_ / "waypoints.txt";
+    std::ofstream out(file);
+    out << "# 3 m along the hull's south side\n30 4 3 90\n33 4 3 90\n";
+    return file;
+  }
+
+  test::TempDir temp_;
+  const fs::path dir_ = temp_.path();
+};
+
+TEST_F(MapCommand, FusesAFlightAndWritesMapExportsPicturesAndReport) {
+  const fs::path out = dir_ / "map";
+  ASSERT_EQ(run("map --waypoints " + waypoints().string() + " --out " + out.string()), 0) << log();
+  for (const char* name : {"map.ot", "map_color.ot", "map.ply", "map_perspective.png",
+                           "map_top.png", "map_report.json"}) {
+    EXPECT_TRUE(fs::exists(out / name)) << name;
+  }
+  const auto tree = SemanticOcTree::load(out / "map.ot", 5);
+  EXPECT_GT(tree->size(), 1000u);
+  EXPECT_FALSE(cv::imread((out / "map_top.png").string()).empty());
+  std::ifstream in(out / "map_report.json");
+  const nlohmann::json report = nlohmann::json::parse(in);
+  EXPECT_GT(report["fused"].get<int>(), 10);
+  EXPECT_EQ(report["fused"], report["frames"]);
+  const auto& m = report["metrics"];
+  EXPECT_GT(m["occupied"].get<double>(), 100.0);
+  // The flight looks at the hull: vessel voxels are mapped and classified correctly.
+  EXPECT_GT(m["coverage_per_class"][2].get<double>(), 0.0);
+  EXPECT_GT(m["class_accuracy_per_class"][2].get<double>(), 0.95);
+}
+
+TEST_F(MapCommand, NeedsExactlyOneSource) {
+  EXPECT_EQ(run("map --out " + (dir_ / "m").string()), 2) << log();
+  EXPECT_NE(log().find("exactly one of --sequence"), std::string::npos) << log();
+  EXPECT_EQ(run("map --sequence x --waypoints y --out " + (dir_ / "m").string()), 2) << log();
+}
+
+TEST_F(MapCommand, MissingSequenceIsAnErrorNamingIt) {
+  const fs::path missing = dir_ / "no_such_sequence";
+  EXPECT_EQ(run("map --sequence " + missing.string() + " --out " + (dir_ / "m").string()), 1);
+  EXPECT_NE(log().find("no_such_sequence"), std::string::npos) << log();
+}
+
+}  // namespace
+}  // namespace semex
