@@ -12,34 +12,21 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "semex/mapping/semantic_octree.hpp"
-#include "support/temp_dir.hpp"
+#include "support/cli_test.hpp"
 
 namespace semex {
 namespace {
 
 namespace fs = std::filesystem;
 
-class MapCommand : public ::testing::Test {
+class MapCommand : public test::CliTest {
  protected:
-  int run(const std::string& args) {
-    const std::string cmd =
-        std::string(SEMEX_CLI_PATH) + " " + args + " > " + (dir_ / "log.txt").string() + " 2>&1";
-    const int status = std::system(cmd.c_str());
-    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  }
-  std::string log() const {
-    std::ifstream in(dir_ / "log.txt");
-    return {std::istreambuf_iterator<char>(in), {}};
-  }
   fs::path waypoints() const {
     const fs::path file = dir_ / "waypoints.txt";
     std::ofstream out(file);
     out << "# 3 m along the hull's south side\n30 4 3 90\n33 4 3 90\n";
     return file;
   }
-
-  test::TempDir temp_;
-  const fs::path dir_ = temp_.path();
 };
 
 TEST_F(MapCommand, FusesAFlightAndWritesMapExportsPicturesAndReport) {

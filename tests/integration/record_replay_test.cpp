@@ -16,29 +16,14 @@
 #include "semex/sim/renderer.hpp"
 #include "semex/sim/vehicle.hpp"
 #include "semex/sim/waypoint_file.hpp"
-#include "support/temp_dir.hpp"
+#include "support/cli_test.hpp"
 
 namespace semex {
 namespace {
 
 namespace fs = std::filesystem;
 
-class RecordReplay : public ::testing::Test {
- protected:
-  int run(const std::string& args) {
-    const std::string cmd =
-        std::string(SEMEX_CLI_PATH) + " " + args + " > " + (dir_ / "log.txt").string() + " 2>&1";
-    const int status = std::system(cmd.c_str());
-    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  }
-  std::string log() const {
-    std::ifstream in(dir_ / "log.txt");
-    return {std::istreambuf_iterator<char>(in), {}};
-  }
-
-  test::TempDir temp_;  // removed with everything in it after the test
-  const std::filesystem::path dir_ = temp_.path();
-};
+class RecordReplay : public test::CliTest {};
 
 TEST_F(RecordReplay, RecordedSequenceReadsBackAsTheRenderedFlight) {
   // A short flight: 1.5 m forward along the hull's south side, then a 30 degree turn.
