@@ -5,6 +5,8 @@ include:
   - camera.yaml
   - vehicle.yaml
   - domain_randomization.yaml
+  - segmentation.yaml
   - projection.yaml
   - mapping.yaml
+  - planner.yaml
   - scenes/shipyard.yaml

@@ -10,7 +10,9 @@
 #include "semex/core/class_set.hpp"
 #include "semex/core/config/config_document.hpp"
 #include "semex/mapping/mapping_config.hpp"
+#include "semex/planning/planner_config.hpp"
 #include "semex/projection/projection_config.hpp"
+#include "semex/segmentation/oracle_segmenter.hpp"
 #include "semex/sim/domain_randomization.hpp"
 #include "semex/sim/scene.hpp"
 #include "semex/sim/vehicle.hpp"
@@ -25,7 +27,9 @@ struct AppConfig {
   Scene scene;
   DomainRandomizationConfig randomization;
   ProjectionConfig projection;
+  SegmentationConfig segmentation;
   MappingConfig mapping;
+  PlannerConfig planner;
   int sky_class = 0;
 };
 

@@ -6,10 +6,12 @@
 #include <iostream>
 
 #include "pipeline/app/app_config.hpp"
+#include "pipeline/app/experiment_command.hpp"
 #include "pipeline/app/global_options.hpp"
 #include "pipeline/app/map_command.hpp"
 #include "pipeline/app/record_command.hpp"
 #include "pipeline/app/render_command.hpp"
+#include "pipeline/app/run_command.hpp"
 #include "semex/core/errors.hpp"
 
 namespace semex::app {
@@ -39,6 +41,8 @@ int run_cli(int argc, char** argv) {
   add_render_command(app, global);
   add_record_command(app, global);
   add_map_command(app, global);
+  add_run_command(app, global);
+  add_experiment_command(app, global);
 
   try {
     app.parse(argc, argv);

@@ -245,6 +245,7 @@ struct MapFuser::Scratch {
   std::vector<float> class_rows;
   FusionStats stats;
   bool prepared = false;
+  bool applied = false;  // `updates` holds what the last apply() wrote
 };
 
 MapFuser::MapFuser(MappingConfig config, int num_classes)
@@ -261,6 +262,7 @@ MapFuser::~MapFuser() = default;
 FusionResult MapFuser::prepare(const SemanticCloud& cloud) {
   Scratch& s = *scratch_;
   s.prepared = false;
+  s.applied = false;
   s.updates.clear();
   s.class_rows.clear();
   FusionResult result;
@@ -488,7 +490,13 @@ FusionStats MapFuser::apply(SemanticOcTree& tree) {
   s.stats.apply_ns = elapsed_ns(t);
   s.stats.nodes_after = tree.size();
   s.prepared = false;
+  s.applied = true;
   return s.stats;
+}
+
+std::span<const VoxelUpdate> MapFuser::last_applied_updates() const {
+  if (!scratch_->applied) return {};
+  return scratch_->updates;
 }
 
 FusionResult MapFuser::fuse(const SemanticCloud& cloud, SemanticOcTree& tree) {

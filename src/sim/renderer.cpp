@@ -255,13 +255,18 @@ RenderedImages Renderer::render(const Eigen::Isometry3d& T_W_C, std::uint64_t se
           colour = colour * fog + light.haze_colour * (1.0f - fog);
           label[u] = static_cast<std::uint8_t>(object.class_id);
           // Axial noise: the range along the pixel's ray gets N(0, (lambda_a r^2)^2), so the
-          // noisy point stays on the ray; depth is its optical-axis z. The range limits apply
-          // to what the sensor measures, so a noisy return beyond max_range is no return.
+          // noisy point stays on the ray; depth is its optical-axis z. A surface beyond
+          // max_range gives no return at all: the noise model holds within the sensor's
+          // range only, and applied to a surface 100 m away (sigma 50 m) it would put
+          // phantom returns anywhere along the ray, right in front of the camera. Within
+          // range, the limits apply to what the sensor measures, so a noisy return beyond
+          // max_range (or nearer than min_range) is no return either.
           const double noisy =
               range + axial_noise_sigma(lambda_a, range) * standard_normal(seed, i);
-          depth[u] = noisy >= camera_.min_range && noisy <= camera_.max_range
-                         ? static_cast<float>(z * noisy / range)
-                         : 0.0f;
+          depth[u] =
+              range <= camera_.max_range && noisy >= camera_.min_range && noisy <= camera_.max_range
+                  ? static_cast<float>(z * noisy / range)
+                  : 0.0f;
         }
         colour *= light.exposure;
         bgr[u] = cv::Vec3b(to_display(colour.z()), to_display(colour.y()), to_display(colour.x()));

@@ -30,6 +30,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <memory>
+#include <span>
 #include <string>
 #include <string_view>
 
@@ -102,6 +103,11 @@ class MapFuser {
   FusionStats apply(SemanticOcTree& tree);
   // prepare() then, if accepted, apply().
   FusionResult fuse(const SemanticCloud& cloud, SemanticOcTree& tree);
+
+  // The voxel updates the last apply() wrote, sorted by Morton code, each voxel once: what
+  // a mirror of the map (the planner's ExplorationGrid) must refresh. Empty after a
+  // rejected or unapplied frame; valid until the next prepare().
+  [[nodiscard]] std::span<const VoxelUpdate> last_applied_updates() const;
 
   [[nodiscard]] const MappingConfig& config() const { return config_; }
   [[nodiscard]] int num_classes() const { return num_classes_; }

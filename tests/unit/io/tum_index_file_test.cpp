@@ -8,9 +8,12 @@
 #include <string>
 
 #include "semex/core/errors.hpp"
+#include "support/error_message.hpp"
 
 namespace semex {
 namespace {
+
+using test::io_error_of;
 
 TumImageIndex parse_images(const std::string& text) {
   std::istringstream in(text);
@@ -20,17 +23,6 @@ TumImageIndex parse_images(const std::string& text) {
 TumPoseIndex parse_poses(const std::string& text) {
   std::istringstream in(text);
   return parse_groundtruth(in, "seq/groundtruth.txt");
-}
-
-// The IoError message of `f`, or "" when it does not throw one.
-template <class F>
-std::string io_error_of(F&& f) {
-  try {
-    f();
-  } catch (const IoError& e) {
-    return e.what();
-  }
-  return "";
 }
 
 constexpr const char* kHeader = "# color images\n# file: 'x.bag'\n# timestamp filename\n";

@@ -482,6 +482,18 @@ TEST(RendererNoise, AxialNoiseHasSigmaLambdaRangeSquaredAndZeroMean) {
   }
 }
 
+TEST(RendererNoise, SurfacesBeyondMaxRangeGiveNoReturnWhateverTheNoise) {
+  // A wall at 25 m: sigma = 0.005 * 25^2 = 3.1 m, so noise applied before the range test
+  // would put about 1 % of its returns inside the 10 m range, in front of the camera.
+  const CameraConfig cam = small_camera(128, 96, 90.0, 0.005);
+  Scene s = test::empty_scene();
+  add_wall(s, kHarborWall, Eigen::Vector3d(25.0, 0.0, 0.0), 0.0);
+  const Renderer r(s, cam);
+  const RenderedImages im = r.render(look_along({0, 0, 0}, Eigen::Vector3d::UnitX()), 17);
+  EXPECT_EQ(cv::countNonZero(im.depth), 0);
+  EXPECT_GT(cv::countNonZero(im.labels == kHarborWall), cam.width * cam.height / 2);
+}
+
 TEST(RendererNoise, IsReproducibleForASeedAndDiffersAcrossSeeds) {
   const CameraConfig cam = small_camera(128, 96, 90.0, 0.005);
   Scene s = test::empty_scene();

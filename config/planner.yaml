@@ -1,0 +1,31 @@
+# The receding-horizon next-best-view planner (DESIGN §4, after nbvplanner). Read by
+# semex::PlannerConfig. Gains are in unknown-voxel units: one never-observed voxel = 1.
+planner:
+  # The mission: the most planning iterations flown (`semex run --iterations N` overrides)
+  # and, optionally, the start pose, e.g. start: {position: [13, 3, 3], yaw_deg: 30}
+  # (without it: the scene's default_viewpoint, by the vessel's stern quarter).
+  iterations: 300
+  # Per-voxel information gain: bircher (unknown voxels), occupancy (entropy),
+  # semantic (the paper: H_o * sum_k w_k H_s,k) or semantic_prior (ours: semantic entropy
+  # times the expected relevance of the voxel's class, with a prior from its neighbours
+  # for voxels never observed, so it can prefer unseen parts of the classes weighted up).
+  gain: semantic
+  # One weight per class of classes.yaml (sky, floor, vessel, harbor_wall, unknown); sum 1.
+  class_weights: [0.1, 0.1, 0.6, 0.1, 0.1]
+  # Where the vehicle's centre may fly (m); inside the workspace, clear of floor and walls
+  # (without it: the workspace less the vehicle's box).
+  bounds: {min: [0.5, 0.5, 1.0], max: [144.5, 29.5, 7.5]}
+  extension_range: 1.5     # m, longest RRT edge
+  initial_nodes: 30        # nodes grown before the best branch may be taken
+  max_nodes: 300           # cutoff while no node has gain above gain_threshold
+  sample_radius: 0.0       # m around the vehicle; 0 = the whole bounds (nbvplanner)
+  gain_range: 6.0          # m, voxels farther from the camera add no view gain
+  degressive_lambda: 0.5   # node gain weight exp(-lambda * path length)
+  gain_threshold: 5.0      # done when no node sees this much (unknown-voxel units)
+  unknown_is_obstacle: true  # collision checks avoid unknown space, as a real drone must
+  yaw_mode: random         # random (nbvplanner) or best_sector
+  yaw_sectors: 16          # candidate yaws for best_sector
+  initial_turn_deg: 360.0  # turn on the spot at start to map the surroundings
+  backoff_distance: 2.0    # m flown back along the path when stuck
+  max_stuck: 5             # consecutive stuck plans before the mission ends "stuck"
+  prior_radius: 2          # semantic_prior: neighbourhood (voxels) of an unknown voxel's prior

@@ -1,0 +1,120 @@
+#pragma once
+// The planner's view of the map: a dense grid over the workspace, one cell per map voxel,
+// holding what the planner asks millions of times per plan (is it known, does it block
+// sight, does it block flight, what is its gain), so the RRT's collision checks and view
+// gains walk flat arrays instead of descending the octree for every voxel.
+//
+// It mirrors the semantic octree: rebuild() reads the whole tree, refresh() only the voxels
+// one fusion wrote (MapFuser::last_applied_updates), which costs about a microsecond per
+// voxel; the mapping stage calls it after each frame. Cells cover the voxels of the tree's
+// key grid whose centres lie inside [min, max]; the default shipyard at 0.4 m holds 363 x
+// 75 x 20 cells (5 MB without the prior, 10 MB with it).
+//
+// Thread safety: a plain value; writers (rebuild, refresh, mark_flown) must not overlap
+// readers. The pipeline updates it under the map's lock.
+
+#include <Eigen/Core>
+#include <cstddef>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "semex/mapping/semantic_octree.hpp"
+#include "semex/planning/information_gain.hpp"
+
+namespace semex {
+
+class ExplorationGrid {
+ public:
+  // Throws std::invalid_argument for a box that is empty, not finite, outside the tree's
+  // key range, or of more than 2^28 cells; for a resolution <= 0; or for an
+  // occupied_threshold outside (0, 1).
+  ExplorationGrid(const Eigen::Vector3d& min, const Eigen::Vector3d& max, double resolution,
+                  double occupied_threshold, VoxelGainModel model, int prior_radius);
+
+  // Forgets everything (flown cells too) and reads every leaf of `tree` inside the grid.
+  // Throws std::invalid_argument if the tree's resolution or class count differs.
+  void rebuild(const SemanticOcTree& tree);
+  // Re-reads the voxels in `updates` (Morton codes; those outside the grid are ignored).
+  void refresh(const SemanticOcTree& tree, std::span<const VoxelUpdate> updates);
+  // The vehicle's body (an axis-aligned box) has been here: its cells are free space for
+  // flight, though the camera never sees them (closer than its minimum range). A cell
+  // the map knows as occupied (p >= occupied_threshold) still blocks flight.
+  void mark_flown(const Eigen::Vector3d& centre, const Eigen::Vector3d& half_extents);
+
+  // -- geometry -----------------------------------------------------------------------------
+  [[nodiscard]] const Eigen::Vector3i& dims() const { return dims_; }
+  [[nodiscard]] std::size_t cell_count() const { return flags_.size(); }
+  [[nodiscard]] double resolution() const { return resolution_; }
+  // Lower corner of cell (0, 0, 0), on the tree's voxel boundaries.
+  [[nodiscard]] const Eigen::Vector3d& origin() const { return origin_; }
+  // False (cell untouched) for a point outside the grid or not finite.
+  [[nodiscard]] bool cell_of(const Eigen::Vector3d& p, Eigen::Vector3i& cell) const;
+  [[nodiscard]] Eigen::Vector3d centre_of(const Eigen::Vector3i& cell) const {
+    return origin_ + (cell.cast<double>().array() + 0.5).matrix() * resolution_;
+  }
+  [[nodiscard]] bool in_grid(const Eigen::Vector3i& c) const {
+    return (c.array() >= 0).all() && (c.array() < dims_.array()).all();
+  }
+  [[nodiscard]] std::size_t index(const Eigen::Vector3i& c) const {
+    return static_cast<std::size_t>(c.x()) +
+           static_cast<std::size_t>(dims_.x()) *
+               (static_cast<std::size_t>(c.y()) +
+                static_cast<std::size_t>(dims_.y()) * static_cast<std::size_t>(c.z()));
+  }
+
+  // -- cell state (index from index()) -------------------------------------------------------
+  [[nodiscard]] bool known(std::size_t i) const { return (flags_[i] & kKnown) != 0; }
+  // Occupied at the map's threshold: stops lines of sight.
+  [[nodiscard]] bool blocks_sight(std::size_t i) const { return (flags_[i] & kOccupied) != 0; }
+  // Flight: occupied at the map's threshold; more likely occupied than free (p > 0.5)
+  // where the vehicle has not been; or unknown and never flown through when
+  // unknown_is_obstacle. (A cell the body was in holds no solid obstacle: a p in (0.5,
+  // P_occ) there is depth noise, and blocking it would trap the vehicle where it hovers.)
+  [[nodiscard]] bool blocks_flight(std::size_t i, bool unknown_is_obstacle) const {
+    const std::uint8_t f = flags_[i];
+    if (f & kKnown) return (f & kOccupied) || ((f & kLikelyOccupied) && !(f & kFlown));
+    return unknown_is_obstacle && !(f & kFlown);
+  }
+  // Information gain of the cell (unknown-voxel units).
+  [[nodiscard]] float gain(std::size_t i) const { return gain_[i]; }
+  [[nodiscard]] float log_odds(std::size_t i) const { return log_odds_[i]; }
+
+  [[nodiscard]] std::size_t known_count() const { return known_count_; }
+  [[nodiscard]] const VoxelGainModel& model() const { return model_; }
+
+ private:
+  static constexpr std::uint8_t kKnown = 1;
+  static constexpr std::uint8_t kOccupied = 2;        // p >= occupied_threshold
+  static constexpr std::uint8_t kLikelyOccupied = 4;  // p > 0.5
+  static constexpr std::uint8_t kFlown = 8;
+  static constexpr std::uint8_t kClassified = 16;   // classes observed: own rho, no prior
+  static constexpr std::uint8_t kContributes = 32;  // occupied + classified: feeds the prior
+
+  void reset();
+  // Sets cell i from a node (nullptr: unknown), updating the prior around it.
+  void set_cell(std::size_t i, const Eigen::Vector3i& cell, const SemanticOcTreeNode* node);
+  void spread_prior(const Eigen::Vector3i& cell, double delta_sum, int delta_count);
+  void update_prior_gain(std::size_t i);
+  [[nodiscard]] double prior_of(std::size_t i) const;
+
+  Eigen::Vector3i dims_;
+  Eigen::Vector3d origin_;
+  double resolution_;
+  float occupied_log_odds_;
+  VoxelGainModel model_;
+  int prior_radius_;
+  int num_classes_;
+  octomap::OcTreeKey key_min_;
+  std::size_t known_count_ = 0;
+  std::vector<std::uint8_t> flags_;
+  std::vector<float> log_odds_;
+  std::vector<float> gain_;
+  // Prior (semantic_prior only): each cell's own relevance if it contributes, and the sum
+  // and count of the contributions within prior_radius.
+  std::vector<float> relevance_;
+  std::vector<float> prior_sum_;
+  std::vector<std::uint16_t> prior_count_;
+};
+
+}  // namespace semex

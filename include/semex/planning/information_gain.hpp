@@ -1,0 +1,64 @@
+#pragma once
+// Per-voxel information gain I_g (DESIGN §4), in unknown-voxel units: each gain is divided
+// by its value for one never-observed voxel (occupancy 0.5, classes uniform), so 1 means
+// "as informative as an unknown voxel" whatever the gain kind.
+//
+//   bircher         1 if unknown, else 0                        (Bircher et al. 2016)
+//   occupancy       H_o(p) / ln 2
+//   semantic        H_o(p) * sum_k w_k H_s,k(P) / (ln 2 * ln K / K)   (the paper; sum w = 1)
+//   semantic_prior  H_o(p) / ln 2 * rho,  rho = K * sum_k w_k P_k       (ours)
+//
+// Ours: the paper's semantic gain cannot prefer never-observed voxels of a weighted class,
+// because every unknown voxel has the same uniform distribution (DESIGN §4 note). We weigh
+// occupancy uncertainty by the expected relevance rho of the voxel's class: its own
+// distribution once its class was observed, else a prior, the mean rho of the occupied,
+// classified voxels around it (1, indifferent, when there are none). rho is 1 for uniform
+// weights (the gain is then exactly `occupancy`), up to K * max_k w_k for a voxel believed
+// to be of the most weighted class. Unknown voxels next to mapped hull count 3x (vessel
+// weight 0.6 of 5 classes), those next to mapped walls 0.5x: the planner is drawn to where
+// the hull continues.
+
+#include <cmath>
+#include <span>
+#include <vector>
+
+#include "semex/planning/planner_config.hpp"
+
+namespace semex {
+
+// (The binary entropy H_o is semex::occupancy_entropy of semex/metrics/map_statistics.hpp.)
+
+// sum_k w_k (-P_k ln P_k).
+[[nodiscard]] double weighted_semantic_entropy(std::span<const float> probabilities,
+                                               std::span<const double> weights);
+// K * sum_k w_k P_k: 1 for a uniform distribution or uniform weights.
+[[nodiscard]] double class_relevance(std::span<const float> probabilities,
+                                     std::span<const double> weights);
+
+class VoxelGainModel {
+ public:
+  // weights: one per class, >= 0, summing to 1 (std::invalid_argument otherwise).
+  VoxelGainModel(GainKind kind, std::vector<double> weights);
+
+  // Gain of a voxel in the map with occupancy probability p. `probabilities` is its class
+  // distribution (K entries); `classes_observed` false means it was never classified
+  // (uniform), and then semantic_prior uses prior_relevance instead of its own rho.
+  [[nodiscard]] double known_voxel_gain(double p, std::span<const float> probabilities,
+                                        bool classes_observed, double prior_relevance) const;
+  // Gain of a never-observed voxel: 1, except bircher's 1 too and semantic_prior's
+  // prior_relevance.
+  [[nodiscard]] double unknown_voxel_gain(double prior_relevance) const;
+
+  // Whether gains depend on the neighbourhood prior (the grid then keeps it).
+  [[nodiscard]] bool uses_prior() const { return kind_ == GainKind::kSemanticPrior; }
+  [[nodiscard]] GainKind kind() const { return kind_; }
+  [[nodiscard]] int num_classes() const { return static_cast<int>(weights_.size()); }
+  [[nodiscard]] const std::vector<double>& weights() const { return weights_; }
+
+ private:
+  GainKind kind_;
+  std::vector<double> weights_;
+  double semantic_norm_;  // ln 2 * sum_k w_k ln K / K: the semantic gain of an unknown voxel
+};
+
+}  // namespace semex

@@ -1,0 +1,88 @@
+#pragma once
+// Settings of the receding-horizon next-best-view planner (DESIGN §4, after nbvplanner),
+// read from config/planner.yaml. Gains are measured in "unknown-voxel units": every gain
+// is divided by its value for one never-observed voxel, so the thresholds mean the same
+// for every gain (bircher counts unknown voxels; the others weigh uncertainty).
+
+#include <Eigen/Core>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace semex {
+
+class ConfigReader;
+
+enum class GainKind {
+  kBircher,        // 1 per unknown voxel (Bircher et al. 2016)
+  kOccupancy,      // occupancy entropy H_o
+  kSemantic,       // H_o * sum_k w_k H_s,k (the paper)
+  kSemanticPrior,  // ours: semantic entropy times the expected class relevance, with a
+                   // class prior for unknown voxels from their observed neighbours
+};
+
+[[nodiscard]] std::string_view to_string(GainKind kind);
+
+enum class YawMode {
+  kRandom,      // nbvplanner: each node gets a uniformly random yaw
+  kBestSector,  // each node looks where its view gain is highest (of yaw_sectors)
+};
+
+[[nodiscard]] std::string_view to_string(YawMode mode);
+
+struct PlannerConfig {
+  GainKind gain = GainKind::kSemantic;
+  // One weight per class (classes.yaml order), non-negative, summing to 1.
+  std::vector<double> class_weights{0.1, 0.1, 0.6, 0.1, 0.1};
+  // Where the vehicle's centre may go (m, world frame); its body box must fit inside too.
+  Eigen::Vector3d bounds_min{0.0, 0.0, 1.0};
+  Eigen::Vector3d bounds_max{145.0, 30.0, 7.5};
+  // RRT growth (nbvplanner's names in brackets).
+  double extension_range = 1.5;  // m, longest edge [extensionRange]
+  int initial_nodes = 30;        // nodes grown before the best branch may be taken [initIter]
+  int max_nodes = 300;  // cutoff: nodes grown at most while no node has gain [cuttoffIterations]
+  // Samples are drawn within this radius (m) of the root, inside the bounds; 0 draws from
+  // the whole bounds as nbvplanner does (a strong pull along the dock's long axis).
+  double sample_radius = 0.0;
+  // View gain: voxels within gain_range (m) of the camera, inside its frustum, and not
+  // behind an occupied voxel.
+  double gain_range = 6.0;
+  double degressive_lambda = 0.5;  // node gain weight exp(-lambda * path length)
+  // Exploration is done when no node reaches this view gain (unknown-voxel units).
+  double gain_threshold = 5.0;
+  // Collision checks treat unknown voxels as obstacles (the safe default).
+  bool unknown_is_obstacle = true;
+  YawMode yaw_mode = YawMode::kRandom;
+  int yaw_sectors = 16;  // kBestSector: candidate yaws, evenly spread
+  // Start of the mission: turn on the spot by this much (degrees), in steps of at most
+  // 90 degrees, mapping the surroundings before the first plan (the space around a drone
+  // that has just taken off is unknown, and unknown space is not flown through).
+  double initial_turn_deg = 360.0;
+  // Stuck (no collision-free extension at all): fly back this far (m) along the flown
+  // path and try again; after max_stuck consecutive attempts the mission ends "stuck".
+  double backoff_distance = 2.0;
+  int max_stuck = 5;
+  // kSemanticPrior: an unknown voxel's class prior is the mean class relevance of the
+  // occupied voxels within this many voxels (a cube of 2r+1 per side).
+  int prior_radius = 2;
+  // The mission: where the vehicle starts (body position, m; yaw about W z, degrees) and
+  // how many planning iterations it flies at most (`semex run --iterations` overrides).
+  Eigen::Vector3d start_position{13.0, 3.0, 3.0};
+  double start_yaw_deg = 30.0;
+  int iterations = 300;
+
+  void validate() const;  // throws InvalidField
+  // Reads the `planner` map; num_classes checks the weight count. Keys left out take the
+  // struct's defaults, except: class_weights (uniform over num_classes), bounds
+  // (`default_bounds_*`, the workspace the caller maps) and start (`default_start_*`).
+  struct Defaults {
+    Eigen::Vector3d bounds_min{0.0, 0.0, 1.0};
+    Eigen::Vector3d bounds_max{145.0, 30.0, 7.5};
+    Eigen::Vector3d start_position{13.0, 3.0, 3.0};
+    double start_yaw_deg = 30.0;
+  };
+  [[nodiscard]] static PlannerConfig from_config(const ConfigReader& root, int num_classes,
+                                                 const Defaults& defaults);
+};
+
+}  // namespace semex

@@ -1,0 +1,31 @@
+#pragma once
+// The files `semex run` writes for a mission: metrics.csv, trajectory.txt, summary.json,
+// the map exports and the pictures (map.png, coverage.png, entropy.png). All atomic.
+
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "pipeline/exploration_mission.hpp"
+
+namespace semex::app {
+
+// The header of metrics.csv: iteration, sim_time_s, path_length_m, entropy_total,
+// occupancy_entropy, semantic_entropy, view_gain, best_gain, nodes, occupied_total,
+// occupied_<class>..., coverage_total, coverage_<class>..., planning_ms, mapping_ms, frames
+// (classes in id order), then action and render_ms.
+[[nodiscard]] std::string metrics_csv_header(const ClassSet& classes);
+[[nodiscard]] std::string metrics_csv_row(const IterationRecord& r);
+
+struct RunInfo {
+  std::uint64_t seed = 0;
+  double wall_s = 0.0;
+};
+
+// Writes every output of the mission into `out` (created if missing).
+void write_run_outputs(const ExplorationMission& mission,
+                       const std::vector<IterationRecord>& records, const RunInfo& info,
+                       const std::filesystem::path& out);
+
+}  // namespace semex::app

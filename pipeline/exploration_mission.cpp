@@ -1,0 +1,225 @@
+#include "pipeline/exploration_mission.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <chrono>
+#include <cmath>
+#include <numbers>
+
+#include "semex/metrics/map_metrics.hpp"
+#include "semex/planning/backoff.hpp"
+#include "semex/sim/depth_noise.hpp"
+
+namespace semex {
+
+const char* to_string(Termination t) {
+  switch (t) {
+    case Termination::kRunning:
+      return "running";
+    case Termination::kDone:
+      return "done";
+    case Termination::kStuck:
+      return "stuck";
+    case Termination::kIterations:
+      return "iterations";
+    case Termination::kStopped:
+      return "stopped";
+  }
+  return "running";
+}
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double ms_since(Clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
+
+ExplorationGrid make_grid(const MissionConfig& c) {
+  const Aabb& ws = c.scene.workspace;
+  return ExplorationGrid(ws.min.cast<double>(), ws.max.cast<double>(), c.mapping.resolution,
+                         c.mapping.occupied_threshold,
+                         VoxelGainModel(c.planner.gain, c.planner.class_weights),
+                         c.planner.prior_radius);
+}
+
+ViewFrustum make_frustum(const MissionConfig& c) {
+  return ViewFrustum::of_camera(c.camera.intrinsics(), c.camera.T_B_C(), c.planner.gain_range);
+}
+
+Waypoint start_pose(const PlannerConfig& p) {
+  return {p.start_position, p.start_yaw_deg * std::numbers::pi / 180.0};
+}
+
+}  // namespace
+
+ExplorationMission::ExplorationMission(MissionConfig config, std::uint64_t seed)
+    : config_(std::move(config)),
+      seed_(seed),
+      renderer_(config_.scene, config_.camera, config_.sky_class),
+      segmenter_(config_.segmentation.oracle, config_.classes.size(), seed),
+      projector_(config_.projection, renderer_.camera(), config_.classes.size()),
+      fuser_(config_.mapping, config_.classes.size()),
+      tree_(make_semantic_octree(config_.mapping, config_.classes.size())),
+      grid_(make_grid(config_)),
+      planner_(config_.planner, make_frustum(config_), config_.vehicle.body_half_extents, seed),
+      vehicle_(config_.vehicle, start_pose(config_.planner)),
+      ground_truth_(compute_surface_voxels(config_.scene, config_.mapping.resolution)) {
+  // A leg is at most one extension (or a back-off), flown from rest: generous bounds on
+  // the time it can take, so a flight always ends.
+  const double leg = std::max(config_.planner.extension_range, config_.planner.backoff_distance);
+  flight_timeout_s_ =
+      10.0 + 4.0 * (leg / config_.vehicle.v_max + config_.vehicle.v_max / config_.vehicle.a_max +
+                    360.0 / config_.vehicle.yaw_rate_max_deg);
+}
+
+ExplorationMission::~ExplorationMission() = default;
+
+std::vector<Waypoint> ExplorationMission::turn_on_spot(double degrees) const {
+  std::vector<Waypoint> path;
+  const int steps = static_cast<int>(std::ceil(degrees / 90.0 - 1e-9));
+  for (int i = 1; i <= steps; ++i) {
+    const double yaw = vehicle_.yaw() + degrees * std::numbers::pi / 180.0 * i / steps;
+    path.push_back({vehicle_.position(), std::remainder(yaw, 2.0 * std::numbers::pi)});
+  }
+  return path;
+}
+
+void ExplorationMission::map_frame(const StampedPose& pose, IterationRecord& record) {
+  const auto t_render = Clock::now();
+  Frame frame;
+  frame.id = next_frame_id_++;
+  frame.stamp = pose.stamp;
+  renderer_.render_frame(pose.T_W_B, frame_noise_seed(seed_, frame.id), frame);
+  record.render_ms += ms_since(t_render);
+  trajectory_.push_back(pose);
+  grid_.mark_flown(pose.T_W_B.translation(), planner_.check_half_extents());
+
+  const auto t_map = Clock::now();
+  const SegmentationResult seg = segmenter_.segment(frame);
+  if (!seg.ok()) {
+    spdlog::warn("segmentation rejected {}", seg.detail);
+    ++rejected_["segmentation: " + std::string(to_string(seg.reason))];
+    record.mapping_ms += ms_since(t_map);
+    return;
+  }
+  const ProjectionResult projected = projector_.project(frame);
+  if (!projected.ok()) {
+    spdlog::warn("projection rejected {}", projected.detail);
+    ++rejected_["projection: " + std::string(to_string(projected.reason))];
+    record.mapping_ms += ms_since(t_map);
+    return;
+  }
+  const FusionResult fusion = fuser_.fuse(projected.cloud, *tree_);
+  if (!fusion.ok()) {
+    spdlog::warn("fusion rejected {}", fusion.detail);
+    ++rejected_["fusion: " + std::string(to_string(fusion.reason))];
+    record.mapping_ms += ms_since(t_map);
+    return;
+  }
+  grid_.refresh(*tree_, fuser_.last_applied_updates());
+  record.mapping_ms += ms_since(t_map);
+  ++record.frames;
+  ++frames_fused_;
+}
+
+void ExplorationMission::fly(std::vector<Waypoint> path, IterationRecord& record,
+                             bool record_flown) {
+  if (path.empty()) return;
+  const std::vector<Waypoint> targets = path;
+  vehicle_.set_path(std::move(path));
+  const Flight flight = vehicle_.fly(config_.camera.rate_hz, flight_timeout_s_);
+  if (!flight.done) {
+    spdlog::warn("iteration {}: the flight did not reach its waypoint within {:.0f} s",
+                 record.iteration, flight_timeout_s_);
+  }
+  // poses[0] is where the last flight ended, already rendered.
+  for (std::size_t i = 1; i < flight.poses.size(); ++i) map_frame(flight.poses[i], record);
+  if (!record_flown) return;
+  const std::size_t reached = vehicle_.waypoints_reached();
+  for (std::size_t i = 0; i < reached && i < targets.size(); ++i) flown_.push_back(targets[i]);
+  if (!flight.done) flown_.push_back({vehicle_.position(), vehicle_.yaw()});
+}
+
+void ExplorationMission::measure(IterationRecord& r) const {
+  const MapMetrics m = compute_map_metrics(*tree_, config_.scene.workspace, ground_truth_,
+                                           config_.mapping.occupied_threshold);
+  r.sim_time_s = vehicle_.time();
+  r.path_length_m = vehicle_.path_length();
+  r.occupancy_entropy = m.statistics.occupancy_entropy;
+  r.semantic_entropy = m.statistics.semantic_entropy;
+  r.occupied_total = m.statistics.occupied;
+  r.occupied_per_class = m.statistics.occupied_per_class;
+  r.coverage_total = m.surface.coverage;
+  r.coverage_per_class = m.surface.coverage_per_class;
+}
+
+IterationRecord ExplorationMission::start() {
+  IterationRecord r;
+  r.iteration = 0;
+  r.action = "turn";
+  iteration_ = 0;
+  flown_.push_back({vehicle_.position(), vehicle_.yaw()});
+  map_frame({vehicle_.time(), vehicle_.T_W_B()}, r);
+  fly(turn_on_spot(config_.planner.initial_turn_deg), r, true);
+  measure(r);
+  return r;
+}
+
+IterationRecord ExplorationMission::iterate() {
+  IterationRecord r;
+  r.iteration = ++iteration_;
+  if (termination_ != Termination::kRunning) {
+    r.action = to_string(termination_);
+    measure(r);
+    return r;
+  }
+  const PlanResult plan = planner_.plan(grid_, vehicle_.position(), vehicle_.yaw());
+  r.planning_ms = static_cast<double>(plan.total_ns) / 1e6;
+  r.nodes = plan.nodes;
+  r.best_gain = plan.best_gain;
+  switch (plan.status) {
+    case PlanStatus::kPlanned:
+      stuck_in_a_row_ = 0;
+      r.action = "planned";
+      r.view_gain = plan.next_view_gain;
+      fly({plan.next}, r, true);
+      break;
+    case PlanStatus::kDone:
+      r.action = "done";
+      termination_ = Termination::kDone;
+      spdlog::info("iteration {}: no view gains more than {} unknown voxels: exploration done",
+                   r.iteration, config_.planner.gain_threshold);
+      break;
+    case PlanStatus::kStuck: {
+      ++stuck_events_;
+      if (++stuck_in_a_row_ > config_.planner.max_stuck) {
+        r.action = "stuck";
+        termination_ = Termination::kStuck;
+        spdlog::warn("iteration {}: stuck {} times in a row, mission ends", r.iteration,
+                     stuck_in_a_row_);
+        break;
+      }
+      const double d = config_.planner.backoff_distance;
+      std::vector<Waypoint> path = backoff_path(flown_, d);
+      const bool turn = path.empty();
+      spdlog::warn("iteration {}: no collision-free extension; {}", r.iteration,
+                   turn ? "turning on the spot" : "backing off along the flown path");
+      planner_.clear_branch();
+      r.action = "backoff";
+      if (turn) {
+        fly(turn_on_spot(90.0), r, true);
+      } else {
+        fly(std::move(path), r, false);
+        flown_ = flown_after_backoff(flown_, d);
+        flown_.back() = {vehicle_.position(), vehicle_.yaw()};
+      }
+      break;
+    }
+  }
+  measure(r);
+  return r;
+}
+
+}  // namespace semex

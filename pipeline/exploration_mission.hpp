@@ -1,0 +1,137 @@
+#pragma once
+// The closed loop in sequential mode (DESIGN §1): sense, segment, project, fuse, plan, act,
+// one stage call after another in this thread. Each stage is one member call on a plain
+// component (Renderer, Segmenter, CloudProjector, MapFuser + ExplorationGrid, NbvPlanner),
+// so the threaded pipeline can wrap the same calls in stage threads.
+//
+// One iteration: plan from the vehicle's pose, fly the first edge of the best branch while
+// the camera renders at its rate, and fuse every frame of that flight. start() flies the
+// initial turn on the spot, so the planner begins with its surroundings mapped. When the
+// planner is stuck the vehicle backs off along its flown path (or turns on the spot when
+// there is none) and the mission ends "stuck" after max_stuck attempts in a row; it ends
+// "done" when no view is worth flying to. Deterministic for a seed.
+
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "semex/core/camera_config.hpp"
+#include "semex/core/class_set.hpp"
+#include "semex/mapping/map_fuser.hpp"
+#include "semex/mapping/mapping_config.hpp"
+#include "semex/planning/exploration_grid.hpp"
+#include "semex/planning/nbv_planner.hpp"
+#include "semex/planning/planner_config.hpp"
+#include "semex/projection/cloud_projector.hpp"
+#include "semex/projection/projection_config.hpp"
+#include "semex/segmentation/oracle_segmenter.hpp"
+#include "semex/sim/ground_truth.hpp"
+#include "semex/sim/renderer.hpp"
+#include "semex/sim/scene.hpp"
+#include "semex/sim/vehicle.hpp"
+
+namespace semex {
+
+// The component configurations a mission runs with.
+struct MissionConfig {
+  ClassSet classes;
+  CameraConfig camera;
+  VehicleConfig vehicle;
+  Scene scene;
+  SegmentationConfig segmentation;
+  ProjectionConfig projection;
+  MappingConfig mapping;
+  PlannerConfig planner;
+  int sky_class = 0;
+};
+
+enum class Termination { kRunning, kDone, kStuck, kIterations, kStopped };
+
+[[nodiscard]] const char* to_string(Termination t);
+
+// One row of metrics.csv.
+struct IterationRecord {
+  int iteration = 0;        // 0: the initial turn
+  std::string action;       // "turn", "planned", "backoff", "done", "stuck"
+  double sim_time_s = 0.0;  // vehicle time at the end of the iteration
+  double path_length_m = 0.0;
+  double occupancy_entropy = 0.0;  // nats, over the workspace
+  double semantic_entropy = 0.0;
+  double view_gain = 0.0;  // of the pose flown to (unknown-voxel units)
+  double best_gain = 0.0;  // G of the best branch
+  std::size_t nodes = 0;   // RRT nodes
+  std::uint64_t occupied_total = 0;
+  std::vector<std::uint64_t> occupied_per_class;
+  double coverage_total = 0.0;  // ground-truth surface coverage
+  std::vector<double> coverage_per_class;
+  double planning_ms = 0.0;
+  double mapping_ms = 0.0;  // segmentation + projection + fusion + grid, all frames
+  double render_ms = 0.0;   // the simulated camera (not part of mapping)
+  std::size_t frames = 0;   // frames fused in this iteration
+
+  [[nodiscard]] double entropy_total() const { return occupancy_entropy + semantic_entropy; }
+};
+
+class ExplorationMission {
+ public:
+  // Throws InvalidField / semex::Error for bad configurations (checked before anything runs).
+  ExplorationMission(MissionConfig config, std::uint64_t seed);
+  ~ExplorationMission();
+  ExplorationMission(const ExplorationMission&) = delete;
+  ExplorationMission& operator=(const ExplorationMission&) = delete;
+
+  // Renders the start pose and turns on the spot (planner.initial_turn_deg). Record 0.
+  [[nodiscard]] IterationRecord start();
+  // One plan-fly-map iteration. Sets termination() to kDone or kStuck when the mission ends.
+  [[nodiscard]] IterationRecord iterate();
+  // Ends the mission from outside (iteration limit, stop signal).
+  void finish(Termination why) {
+    if (termination_ == Termination::kRunning) termination_ = why;
+  }
+
+  [[nodiscard]] Termination termination() const { return termination_; }
+  [[nodiscard]] const SemanticOcTree& map() const { return *tree_; }
+  [[nodiscard]] const ExplorationGrid& grid() const { return grid_; }
+  // T_W_B at every rendered frame, with its stamp.
+  [[nodiscard]] const std::vector<StampedPose>& trajectory() const { return trajectory_; }
+  [[nodiscard]] const MissionConfig& config() const { return config_; }
+  // Frames rejected by a stage, by "<stage>: <reason>".
+  [[nodiscard]] const std::map<std::string, std::size_t>& rejected() const { return rejected_; }
+  [[nodiscard]] std::size_t frames_fused() const { return frames_fused_; }
+  [[nodiscard]] int stuck_events() const { return stuck_events_; }
+
+ private:
+  // Flies `path`, rendering and fusing each new frame; adds the timings to `record`.
+  // record_flown: append the waypoints reached to the flown path (not when retracing it).
+  void fly(std::vector<Waypoint> path, IterationRecord& record, bool record_flown);
+  void map_frame(const StampedPose& pose, IterationRecord& record);
+  void measure(IterationRecord& record) const;
+  [[nodiscard]] std::vector<Waypoint> turn_on_spot(double degrees) const;
+
+  MissionConfig config_;
+  std::uint64_t seed_;
+  Renderer renderer_;
+  OracleSegmenter segmenter_;
+  CloudProjector projector_;
+  MapFuser fuser_;
+  std::unique_ptr<SemanticOcTree> tree_;
+  ExplorationGrid grid_;
+  NbvPlanner planner_;
+  Vehicle vehicle_;
+  GroundTruthSurface ground_truth_;
+  double flight_timeout_s_;
+
+  Termination termination_ = Termination::kRunning;
+  int iteration_ = 0;
+  int stuck_in_a_row_ = 0;
+  int stuck_events_ = 0;
+  std::uint64_t next_frame_id_ = 0;
+  std::size_t frames_fused_ = 0;
+  std::vector<StampedPose> trajectory_;
+  std::vector<Waypoint> flown_;  // the poses the vehicle reached, oldest first
+  std::map<std::string, std::size_t> rejected_;
+};
+
+}  // namespace semex

@@ -1,0 +1,245 @@
+#include "semex/planning/exploration_grid.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "semex/mapping/sensor_model.hpp"
+#include "semex/mapping/voxel_key.hpp"
+#include "semex/metrics/map_statistics.hpp"
+
+namespace semex {
+
+namespace {
+
+constexpr std::size_t kMaxCells = std::size_t{1} << 28;
+
+// A relevance change smaller than this is not spread to the neighbours: it moves their
+// prior by less than 0.1 %, and a converged voxel's rho drifts by ~1e-6 per frame.
+constexpr double kRelevanceEpsilon = 1e-3;
+
+}  // namespace
+
+ExplorationGrid::ExplorationGrid(const Eigen::Vector3d& min, const Eigen::Vector3d& max,
+                                 double resolution, double occupied_threshold, VoxelGainModel model,
+                                 int prior_radius)
+    : resolution_(resolution),
+      occupied_log_odds_(semex::log_odds(occupied_threshold)),
+      model_(std::move(model)),
+      prior_radius_(prior_radius),
+      num_classes_(model_.num_classes()) {
+  if (!(std::isfinite(resolution) && resolution > 0.0)) {
+    throw std::invalid_argument("ExplorationGrid: resolution must be > 0");
+  }
+  if (!(occupied_threshold > 0.0 && occupied_threshold < 1.0)) {
+    throw std::invalid_argument("ExplorationGrid: occupied_threshold must be in (0, 1)");
+  }
+  if (prior_radius < 0 || prior_radius > 8) {
+    throw std::invalid_argument("ExplorationGrid: prior_radius must be in [0, 8]");
+  }
+  if (!min.allFinite() || !max.allFinite() || !(max.array() > min.array()).all()) {
+    throw std::invalid_argument("ExplorationGrid: the box must be finite and not empty");
+  }
+  // Cells: the voxels of the tree's key grid (centre (key - 32768 + 0.5) * resolution)
+  // whose centres lie in [min, max].
+  std::size_t cells = 1;
+  for (int a = 0; a < 3; ++a) {
+    const double first = std::ceil(min[a] / resolution - 0.5);
+    const double last = std::floor(max[a] / resolution - 0.5);
+    if (!(first >= -kKeyOffset && last < kKeyOffset)) {
+      throw std::invalid_argument("ExplorationGrid: the box lies outside the map's key range");
+    }
+    if (last < first) throw std::invalid_argument("ExplorationGrid: box smaller than a voxel");
+    key_min_[a] = static_cast<octomap::key_type>(static_cast<int>(first) + kKeyOffset);
+    dims_[a] = static_cast<int>(last - first) + 1;
+    origin_[a] = first * resolution;
+    cells *= static_cast<std::size_t>(dims_[a]);
+  }
+  if (cells > kMaxCells) {
+    throw std::invalid_argument("ExplorationGrid: " + std::to_string(cells) +
+                                " cells is more than the 2^28 allowed");
+  }
+  flags_.resize(cells);
+  log_odds_.resize(cells);
+  gain_.resize(cells);
+  if (model_.uses_prior()) {
+    relevance_.resize(cells);
+    prior_sum_.resize(cells);
+    prior_count_.resize(cells);
+  }
+  reset();
+}
+
+void ExplorationGrid::reset() {
+  std::fill(flags_.begin(), flags_.end(), std::uint8_t{0});
+  std::fill(log_odds_.begin(), log_odds_.end(), 0.0f);
+  std::fill(gain_.begin(), gain_.end(), static_cast<float>(model_.unknown_voxel_gain(1.0)));
+  std::fill(relevance_.begin(), relevance_.end(), 0.0f);
+  std::fill(prior_sum_.begin(), prior_sum_.end(), 0.0f);
+  std::fill(prior_count_.begin(), prior_count_.end(), std::uint16_t{0});
+  known_count_ = 0;
+}
+
+bool ExplorationGrid::cell_of(const Eigen::Vector3d& p, Eigen::Vector3i& cell) const {
+  Eigen::Vector3i c;
+  for (int a = 0; a < 3; ++a) {
+    const double s = (p[a] - origin_[a]) / resolution_;
+    if (!(s >= 0.0 && s < static_cast<double>(dims_[a]))) return false;
+    c[a] = static_cast<int>(s);
+  }
+  cell = c;
+  return true;
+}
+
+double ExplorationGrid::prior_of(std::size_t i) const {
+  if (!model_.uses_prior() || prior_count_[i] == 0) return 1.0;
+  return static_cast<double>(prior_sum_[i]) / prior_count_[i];
+}
+
+void ExplorationGrid::update_prior_gain(std::size_t i) {
+  const std::uint8_t f = flags_[i];
+  if (f & kClassified) return;  // its own distribution decides
+  const double prior = prior_of(i);
+  if (!(f & kKnown)) {
+    gain_[i] = static_cast<float>(model_.unknown_voxel_gain(prior));
+  } else {
+    const double p = probability_of_log_odds(log_odds_[i]);
+    gain_[i] = static_cast<float>(model_.known_voxel_gain(p, {}, false, prior));
+  }
+}
+
+void ExplorationGrid::spread_prior(const Eigen::Vector3i& cell, double delta_sum, int delta_count) {
+  const int r = prior_radius_;
+  const Eigen::Vector3i lo = (cell.array() - r).max(0);
+  const Eigen::Vector3i hi = (cell.array() + r).min(dims_.array() - 1);
+  for (int z = lo.z(); z <= hi.z(); ++z) {
+    for (int y = lo.y(); y <= hi.y(); ++y) {
+      std::size_t i = index({lo.x(), y, z});
+      for (int x = lo.x(); x <= hi.x(); ++x, ++i) {
+        prior_sum_[i] += static_cast<float>(delta_sum);
+        prior_count_[i] = static_cast<std::uint16_t>(prior_count_[i] + delta_count);
+        update_prior_gain(i);
+      }
+    }
+  }
+}
+
+void ExplorationGrid::set_cell(std::size_t i, const Eigen::Vector3i& cell,
+                               const SemanticOcTreeNode* node) {
+  const std::uint8_t old_flags = flags_[i];
+  std::uint8_t f = old_flags & kFlown;
+  ClassArray probs{};
+  if (node != nullptr) {
+    const float lo = node->getLogOdds();
+    log_odds_[i] = lo;
+    f |= kKnown;
+    if (lo >= occupied_log_odds_) f |= kOccupied;
+    if (lo > 0.0f) f |= kLikelyOccupied;
+    if (node->observed()) f |= kClassified;
+    probs = node->probabilities(num_classes_);
+  } else {
+    log_odds_[i] = 0.0f;
+  }
+  if ((f & kOccupied) && (f & kClassified)) f |= kContributes;
+  flags_[i] = f;
+  if ((old_flags & kKnown) != (f & kKnown)) {
+    known_count_ = (f & kKnown) ? known_count_ + 1 : known_count_ - 1;
+  }
+
+  if (model_.uses_prior()) {
+    const std::span<const float> p(probs.data(), static_cast<std::size_t>(num_classes_));
+    const double old_rho = (old_flags & kContributes) ? relevance_[i] : 0.0;
+    const double new_rho = (f & kContributes) ? class_relevance(p, model_.weights()) : 0.0;
+    const int dcount = ((f & kContributes) ? 1 : 0) - ((old_flags & kContributes) ? 1 : 0);
+    if (dcount != 0 || std::fabs(new_rho - old_rho) > kRelevanceEpsilon) {
+      relevance_[i] = static_cast<float>(new_rho);
+      spread_prior(cell, new_rho - old_rho, dcount);
+    }
+  }
+  if (f & kClassified) {
+    const double p = probability_of_log_odds(log_odds_[i]);
+    gain_[i] = static_cast<float>(model_.known_voxel_gain(
+        p, std::span<const float>(probs.data(), static_cast<std::size_t>(num_classes_)), true,
+        1.0));
+  } else if (f & kKnown) {
+    const double p = probability_of_log_odds(log_odds_[i]);
+    const ClassArray uniform = [&] {
+      ClassArray u{};
+      std::fill_n(u.begin(), num_classes_, 1.0f / static_cast<float>(num_classes_));
+      return u;
+    }();
+    gain_[i] = static_cast<float>(model_.known_voxel_gain(
+        p, std::span<const float>(uniform.data(), static_cast<std::size_t>(num_classes_)), false,
+        prior_of(i)));
+  } else {
+    gain_[i] = static_cast<float>(model_.unknown_voxel_gain(prior_of(i)));
+  }
+}
+
+void ExplorationGrid::rebuild(const SemanticOcTree& tree) {
+  if (std::fabs(tree.getResolution() - resolution_) > 1e-9 || tree.num_classes() != num_classes_) {
+    throw std::invalid_argument(
+        "ExplorationGrid::rebuild: the tree's resolution or class count differs from the grid's");
+  }
+  reset();
+  const Eigen::Vector3d top = origin_ + dims_.cast<double>() * resolution_;
+  const octomap::point3d bmin(static_cast<float>(origin_.x() + 0.5 * resolution_),
+                              static_cast<float>(origin_.y() + 0.5 * resolution_),
+                              static_cast<float>(origin_.z() + 0.5 * resolution_));
+  const octomap::point3d bmax(static_cast<float>(top.x() - 0.5 * resolution_),
+                              static_cast<float>(top.y() - 0.5 * resolution_),
+                              static_cast<float>(top.z() - 0.5 * resolution_));
+  for (auto it = tree.begin_leafs_bbx(bmin, bmax), end = tree.end_leafs_bbx(); it != end; ++it) {
+    // A pruned leaf spans 2^(16 - depth) keys per axis from its lowest key.
+    const int span = 1 << (kTreeDepth - static_cast<int>(it.getDepth()));
+    const octomap::OcTreeKey k = it.getIndexKey();
+    Eigen::Vector3i lo;
+    Eigen::Vector3i hi;
+    for (int a = 0; a < 3; ++a) {
+      lo[a] = std::max(0, static_cast<int>(k[a]) - static_cast<int>(key_min_[a]));
+      hi[a] = std::min(dims_[a] - 1, static_cast<int>(k[a]) + span - 1 - key_min_[a]);
+    }
+    const SemanticOcTreeNode* node = &(*it);
+    for (int z = lo.z(); z <= hi.z(); ++z) {
+      for (int y = lo.y(); y <= hi.y(); ++y) {
+        for (int x = lo.x(); x <= hi.x(); ++x) {
+          const Eigen::Vector3i c(x, y, z);
+          set_cell(index(c), c, node);
+        }
+      }
+    }
+  }
+}
+
+void ExplorationGrid::refresh(const SemanticOcTree& tree, std::span<const VoxelUpdate> updates) {
+  for (const VoxelUpdate& u : updates) {
+    const octomap::OcTreeKey key = key_of_morton(u.morton);
+    const Eigen::Vector3i c(static_cast<int>(key[0]) - key_min_[0],
+                            static_cast<int>(key[1]) - key_min_[1],
+                            static_cast<int>(key[2]) - key_min_[2]);
+    if (!in_grid(c)) continue;
+    set_cell(index(c), c, tree.search(key));
+  }
+}
+
+void ExplorationGrid::mark_flown(const Eigen::Vector3d& centre,
+                                 const Eigen::Vector3d& half_extents) {
+  if (!centre.allFinite() || !half_extents.allFinite()) return;
+  Eigen::Vector3i lo;
+  Eigen::Vector3i hi;
+  for (int a = 0; a < 3; ++a) {
+    const double s0 = std::floor((centre[a] - half_extents[a] - origin_[a]) / resolution_);
+    const double s1 = std::floor((centre[a] + half_extents[a] - origin_[a]) / resolution_);
+    lo[a] = static_cast<int>(std::clamp(s0, 0.0, static_cast<double>(dims_[a] - 1)));
+    hi[a] = static_cast<int>(std::clamp(s1, -1.0, static_cast<double>(dims_[a] - 1)));
+    if (s1 < 0.0 || s0 > dims_[a] - 1) return;  // entirely outside
+  }
+  for (int z = lo.z(); z <= hi.z(); ++z) {
+    for (int y = lo.y(); y <= hi.y(); ++y) {
+      for (int x = lo.x(); x <= hi.x(); ++x) flags_[index({x, y, z})] |= kFlown;
+    }
+  }
+}
+
+}  // namespace semex

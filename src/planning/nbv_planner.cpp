@@ -1,0 +1,253 @@
+#include "semex/planning/nbv_planner.hpp"
+
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <numbers>
+
+#include "semex/core/errors.hpp"
+
+// nanoflann 1.4 leaves KDTreeBaseClass::root_bbox unset until the first build, which GCC 12
+// reports (from inside the header) when the dynamic index is instantiated; it is written
+// before any read.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#include <nanoflann.hpp>
+#pragma GCC diagnostic pop
+
+namespace semex {
+
+const char* to_string(PlanStatus status) {
+  switch (status) {
+    case PlanStatus::kPlanned:
+      return "planned";
+    case PlanStatus::kDone:
+      return "done";
+    case PlanStatus::kStuck:
+      return "stuck";
+  }
+  return "stuck";
+}
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+std::int64_t elapsed_ns(Clock::time_point t0) {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now() - t0).count();
+}
+
+// nanoflann's view of the tree's node positions.
+struct NodeCloud {
+  const std::vector<PlannerNode>* nodes;
+  [[nodiscard]] std::size_t kdtree_get_point_count() const { return nodes->size(); }
+  [[nodiscard]] double kdtree_get_pt(std::size_t i, std::size_t dim) const {
+    return (*nodes)[i].position[static_cast<Eigen::Index>(dim)];
+  }
+  template <class Box>
+  bool kdtree_get_bbox(Box& /*unused*/) const {
+    return false;
+  }
+};
+
+using NodeIndex =
+    nanoflann::KDTreeSingleIndexDynamicAdaptor<nanoflann::L2_Simple_Adaptor<double, NodeCloud>,
+                                               NodeCloud, 3, std::size_t>;
+
+// Samples per node grown at most: when nearly every sample collides (a cramped or unknown
+// neighbourhood), growth gives up after this many samples per allowed node.
+constexpr std::size_t kSamplesPerNode = 20;
+
+}  // namespace
+
+NbvPlanner::NbvPlanner(PlannerConfig config, ViewFrustum frustum, Eigen::Vector3d body_half_extents,
+                       std::uint64_t seed)
+    : config_(std::move(config)), frustum_(frustum), rng_(seed) {
+  config_.validate();
+  if (!body_half_extents.allFinite() || (body_half_extents.array() < 0.0).any()) {
+    throw InvalidField("body_half_extents", "must be finite and >= 0");
+  }
+  // The box turns with the vehicle's yaw: the axis-aligned box that contains it at every
+  // yaw has the diagonal of its horizontal half sizes as both horizontal half sizes.
+  const double r = std::hypot(body_half_extents.x(), body_half_extents.y());
+  check_half_ = Eigen::Vector3d(r, r, body_half_extents.z());
+}
+
+bool NbvPlanner::box_is_free(const ExplorationGrid& grid, const Eigen::Vector3d& centre) const {
+  const Eigen::Vector3d lo = centre - check_half_;
+  const Eigen::Vector3d hi = centre + check_half_;
+  if (!centre.allFinite() ||
+      (lo.array() < config_.bounds_min.array() - check_half_.array()).any() ||
+      (hi.array() > config_.bounds_max.array() + check_half_.array()).any()) {
+    return false;
+  }
+  Eigen::Vector3i c0;
+  Eigen::Vector3i c1;
+  for (int a = 0; a < 3; ++a) {
+    const double s0 = std::floor((lo[a] - grid.origin()[a]) / grid.resolution());
+    const double s1 = std::floor((hi[a] - grid.origin()[a]) / grid.resolution());
+    // The box must lie on the grid: beyond it nothing is known.
+    if (s0 < 0.0 || s1 >= grid.dims()[a]) return false;
+    c0[a] = static_cast<int>(s0);
+    c1[a] = static_cast<int>(s1);
+  }
+  const bool unknown_blocks = config_.unknown_is_obstacle;
+  for (int z = c0.z(); z <= c1.z(); ++z) {
+    for (int y = c0.y(); y <= c1.y(); ++y) {
+      std::size_t i = grid.index({c0.x(), y, z});
+      for (int x = c0.x(); x <= c1.x(); ++x, ++i) {
+        if (grid.blocks_flight(i, unknown_blocks)) return false;
+      }
+    }
+  }
+  return true;
+}
+
+bool NbvPlanner::edge_is_free(const ExplorationGrid& grid, const Eigen::Vector3d& a,
+                              const Eigen::Vector3d& b) const {
+  // Boxes placed along the segment at most half the smaller of a cell and the box's
+  // thinnest side apart overlap each other, so together they cover the swept volume.
+  const double spacing = 0.5 * std::min(grid.resolution(), 2.0 * check_half_.minCoeff());
+  const double length = (b - a).norm();
+  if (!std::isfinite(length)) return false;
+  const int steps = std::max(1, static_cast<int>(std::ceil(length / std::max(spacing, 1e-3))));
+  for (int i = 0; i <= steps; ++i) {
+    if (!box_is_free(grid, a + (b - a) * (static_cast<double>(i) / steps))) return false;
+  }
+  return true;
+}
+
+Eigen::Vector3d NbvPlanner::sample(const Eigen::Vector3d& root) {
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  if (config_.sample_radius <= 0.0) {
+    return config_.bounds_min.array() + (config_.bounds_max - config_.bounds_min).array() *
+                                            Eigen::Array3d(unit(rng_), unit(rng_), unit(rng_));
+  }
+  // Uniform in the ball (rejection from its cube), kept inside the bounds by clamping.
+  Eigen::Vector3d d;
+  do {
+    d = Eigen::Vector3d(unit(rng_), unit(rng_), unit(rng_)) * 2.0 - Eigen::Vector3d::Ones();
+  } while (d.squaredNorm() > 1.0);
+  return (root + d * config_.sample_radius)
+      .cwiseMax(config_.bounds_min)
+      .cwiseMin(config_.bounds_max);
+}
+
+double NbvPlanner::node_yaw(const ExplorationGrid& /*grid*/, const Eigen::Vector3d& /*p*/) {
+  std::uniform_real_distribution<double> yaw(-std::numbers::pi, std::numbers::pi);
+  return yaw(rng_);
+}
+
+PlanResult NbvPlanner::plan(const ExplorationGrid& grid, const Eigen::Vector3d& position,
+                            double yaw) {
+  const auto t0 = Clock::now();
+  PlanResult result;
+  std::vector<PlannerNode>& nodes = result.tree;
+  nodes.reserve(static_cast<std::size_t>(config_.max_nodes) + kept_branch_.size() + 1);
+  nodes.push_back({position, yaw, -1, 0.0, 0.0, 0.0});
+
+  NodeCloud cloud{&nodes};
+  NodeIndex index(3, cloud, nanoflann::KDTreeSingleIndexAdaptorParams(10),
+                  static_cast<std::size_t>(config_.max_nodes) + kept_branch_.size() + 2);
+
+  const bool best_sector = config_.yaw_mode == YawMode::kBestSector;
+  std::vector<char> yaw_pending(1, 0);
+  auto add_node = [&](const Eigen::Vector3d& p, double node_yaw_value, bool pending, int parent) {
+    const double cost = nodes[static_cast<std::size_t>(parent)].cost +
+                        (p - nodes[static_cast<std::size_t>(parent)].position).norm();
+    nodes.push_back({p, node_yaw_value, parent, cost, 0.0, 0.0});
+    yaw_pending.push_back(pending ? 1 : 0);
+    index.addPoints(nodes.size() - 1, nodes.size() - 1);
+  };
+
+  // 1. The kept branch, re-checked against the new map.
+  for (const Waypoint& w : kept_branch_) {
+    const int parent = static_cast<int>(nodes.size()) - 1;
+    if (!edge_is_free(grid, nodes.back().position, w.position)) break;
+    add_node(w.position, w.yaw, false, parent);
+    ++result.seeded;
+  }
+  kept_branch_.clear();
+
+  // 2. Growth in rounds, gains evaluated in parallel after each round.
+  std::size_t evaluated = 1;  // the root's view is what the vehicle sees already: gain 0
+  const std::size_t max_nodes = static_cast<std::size_t>(config_.max_nodes) + result.seeded + 1;
+  const std::size_t max_samples = kSamplesPerNode * static_cast<std::size_t>(config_.max_nodes);
+  std::int64_t gain_ns = 0;
+  auto evaluate_new = [&] {
+    const auto tg = Clock::now();
+    const std::size_t first = evaluated;
+    tbb::parallel_for(first, nodes.size(), [&](std::size_t i) {
+      PlannerNode& n = nodes[i];
+      if (yaw_pending[i]) n.yaw = best_view_yaw(grid, frustum_, n.position, config_.yaw_sectors);
+      n.view_gain = view_gain(grid, frustum_, n.position, n.yaw).gain;
+    });
+    evaluated = nodes.size();
+    gain_ns += elapsed_ns(tg);
+  };
+  auto max_view_gain = [&] {
+    double m = 0.0;
+    for (std::size_t i = 1; i < nodes.size(); ++i) m = std::max(m, nodes[i].view_gain);
+    return m;
+  };
+
+  evaluate_new();
+  std::size_t round_target = std::min(max_nodes, nodes.size() + config_.initial_nodes);
+  while (true) {
+    while (nodes.size() < round_target && result.samples < max_samples) {
+      ++result.samples;
+      const Eigen::Vector3d s = sample(position);
+      std::size_t nearest = 0;
+      double dist2 = 0.0;
+      nanoflann::KNNResultSet<double, std::size_t> knn(1);
+      knn.init(&nearest, &dist2);
+      index.findNeighbors(knn, s.data(), nanoflann::SearchParams());
+      const Eigen::Vector3d& from = nodes[nearest].position;
+      Eigen::Vector3d to = s;
+      const double d = std::sqrt(dist2);
+      if (d > config_.extension_range) to = from + (s - from) * (config_.extension_range / d);
+      if (d < 1e-6 || !edge_is_free(grid, from, to)) continue;
+      const double y = best_sector ? 0.0 : node_yaw(grid, to);
+      add_node(to, y, best_sector, static_cast<int>(nearest));
+    }
+    evaluate_new();
+    const bool enough = max_view_gain() > config_.gain_threshold;
+    if (enough || nodes.size() >= max_nodes || result.samples >= max_samples) break;
+    round_target = std::min(max_nodes, nodes.size() + config_.initial_nodes);
+  }
+
+  // 3. Discounted branch gains (parents precede children) and the best node.
+  std::size_t best = 0;
+  for (std::size_t i = 1; i < nodes.size(); ++i) {
+    PlannerNode& n = nodes[i];
+    n.gain = nodes[static_cast<std::size_t>(n.parent)].gain +
+             n.view_gain * std::exp(-config_.degressive_lambda * n.cost);
+    if (n.gain > nodes[best].gain) best = i;
+  }
+  result.nodes = nodes.size();
+  result.max_view_gain = max_view_gain();
+  result.gain_ns = gain_ns;
+  if (nodes.size() == 1) {
+    result.status = PlanStatus::kStuck;
+  } else if (result.max_view_gain <= config_.gain_threshold || best == 0) {
+    result.status = PlanStatus::kDone;
+  } else {
+    result.status = PlanStatus::kPlanned;
+    std::vector<std::size_t> chain;
+    for (std::size_t i = best; i != 0; i = static_cast<std::size_t>(nodes[i].parent)) {
+      chain.push_back(i);
+    }
+    std::reverse(chain.begin(), chain.end());
+    for (std::size_t i : chain) result.branch.push_back({nodes[i].position, nodes[i].yaw});
+    result.next = result.branch.front();
+    result.next_view_gain = nodes[chain.front()].view_gain;
+    result.best_gain = nodes[best].gain;
+    kept_branch_.assign(result.branch.begin() + 1, result.branch.end());
+  }
+  result.total_ns = elapsed_ns(t0);
+  return result;
+}
+
+}  // namespace semex

@@ -1,0 +1,304 @@
+// `semex experiment`: seed specs, the methods' assignments, the child's arguments, and the
+// whole command against a stand-in for `semex run` (a shell script that writes metrics.csv
+// and summary.json from its arguments): runs, resume, failures, a configuration error that
+// stops the method's other seeds, stop requests; and the real CLI for options and `merge`.
+
+#include "pipeline/app/experiment_command.hpp"
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <iterator>
+
+#include "pipeline/app/experiment_report.hpp"
+#include "pipeline/app/global_options.hpp"
+#include "support/cli_test.hpp"
+#include "support/temp_dir.hpp"
+#include "unit/app/run_dir_fixture.hpp"
+
+namespace semex::app {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string read(const fs::path& file) {
+  std::ifstream in(file);
+  return {std::istreambuf_iterator<char>(in), {}};
+}
+
+std::vector<std::string> lines_of(const fs::path& file) {
+  std::ifstream in(file);
+  std::vector<std::string> lines;
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  return lines;
+}
+
+// -- seeds, methods, arguments ----------------------------------------------------------------
+
+TEST(SeedSpec, AcceptsRangesListsAndMixes) {
+  EXPECT_EQ(parse_seed_spec("0-9"), (std::vector<std::uint64_t>{0, 1, 2, 3, 4, 5, 6, 7, 8, 9}));
+  EXPECT_EQ(parse_seed_spec("7"), (std::vector<std::uint64_t>{7}));
+  EXPECT_EQ(parse_seed_spec("1,3,5"), (std::vector<std::uint64_t>{1, 3, 5}));
+  EXPECT_EQ(parse_seed_spec("10-12, 0 ,4-4"), (std::vector<std::uint64_t>{10, 11, 12, 0, 4}));
+}
+
+TEST(SeedSpec, RejectsMalformedBackwardsRepeatedAndHugeSpecs) {
+  for (const char* bad : {"", "a", "1,,2", "-3", "1-", "-", "5-3", "1.5", "+2", "2,2", "0-3,3",
+                          "0-99999999999", "1-2-3"}) {
+    EXPECT_THROW((void)parse_seed_spec(bad), UsageError) << "'" << bad << "'";
+  }
+  try {
+    (void)parse_seed_spec("0-4,x");
+    FAIL() << "no exception";
+  } catch (const UsageError& e) {
+    EXPECT_NE(std::string(e.what()).find("'x'"), std::string::npos) << e.what();
+  }
+}
+
+TEST(ExperimentMethods, AreThePapersFourAndOurs) {
+  const std::vector<ExperimentMethod> m = experiment_methods();
+  ASSERT_EQ(m.size(), 5u);
+  EXPECT_EQ(m[0].name, "bircher");
+  EXPECT_EQ(m[0].assignments, (std::vector<std::string>{"planner.gain=bircher"}));
+  EXPECT_EQ(m[1].name, "occupancy");
+  EXPECT_EQ(m[1].assignments, (std::vector<std::string>{"planner.gain=occupancy"}));
+  EXPECT_EQ(m[2].name, "semantic_uniform");
+  EXPECT_EQ(m[2].assignments,
+            (std::vector<std::string>{"planner.gain=semantic",
+                                      "planner.class_weights=[0.2,0.2,0.2,0.2,0.2]"}));
+  EXPECT_EQ(m[3].name, "semantic_vessel");
+  EXPECT_EQ(m[3].assignments,
+            (std::vector<std::string>{"planner.gain=semantic",
+                                      "planner.class_weights=[0.1,0.1,0.6,0.1,0.1]"}));
+  EXPECT_EQ(m[4].name, "semantic_prior");
+  EXPECT_EQ(m[4].assignments,
+            (std::vector<std::string>{"planner.gain=semantic_prior",
+                                      "planner.class_weights=[0.1,0.1,0.6,0.1,0.1]"}));
+}
+
+TEST(ExperimentMethods, SelectionKeepsTheGivenOrderAndRejectsUnknownNames) {
+  const auto chosen = select_methods("semantic_prior, bircher");
+  ASSERT_EQ(chosen.size(), 2u);
+  EXPECT_EQ(chosen[0].name, "semantic_prior");
+  EXPECT_EQ(chosen[1].name, "bircher");
+  try {
+    (void)select_methods("bircher,frontier");
+    FAIL() << "no exception";
+  } catch (const UsageError& e) {
+    EXPECT_NE(std::string(e.what()).find("'frontier'"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("semantic_vessel"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW((void)select_methods(""), UsageError);
+  EXPECT_THROW((void)select_methods("bircher,bircher"), UsageError);
+}
+
+TEST(ExperimentArguments, GlobalOptionsThenTheMethodsThenTheRun) {
+  GlobalOptions global;
+  global.config_file = "cfg/exp.yaml";
+  global.assignments = {"camera.hfov_deg=80", "planner.lambda=0.3"};
+  const ExperimentMethod method = experiment_methods()[3];
+  EXPECT_EQ(run_arguments(global, method, 7, 2000, "out/runs/semantic_vessel/seed_7"),
+            (std::vector<std::string>{
+                "--config", "cfg/exp.yaml", "--set", "camera.hfov_deg=80", "--set",
+                "planner.lambda=0.3", "--set", "planner.gain=semantic", "--set",
+                "planner.class_weights=[0.1,0.1,0.6,0.1,0.1]", "run", "--seed", "7", "--iterations",
+                "2000", "--out", "out/runs/semantic_vessel/seed_7"}));
+}
+
+// -- the command against a stand-in for `semex run` -------------------------------------------
+
+class ExperimentCommandTest : public ::testing::Test {
+ protected:
+  ExperimentCommandTest() {
+    // The stand-in: the arguments into args.txt, then occupancy fails, bircher is a
+    // configuration error (exit 2), anything else writes a complete run of T iterations with
+    // coverage_vessel = i / T.
+    const std::string script = std::string(R"SH(#!/bin/sh
+out=; seed=; iterations=; prev=
+for a in "$@"; do
+  case "$prev" in
+    --out) out=$a ;;
+    --seed) seed=$a ;;
+    --iterations) iterations=$a ;;
+  esac
+  prev=$a
+done
+printf '%s\n' "$@" > "$out/args.txt"
+case "$*" in
+  *planner.gain=occupancy*) echo "occupancy planner exploded" >&2; exit 1 ;;
+  *planner.gain=bircher*) echo "configuration error: planner.gain" >&2; exit 2 ;;
+esac
+awk -v T="$iterations" -v S="$seed" 'BEGIN {
+  print ")SH") + test::kMetricsHeader +
+                               R"SH("
+  for (i = 0; i <= T; i++)
+    printf "%d,0,0,%d,1,1,%d,1,1,%d,0,1,%d,%.3f,0,0.1,%.3f,%d,%d,4\n", i, 100 - i, i, 10 * i, i, i / T, i / T, (i > 0) * (100 + S), 150 + S
+}' > "$out/metrics.csv"
+printf '{"iterations": %s, "termination": "iterations", "coverage": {"sky": 0, "floor": 0.1, "vessel": 1}, "coverage_total": 1, "occupied": {"sky": 0, "floor": 1, "vessel": 3}, "entropy_final": 1, "path_length_m": 3, "planning_ms_median": 100, "mapping_ms_median": 150, "seed": %s, "gain": "g", "class_weights": []}\n' "$iterations" "$seed" > "$out/summary.json"
+echo "run finished"
+)SH";
+    program_ = temp_.write("fake_semex", script);
+    fs::permissions(program_, fs::perms::owner_all);
+    global_.config_file = "my.yaml";
+    global_.assignments = {"camera.hfov_deg=80"};
+    options_.out = out_;
+    options_.iterations = 3;
+    options_.program = program_;
+  }
+
+  [[nodiscard]] ExperimentOutcome run(const std::function<bool()>& stop = [] { return false; }) {
+    return run_experiment(global_, options_, stop);
+  }
+
+  test::TempDir temp_;
+  const fs::path out_ = temp_.path() / "exp";
+  fs::path program_;
+  GlobalOptions global_;
+  ExperimentOptions options_;
+};
+
+TEST_F(ExperimentCommandTest, RunsEachSeedAsAChildAndWritesTheReport) {
+  options_.methods = "semantic_vessel";
+  options_.seeds = "0-1";
+  options_.jobs = 2;
+  const ExperimentOutcome outcome = run();
+  EXPECT_EQ(outcome.planned, 2u);
+  EXPECT_EQ(outcome.completed, 2u);
+  EXPECT_EQ(outcome.failed, 0u);
+  EXPECT_FALSE(outcome.stopped);
+  EXPECT_FALSE(outcome.report_has_failures);
+
+  const fs::path run1 = out_ / "runs/semantic_vessel/seed_1";
+  EXPECT_EQ(lines_of(run1 / "args.txt"),
+            (std::vector<std::string>{"--config", "my.yaml", "--set", "camera.hfov_deg=80", "--set",
+                                      "planner.gain=semantic", "--set",
+                                      "planner.class_weights=[0.1,0.1,0.6,0.1,0.1]", "run",
+                                      "--seed", "1", "--iterations", "3", "--out", run1.string()}));
+  EXPECT_EQ(read(run1 / "log.txt"), "run finished\n");
+
+  const std::string md = read(out_ / "experiment.md");
+  // planning (it >= 1) is 100 + seed: 100 and 101 -> 100.5; mapping 150 + seed -> 150.5.
+  EXPECT_NE(md.find("| semantic_vessel | 2 | 100.5 ± 0.7 | 150.5 ± 0.7 |"), std::string::npos)
+      << md;
+  // coverage_vessel = i / 3 reaches 0.95 at the last iteration, 3.
+  EXPECT_NE(md.find("| semantic_vessel | 2 | 2 / 2 | 3.0 | 1.000 |"), std::string::npos) << md;
+  EXPECT_TRUE(fs::is_regular_file(out_ / "coverage_vessel.png"));
+}
+
+TEST_F(ExperimentCommandTest, ResumingSkipsCompleteRunsAndRedoesStoppedOnes) {
+  options_.methods = "semantic_uniform";
+  options_.seeds = "0-2";
+  test::write_run(temp_, "exp", "semantic_uniform", 0, test::metrics_csv({{}}),
+                  test::summary_json(0.5, 0.5));
+  test::write_run(temp_, "exp", "semantic_uniform", 1, test::metrics_csv({{}}),
+                  test::summary_json(0.5, 0.5, "stopped"));
+  const ExperimentOutcome outcome = run();
+  EXPECT_EQ(outcome.skipped, 1u);
+  EXPECT_EQ(outcome.completed, 2u);
+  EXPECT_FALSE(fs::exists(out_ / "runs/semantic_uniform/seed_0/args.txt"));  // not rerun
+  EXPECT_TRUE(fs::exists(out_ / "runs/semantic_uniform/seed_1/args.txt"));   // redone
+
+  fs::remove(out_ / "runs/semantic_uniform/seed_2/args.txt");
+  const ExperimentOutcome again = run();
+  EXPECT_EQ(again.skipped, 3u);
+  EXPECT_EQ(again.completed, 0u);
+  EXPECT_FALSE(fs::exists(out_ / "runs/semantic_uniform/seed_2/args.txt"));
+}
+
+TEST_F(ExperimentCommandTest, FailuresAreReportedAndTheOtherRunsGoOn) {
+  options_.methods = "occupancy,semantic_uniform,bircher";
+  options_.seeds = "0-1";
+  const ExperimentOutcome outcome = run();
+  EXPECT_EQ(outcome.planned, 6u);
+  EXPECT_EQ(outcome.completed, 2u);  // semantic_uniform
+  EXPECT_EQ(outcome.failed, 3u);     // occupancy x2, bircher seed 0
+  EXPECT_EQ(outcome.not_run, 1u);    // bircher seed 1: same configuration error
+  EXPECT_TRUE(outcome.report_has_failures);
+  EXPECT_FALSE(fs::exists(out_ / "runs/bircher/seed_1"));
+  EXPECT_NE(read(out_ / "runs/occupancy/seed_0/log.txt").find("exploded"), std::string::npos);
+
+  const std::string md = read(out_ / "experiment.md");
+  const fs::path log = out_ / "runs/occupancy/seed_1/log.txt";
+  EXPECT_NE(md.find("occupancy seed 1"), std::string::npos) << md;
+  EXPECT_NE(md.find("failed: exit status 1; log: " + log.string()), std::string::npos) << md;
+  EXPECT_NE(md.find("bircher seed 0"), std::string::npos) << md;
+  EXPECT_NE(md.find("configuration error"), std::string::npos) << md;
+  EXPECT_NE(md.find("bircher seed 1"), std::string::npos) << md;
+  EXPECT_NE(md.find("not run"), std::string::npos) << md;
+  EXPECT_NE(md.find("| semantic_uniform | 2 |"), std::string::npos) << md;
+}
+
+TEST_F(ExperimentCommandTest, AStopWritesTheReportOfWhatIsComplete) {
+  options_.methods = "semantic_prior";
+  options_.seeds = "0-3";
+  test::write_run(
+      temp_, "exp", "semantic_prior", 2,
+      test::metrics_csv({{0, 9, 0, 1, 1, 0, 0, 0, 10}, {1, 8, 2, 2, 2, 0.5, 0.5, 20, 30}}),
+      test::summary_json(0.5, 0.5, "iterations", 1));
+  const ExperimentOutcome outcome = run([] { return true; });
+  EXPECT_TRUE(outcome.stopped);
+  EXPECT_EQ(outcome.skipped, 1u);
+  EXPECT_EQ(outcome.completed, 0u);
+  EXPECT_EQ(outcome.not_run, 3u);
+  EXPECT_FALSE(outcome.report_has_failures);
+  EXPECT_FALSE(fs::exists(out_ / "runs/semantic_prior/seed_0"));
+  const std::string md = read(out_ / "experiment.md");
+  EXPECT_NE(md.find("| semantic_prior | 1 | 20.0 | 30.0 |"), std::string::npos) << md;
+}
+
+TEST_F(ExperimentCommandTest, RejectsBadOptions) {
+  ExperimentOptions bad = options_;
+  bad.iterations = 0;
+  EXPECT_THROW((void)run_experiment(global_, bad, {}), UsageError);
+  bad = options_;
+  bad.jobs = 0;
+  EXPECT_THROW((void)run_experiment(global_, bad, {}), UsageError);
+  bad = options_;
+  bad.methods = "nope";
+  EXPECT_THROW((void)run_experiment(global_, bad, {}), UsageError);
+  bad = options_;
+  bad.seeds = "3-1";
+  EXPECT_THROW((void)run_experiment(global_, bad, {}), UsageError);
+  bad = options_;
+  bad.out.clear();
+  EXPECT_THROW((void)run_experiment(global_, bad, {}), UsageError);
+  EXPECT_FALSE(fs::exists(out_));
+}
+
+// -- the real CLI ------------------------------------------------------------------------------
+
+class ExperimentCliTest : public test::CliTest {};
+
+TEST_F(ExperimentCliTest, UnknownMethodOrBadSeedsIsAUsageError) {
+  EXPECT_EQ(run("experiment --out " + (dir_ / "exp").string() + " --methods frontier"), 2);
+  EXPECT_NE(log().find("frontier"), std::string::npos) << log();
+  EXPECT_EQ(run("experiment --out " + (dir_ / "exp").string() + " --seeds 9-1"), 2);
+  EXPECT_NE(log().find("9-1"), std::string::npos) << log();
+  EXPECT_EQ(run("experiment --seeds 0-1"), 2);  // no --out
+}
+
+TEST_F(ExperimentCliTest, MergeCombinesRunsFromSeveralDirectories) {
+  const auto metrics =
+      test::metrics_csv({{0, 9, 0, 1, 1, 0, 0, 0, 10}, {1, 8, 2, 2, 2, 0.5, 0.96, 20, 30}});
+  test::write_run(temp_, "a", "bircher", 0, metrics, test::summary_json(0.96, 0.5));
+  test::write_run(temp_, "b", "bircher", 1, metrics, test::summary_json(0.96, 0.5));
+  test::write_run(temp_, "c", "occupancy", 0, metrics, test::summary_json(0.96, 0.5));
+  const fs::path out = dir_ / "a";
+  ASSERT_EQ(run("experiment merge --out " + out.string() + " --input " + (dir_ / "b").string() +
+                " --input " + (dir_ / "c").string()),
+            0)
+      << log();
+  const std::string md = read(out / "experiment.md");
+  EXPECT_NE(md.find("| bircher | 2 | 20.0 ± 0.0 | 30.0 ± 0.0 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| occupancy | 1 |"), std::string::npos) << md;
+  EXPECT_TRUE(fs::is_regular_file(out / "timing.csv"));
+
+  test::write_run(temp_, "c", "occupancy", 1, "iteration\n0\n", test::summary_json(0.9, 0.5));
+  EXPECT_EQ(run("experiment merge --out " + out.string() + " --input " + (dir_ / "c").string()), 1);
+  EXPECT_NE(read(out / "experiment.md").find("unreadable"), std::string::npos);
+  EXPECT_EQ(run("experiment merge --out " + out.string() + " --input " + (dir_ / "nope").string()),
+            2);
+}
+
+}  // namespace
+}  // namespace semex::app

@@ -1,0 +1,322 @@
+// The experiment report on hand-made run directories: metrics.csv parsing and its errors
+// (file and line named), per-run and per-method numbers against hand-computed means,
+// standard deviations and iterations to 95 % of the vessel, runs of different lengths,
+// incomplete and unreadable runs, duplicates across merged roots, and the written files.
+
+#include "pipeline/app/experiment_report.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <iterator>
+#include <limits>
+
+#include "semex/core/errors.hpp"
+#include "support/error_message.hpp"
+#include "support/temp_dir.hpp"
+#include "unit/app/run_dir_fixture.hpp"
+
+namespace semex::app {
+namespace {
+
+using test::io_error_of;
+
+namespace fs = std::filesystem;
+using test::metrics_csv;
+using test::MetricsRow;
+using test::summary_json;
+using test::write_run;
+
+constexpr double kNan = std::numeric_limits<double>::quiet_NaN();
+
+std::string read(const fs::path& file) {
+  std::ifstream in(file);
+  return {std::istreambuf_iterator<char>(in), {}};
+}
+
+// Method "A", seed 0: 4 rows, reaches 95 % of the vessel at iteration 2.
+//   planning (it >= 1) 100, 110, 120 -> 110; mapping 150, 160, 170 -> 160; gain 4, 2, 0 -> 2;
+//   occupied_total (all rows) 10, 20, 30, 40 -> 25; occupied_vessel 1, 2, 3, 4 -> 2.5.
+const std::vector<MetricsRow> kSeed0 = {
+    {0, 100, kNan, 10, 1, 0.00, 0.00, 0, 50},
+    {1, 80, 4, 20, 2, 0.30, 0.50, 100, 150},
+    {2, 60, 2, 30, 3, 0.50, 0.96, 110, 160},
+    {3, 50, 0, 40, 4, 0.60, 0.97, 120, 170},
+};
+// Method "A", seed 1: shorter (3 rows), never reaches 95 % (best 0.9).
+//   planning 130, 150 -> 140; mapping 180, 200 -> 190; gain 6, nan -> 6; occupied 0, 10, 20
+//   -> 10; occupied_vessel 0, 1, 2 -> 1.
+const std::vector<MetricsRow> kSeed1 = {
+    {0, 120, kNan, 0, 0, 0.00, 0.00, 0, 70},
+    {1, 90, 6, 10, 1, 0.20, 0.40, 130, 180},
+    {2, 70, kNan, 20, 2, 0.40, 0.90, 150, 200},
+};
+
+class ExperimentReportTest : public ::testing::Test {
+ protected:
+  void write_standard_runs() {
+    write_run(temp_, "exp", "A", 0, metrics_csv(kSeed0), summary_json(0.97, 0.6));
+    write_run(temp_, "exp", "A", 1, metrics_csv(kSeed1), summary_json(0.9, 0.4, "stuck", 2));
+    // Method B, seed 5: reaches 95 % at iteration 1.
+    write_run(
+        temp_, "exp", "B", 5,
+        metrics_csv({{0, 10, kNan, 1, 1, 0.1, 0.1, 0, 10}, {1, 5, 1, 2, 2, 0.9, 0.99, 10, 20}}),
+        summary_json(0.99, 0.9, "done", 1));
+  }
+  [[nodiscard]] const MethodResult& method(const ExperimentReport& r, const std::string& name) {
+    for (const MethodResult& m : r.methods) {
+      if (m.name == name) return m;
+    }
+    throw std::runtime_error("no method " + name);
+  }
+
+  test::TempDir temp_;
+  const fs::path root_ = temp_.path() / "exp";
+};
+
+// -- metrics.csv ------------------------------------------------------------------------------
+
+TEST_F(ExperimentReportTest, ReadsMetricsByHeaderName) {
+  const fs::path file = temp_.write("m.csv",
+                                    "mapping_ms,iteration,planning_ms,view_gain,"
+                                    "entropy_total,occupied_total,coverage_total,"
+                                    "coverage_vessel,occupied_vessel,action,render_ms\n"
+                                    "5,0,0,nan,9,1,0.1,0.2,1,turn,3\r\n"
+                                    "\n"
+                                    "6,1,7,-nan,8,2,0.2,0.3,2,planned,4\n");
+  const MetricsTable t = read_metrics_csv(file);
+  // A column beyond the contract may hold text: NaN there, not an error.
+  EXPECT_TRUE(std::isnan(t.column("action")[0]));
+  EXPECT_EQ(t.column("render_ms"), (std::vector<double>{3, 4}));
+  EXPECT_EQ(t.rows(), 2u);
+  EXPECT_EQ(t.column("mapping_ms"), (std::vector<double>{5, 6}));
+  EXPECT_EQ(t.column("planning_ms"), (std::vector<double>{0, 7}));
+  EXPECT_TRUE(std::isnan(t.column("view_gain")[1]));
+  EXPECT_EQ(t.classes_of("coverage_"), (std::vector<std::string>{"vessel"}));
+  EXPECT_EQ(t.find("nodes"), nullptr);
+}
+
+TEST_F(ExperimentReportTest, MalformedMetricsNameTheFileAndLine) {
+  const std::string header = std::string(test::kMetricsHeader) + "\n";
+  const std::string good_row = "0,0,0,1,1,1,1,1,1,1,0,1,1,0.5,0,0.1,0.5,0,10,4\n";
+  const fs::path not_number = temp_.write(
+      "a/metrics.csv", header + good_row + "1,0,0,1,1,1,abc,1,1,1,0,1,1,0.5,0,0.1,0.5,0,10,4\n");
+  std::string message = io_error_of([&] { (void)read_metrics_csv(not_number); });
+  EXPECT_NE(message.find(not_number.string() + ":3:"), std::string::npos) << message;
+  EXPECT_NE(message.find("'view_gain'"), std::string::npos) << message;
+  EXPECT_NE(message.find("'abc'"), std::string::npos) << message;
+
+  const fs::path short_row = temp_.write("b/metrics.csv", header + good_row + "1,2,3\n");
+  message = io_error_of([&] { (void)read_metrics_csv(short_row); });
+  EXPECT_NE(message.find(short_row.string() + ":3:"), std::string::npos) << message;
+  EXPECT_NE(message.find("3 fields"), std::string::npos) << message;
+
+  const fs::path backwards = temp_.write("c/metrics.csv", header + good_row + good_row);
+  message = io_error_of([&] { (void)read_metrics_csv(backwards); });
+  EXPECT_NE(message.find(backwards.string() + ":3:"), std::string::npos) << message;
+  EXPECT_NE(message.find("iteration"), std::string::npos) << message;
+
+  const fs::path no_gain = temp_.write("d/metrics.csv", "iteration,planning_ms\n0,0\n");
+  message = io_error_of([&] { (void)read_metrics_csv(no_gain); });
+  EXPECT_NE(message.find(no_gain.string() + ":1:"), std::string::npos) << message;
+
+  const fs::path empty = temp_.write("e/metrics.csv", "");
+  EXPECT_NE(io_error_of([&] { (void)read_metrics_csv(empty); }).find("empty"), std::string::npos);
+  EXPECT_NE(io_error_of([&] {
+              (void)read_metrics_csv(temp_.path() / "missing.csv");
+            }).find("missing.csv"),
+            std::string::npos);
+}
+
+TEST_F(ExperimentReportTest, SummaryWithoutAKeyNamesFileAndKey) {
+  const fs::path dir = write_run(temp_, "exp", "A", 0, metrics_csv(kSeed0),
+                                 "{\"iterations\": 3, \"termination\": \"done\"}");
+  const std::string message = io_error_of([&] { (void)load_run({"A", 0, dir}); });
+  EXPECT_NE(message.find((dir / "summary.json").string()), std::string::npos) << message;
+  EXPECT_NE(message.find("'path_length_m'"), std::string::npos) << message;
+}
+
+// -- statistics -------------------------------------------------------------------------------
+
+TEST(ExperimentStatistics, MeanSampleStdAndMedianSkipNan) {
+  const Stat s = mean_and_std({2, 4, kNan, 9});
+  EXPECT_EQ(s.n, 3u);
+  EXPECT_DOUBLE_EQ(s.mean, 5.0);
+  EXPECT_DOUBLE_EQ(s.std, std::sqrt(((9.0 + 1.0 + 16.0) / 2.0)));  // n - 1 = 2
+  EXPECT_TRUE(std::isnan(mean_and_std({7}).std));
+  EXPECT_EQ(mean_and_std({kNan}).n, 0u);
+  EXPECT_DOUBLE_EQ(median_of({5, 1, 3}), 3.0);
+  EXPECT_DOUBLE_EQ(median_of({4, 1, 3, kNan, 2}), 2.5);
+  EXPECT_TRUE(std::isnan(median_of({})));
+}
+
+// -- aggregation ------------------------------------------------------------------------------
+
+TEST_F(ExperimentReportTest, PerRunNumbersMatchHandComputedValues) {
+  write_standard_runs();
+  const RunData run = load_run({"A", 0, root_ / "runs/A/seed_0"});
+  EXPECT_EQ(run.termination, "iterations");
+  EXPECT_DOUBLE_EQ(run.path_length_m, 12.5);
+  const RunScalars s = run_scalars(run, {"sky", "floor", "vessel"}, ReportOptions{});
+  EXPECT_DOUBLE_EQ(s.planning_ms, 110.0);  // iteration 0's 0 ms left out
+  EXPECT_DOUBLE_EQ(s.mapping_ms, 160.0);
+  EXPECT_DOUBLE_EQ(s.view_gain, 2.0);
+  EXPECT_DOUBLE_EQ(s.occupied_total, 25.0);
+  EXPECT_DOUBLE_EQ(s.occupied[2], 2.5);
+  EXPECT_DOUBLE_EQ(s.occupied[1], 1.0);
+  EXPECT_DOUBLE_EQ(s.coverage[2], 0.97);  // final, from summary.json
+  EXPECT_DOUBLE_EQ(s.coverage_total, 0.6);
+  ASSERT_TRUE(s.iterations_to_target.has_value());
+  EXPECT_DOUBLE_EQ(*s.iterations_to_target, 2.0);
+  EXPECT_DOUBLE_EQ(s.best_target_coverage, 0.97);
+}
+
+TEST_F(ExperimentReportTest, MethodsAggregateMeanStdAndTheIterationTo95Percent) {
+  write_standard_runs();
+  ReportOptions options;
+  options.method_order = {"B", "A"};
+  const ExperimentReport r = collect_experiment({root_}, options);
+  ASSERT_EQ(r.methods.size(), 2u);
+  EXPECT_EQ(r.methods[0].name, "B");  // the given order, not alphabetical
+  EXPECT_EQ(r.classes, (std::vector<std::string>{"sky", "floor", "vessel"}));
+  EXPECT_TRUE(r.issues.empty());
+
+  const MethodResult& a = method(r, "A");
+  ASSERT_EQ(a.runs.size(), 2u);
+  const double sd15 = std::sqrt(2.0 * 15.0 * 15.0);  // two values 15 from their mean, n - 1 = 1
+  EXPECT_DOUBLE_EQ(a.planning_ms.mean, 125.0);
+  EXPECT_NEAR(a.planning_ms.std, sd15, 1e-9);
+  EXPECT_DOUBLE_EQ(a.mapping_ms.mean, 175.0);
+  EXPECT_NEAR(a.mapping_ms.std, sd15, 1e-9);
+  EXPECT_DOUBLE_EQ(a.view_gain.mean, 4.0);
+  EXPECT_NEAR(a.view_gain.std, std::sqrt(8.0), 1e-9);
+  EXPECT_DOUBLE_EQ(a.occupied_total.mean, 17.5);
+  EXPECT_DOUBLE_EQ(a.occupied[2].mean, 1.75);
+  EXPECT_DOUBLE_EQ(a.coverage[2].mean, (0.97 + 0.9) / 2);
+  EXPECT_NEAR(a.coverage_total.mean, 0.5, 1e-12);
+  EXPECT_EQ(a.reached_target, 1u);
+  EXPECT_DOUBLE_EQ(a.median_iterations_to_target, 2.0);
+  EXPECT_DOUBLE_EQ(a.best_target_coverage, 0.97);
+  EXPECT_EQ(a.terminations.at("iterations"), 1u);
+  EXPECT_EQ(a.terminations.at("stuck"), 1u);
+
+  const MethodResult& b = method(r, "B");
+  EXPECT_EQ(b.reached_target, 1u);
+  EXPECT_DOUBLE_EQ(b.median_iterations_to_target, 1.0);
+  EXPECT_EQ(b.planning_ms.n, 1u);
+  EXPECT_TRUE(std::isnan(b.planning_ms.std));  // one run: no spread
+}
+
+TEST_F(ExperimentReportTest, CurvesAverageEachIterationOverTheRunsThatHaveIt) {
+  write_standard_runs();
+  const ExperimentReport r = collect_experiment({root_}, {});
+  const std::vector<CurvePoint>& c = method(r, "A").curves.at("coverage_vessel");
+  ASSERT_EQ(c.size(), 4u);  // iterations 0..3; seed 1 stops at 2
+  EXPECT_EQ(c[1].runs, 2u);
+  EXPECT_DOUBLE_EQ(c[1].mean, 0.45);
+  EXPECT_DOUBLE_EQ(c[1].min, 0.4);
+  EXPECT_DOUBLE_EQ(c[1].max, 0.5);
+  EXPECT_NEAR(c[2].mean, 0.93, 1e-12);
+  EXPECT_EQ(c[3].runs, 1u);
+  EXPECT_DOUBLE_EQ(c[3].mean, 0.97);
+  const std::vector<CurvePoint>& e = method(r, "A").curves.at("entropy_total");
+  EXPECT_DOUBLE_EQ(e[0].mean, 110.0);
+  EXPECT_TRUE(method(r, "A").curves.count("coverage_total") == 1);
+}
+
+TEST_F(ExperimentReportTest, TargetNotReachedGivesTheBestFraction) {
+  write_run(temp_, "exp", "A", 1, metrics_csv(kSeed1), summary_json(0.9, 0.4));
+  const ExperimentReport r = collect_experiment({root_}, {});
+  const MethodResult& a = method(r, "A");
+  EXPECT_EQ(a.reached_target, 0u);
+  EXPECT_TRUE(std::isnan(a.median_iterations_to_target));
+  EXPECT_DOUBLE_EQ(a.best_target_coverage, 0.9);
+  const std::string md = experiment_markdown(r);
+  EXPECT_NE(md.find("| A | 1 | 0 / 1 | not reached | 0.900 |"), std::string::npos) << md;
+}
+
+TEST_F(ExperimentReportTest, IncompleteStoppedAndUnreadableRunsAreIssuesNotData) {
+  write_standard_runs();
+  write_run(temp_, "exp", "A", 2, metrics_csv(kSeed0), "");  // running
+  write_run(temp_, "exp", "A", 3, metrics_csv(kSeed0), summary_json(1, 1, "stopped"));
+  write_run(temp_, "exp", "A", 4, "iteration\n0\n", summary_json(1, 1));  // bad CSV
+  temp_.write("exp/runs/A/not_a_seed/metrics.csv", "ignored");
+  const ExperimentReport r = collect_experiment({root_}, {});
+  EXPECT_EQ(method(r, "A").runs.size(), 2u);
+  ASSERT_EQ(r.issues.size(), 3u);
+  EXPECT_EQ(r.issues[0].where.seed, 2u);
+  EXPECT_NE(r.issues[0].problem.find("no summary.json"), std::string::npos);
+  EXPECT_FALSE(r.issues[0].is_failure);
+  EXPECT_NE(r.issues[1].problem.find("stopped"), std::string::npos);
+  EXPECT_FALSE(r.issues[1].is_failure);
+  EXPECT_NE(r.issues[2].problem.find("metrics.csv:1"), std::string::npos) << r.issues[2].problem;
+  EXPECT_TRUE(r.issues[2].is_failure);
+  EXPECT_TRUE(r.has_failures());
+  EXPECT_TRUE(run_incomplete_reason(root_ / "runs/A/seed_3").has_value());
+  EXPECT_FALSE(run_incomplete_reason(root_ / "runs/A/seed_0").has_value());
+}
+
+TEST_F(ExperimentReportTest, MergedRootsTakeEachRunOnceAndPreferTheCompleteCopy) {
+  write_run(temp_, "here", "A", 0, metrics_csv(kSeed0), "");  // unfinished copy
+  write_run(temp_, "there", "A", 0, metrics_csv(kSeed0), summary_json(0.97, 0.6));
+  write_run(temp_, "there", "A", 1, metrics_csv(kSeed1), summary_json(0.9, 0.4));
+  write_run(temp_, "elsewhere", "A", 1, metrics_csv(kSeed0), summary_json(0.97, 0.6));
+  const std::vector<RunLocation> runs =
+      find_runs({temp_.path() / "here", temp_.path() / "there", temp_.path() / "elsewhere",
+                 temp_.path() / "does_not_exist"});
+  ASSERT_EQ(runs.size(), 2u);
+  EXPECT_EQ(runs[0].dir, temp_.path() / "there/runs/A/seed_0");
+  EXPECT_EQ(runs[1].dir, temp_.path() / "there/runs/A/seed_1");  // first complete one wins
+}
+
+TEST_F(ExperimentReportTest, AddIssueReplacesTheIssueOfTheSameRun) {
+  ExperimentReport r;
+  add_issue(r, {{"A", 0, "/x/runs/A/seed_0"}, "no summary.json", false});
+  add_issue(r, {{"A", 0, "/x/runs/A/seed_0"}, "failed: exit status 1", true});
+  ASSERT_EQ(r.issues.size(), 1u);
+  EXPECT_TRUE(r.issues[0].is_failure);
+}
+
+// -- files ------------------------------------------------------------------------------------
+
+TEST_F(ExperimentReportTest, WritesMarkdownTablesAndPlots) {
+  write_standard_runs();
+  ReportOptions options;
+  options.method_order = {"A", "B"};
+  const ExperimentReport r = collect_experiment({root_}, options);
+  const fs::path out = temp_.path() / "report";
+  write_experiment_report(out, r);
+  for (const char* name :
+       {"experiment.md", "runs.csv", "timing.csv", "gain.csv", "occupancy.csv", "coverage.csv",
+        "target_coverage.csv", "curves.csv", "coverage_sky.png", "coverage_floor.png",
+        "coverage_vessel.png", "coverage_total.png", "entropy.png"}) {
+    EXPECT_TRUE(fs::is_regular_file(out / name)) << name;
+  }
+  const std::string md = read(out / "experiment.md");
+  EXPECT_NE(md.find("| A | 2 | 125.0 ± 21.2 | 175.0 ± 21.2 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| B | 1 | 10.0 | 20.0 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("170.2 ms"), std::string::npos);
+  EXPECT_NE(md.find("101.5 ms"), std::string::npos);
+  EXPECT_NE(md.find("| A | 2 | 1 / 2 | 2.0 | 0.970 |"), std::string::npos) << md;
+  const std::string timing = read(out / "timing.csv");
+  EXPECT_EQ(timing.substr(0, timing.find('\n')),
+            "method,runs,planning_ms_mean,planning_ms_std,mapping_ms_mean,mapping_ms_std");
+  EXPECT_NE(timing.find("\nA,2,125,21.21320343559"), std::string::npos) << timing;
+  EXPECT_NE(timing.find("\nB,1,10,nan,20,nan"), std::string::npos) << timing;
+  const std::string curves = read(out / "curves.csv");
+  EXPECT_NE(curves.find("\nA,coverage_vessel,1,2,0.45,0.4,0.5\n"), std::string::npos) << curves;
+  const std::string runs = read(out / "runs.csv");
+  EXPECT_NE(runs.find("\nA,1,stuck,2,12.5,140,190,6,10,"), std::string::npos) << runs;
+}
+
+TEST_F(ExperimentReportTest, EmptyExperimentStillWritesAReport) {
+  const fs::path out = temp_.path() / "empty";
+  write_experiment_report(out, collect_experiment({out}, {}));
+  EXPECT_NE(read(out / "experiment.md").find("No complete runs"), std::string::npos);
+  EXPECT_TRUE(fs::is_regular_file(out / "coverage_total.png"));
+  EXPECT_TRUE(fs::is_regular_file(out / "entropy.png"));
+}
+
+}  // namespace
+}  // namespace semex::app

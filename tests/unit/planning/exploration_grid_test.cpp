@@ -1,0 +1,159 @@
+// The planner's dense grid: alignment with the octree's voxels, states, incremental refresh
+// against a full rebuild, flown cells and the semantic prior.
+#include "semex/planning/exploration_grid.hpp"
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "planning_maps.hpp"
+#include "semex/mapping/sensor_model.hpp"
+#include "semex/metrics/map_statistics.hpp"
+
+namespace semex {
+namespace {
+
+using test::kRes;
+
+ExplorationGrid make_grid(GainKind kind = GainKind::kBircher, int prior_radius = 1) {
+  return ExplorationGrid({0, 0, 0}, {5, 4, 3}, kRes, 0.7,
+                         VoxelGainModel(kind, {0.1, 0.1, 0.6, 0.1, 0.1}), prior_radius);
+}
+
+TEST(ExplorationGridTest, CellsAreTheTreeVoxelsWithCentresInTheBox) {
+  const ExplorationGrid g = make_grid();
+  EXPECT_EQ(g.dims(), Eigen::Vector3i(10, 8, 6));
+  EXPECT_EQ(g.cell_count(), 480u);
+  EXPECT_TRUE(g.origin().isApprox(Eigen::Vector3d::Zero()));
+  Eigen::Vector3i c;
+  ASSERT_TRUE(g.cell_of({1.26, 0.1, 2.99}, c));
+  EXPECT_EQ(c, Eigen::Vector3i(2, 0, 5));
+  EXPECT_TRUE(g.centre_of(c).isApprox(Eigen::Vector3d(1.25, 0.25, 2.75)));
+  EXPECT_FALSE(g.cell_of({5.01, 1, 1}, c));
+  EXPECT_FALSE(g.cell_of({NAN, 1, 1}, c));
+  // The default shipyard at 0.4 m: 145 / 0.4 = 362.5 -> centres 0.2 ... 144.6 (363 cells).
+  const ExplorationGrid yard({0, 0, 0}, {145, 30, 8}, 0.4, 0.7,
+                             VoxelGainModel(GainKind::kBircher, {0.5, 0.5}), 0);
+  EXPECT_EQ(yard.dims(), Eigen::Vector3i(363, 75, 20));
+}
+
+TEST(ExplorationGridTest, RejectsBadBoxes) {
+  const VoxelGainModel m(GainKind::kBircher, {0.5, 0.5});
+  EXPECT_THROW(ExplorationGrid({0, 0, 0}, {0.1, 1, 1}, kRes, 0.7, m, 0), std::invalid_argument);
+  EXPECT_THROW(ExplorationGrid({0, 0, 0}, {NAN, 1, 1}, kRes, 0.7, m, 0), std::invalid_argument);
+  EXPECT_THROW(ExplorationGrid({0, 0, 0}, {1, 1, 1}, 0.0, 0.7, m, 0), std::invalid_argument);
+  EXPECT_THROW(ExplorationGrid({0, 0, 0}, {1, 1, 1}, kRes, 1.0, m, 0), std::invalid_argument);
+  EXPECT_THROW(ExplorationGrid({0, 0, 0}, {1e6, 1, 1}, 0.01, 0.7, m, 0), std::invalid_argument);
+}
+
+TEST(ExplorationGridTest, RebuildReadsStatesAndGains) {
+  auto tree = test::empty_tree();
+  test::set_free_box(*tree, {0.25, 0.25, 0.25}, {1.75, 1.75, 1.75});
+  test::set_occupied(*tree, {2.25, 0.25, 0.25});
+  tree->updateNode(test::key_at({3.25, 0.25, 0.25}), 0.4f);  // p = 0.599: likely, not occupied
+  ExplorationGrid g = make_grid();
+  g.rebuild(*tree);
+  EXPECT_EQ(g.known_count(), 64u + 2u);
+  const std::size_t free_cell = g.index({1, 1, 1});
+  const std::size_t occupied = g.index({4, 0, 0});
+  const std::size_t likely = g.index({6, 0, 0});
+  const std::size_t unknown = g.index({9, 7, 5});
+  EXPECT_TRUE(g.known(free_cell));
+  EXPECT_FALSE(g.blocks_sight(free_cell));
+  EXPECT_FALSE(g.blocks_flight(free_cell, true));
+  EXPECT_TRUE(g.blocks_sight(occupied));
+  EXPECT_TRUE(g.blocks_flight(occupied, false));
+  EXPECT_FALSE(g.blocks_sight(likely));
+  EXPECT_TRUE(g.blocks_flight(likely, false));
+  EXPECT_FALSE(g.known(unknown));
+  EXPECT_TRUE(g.blocks_flight(unknown, true));
+  EXPECT_FALSE(g.blocks_flight(unknown, false));
+  EXPECT_FLOAT_EQ(g.gain(unknown), 1.0f);  // bircher
+  EXPECT_FLOAT_EQ(g.gain(free_cell), 0.0f);
+}
+
+TEST(ExplorationGridTest, PrunedLeavesFillEveryCellTheyCover) {
+  auto tree = test::empty_tree();
+  // A 2 x 2 x 2 block aligned on a depth-15 node: OctoMap prunes it into one leaf.
+  test::set_free_box(*tree, {0.25, 0.25, 0.25}, {0.75, 0.75, 0.75});
+  tree->prune();
+  ExplorationGrid g = make_grid(GainKind::kOccupancy);
+  g.rebuild(*tree);
+  EXPECT_EQ(g.known_count(), 8u);
+  EXPECT_TRUE(g.known(g.index({1, 1, 1})));
+  EXPECT_FALSE(g.known(g.index({2, 1, 1})));
+}
+
+TEST(ExplorationGridTest, RefreshFromFusionUpdatesEqualsRebuild) {
+  auto tree = test::empty_tree();
+  ExplorationGrid incremental = make_grid(GainKind::kSemanticPrior, 1);
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (int round = 0; round < 5; ++round) {
+    std::vector<VoxelUpdate> updates;
+    for (int i = 0; i < 60; ++i) {
+      const Eigen::Vector3d p(u(rng) * 5.0, u(rng) * 4.0, u(rng) * 3.0);
+      const octomap::OcTreeKey k = test::key_at(p);
+      if (u(rng) < 0.5) {
+        test::set_occupied(*tree, p,
+                           {0.1f, 0.1f, static_cast<float>(0.2 + 0.6 * u(rng)), 0.1f, 0.1f});
+      } else {
+        tree->updateNode(k, -0.4f);
+      }
+      updates.push_back({morton_code(k), 0.0f, -1});
+    }
+    std::sort(updates.begin(), updates.end(),
+              [](const VoxelUpdate& a, const VoxelUpdate& b) { return a.morton < b.morton; });
+    incremental.refresh(*tree, updates);
+  }
+  ExplorationGrid full = make_grid(GainKind::kSemanticPrior, 1);
+  full.rebuild(*tree);
+  ASSERT_EQ(incremental.known_count(), full.known_count());
+  for (std::size_t i = 0; i < full.cell_count(); ++i) {
+    ASSERT_EQ(incremental.known(i), full.known(i)) << i;
+    ASSERT_EQ(incremental.blocks_sight(i), full.blocks_sight(i)) << i;
+    // The prior skips relevance changes below 1e-3: gains agree to that.
+    ASSERT_NEAR(incremental.gain(i), full.gain(i), 2e-3) << i;
+  }
+}
+
+TEST(ExplorationGridTest, FlownCellsAreFreeForFlightUnlessOccupied) {
+  auto tree = test::empty_tree();
+  test::set_occupied(*tree, {2.25, 2.25, 1.25});
+  ExplorationGrid g = make_grid();
+  g.rebuild(*tree);
+  g.mark_flown({2.0, 2.0, 1.5}, {0.3, 0.3, 0.15});  // x, y in [1.7, 2.3]: cells 3-4; z cell 2-3
+  EXPECT_FALSE(g.blocks_flight(g.index({3, 3, 2}), true));
+  EXPECT_FALSE(g.blocks_flight(g.index({3, 4, 3}), true));
+  EXPECT_TRUE(g.blocks_flight(g.index({4, 4, 2}), true));  // the occupied voxel
+  EXPECT_TRUE(g.blocks_flight(g.index({5, 4, 2}), true));  // not flown, unknown
+  EXPECT_FALSE(g.known(g.index({3, 3, 2})));               // flown is not observed
+  // A noise hit (0.5 < p < P_occ) blocks flight, except where the vehicle has been.
+  tree->updateNode(test::key_at({1.75, 1.75, 1.25}), 0.4f);
+  tree->updateNode(test::key_at({0.25, 0.25, 0.25}), 0.4f);
+  g.refresh(*tree,
+            std::vector<VoxelUpdate>{{morton_code(test::key_at({0.25, 0.25, 0.25})), 0, -1},
+                                     {morton_code(test::key_at({1.75, 1.75, 1.25})), 0, -1}});
+  EXPECT_FALSE(g.blocks_flight(g.index({3, 3, 2}), true));
+  EXPECT_TRUE(g.blocks_flight(g.index({0, 0, 0}), true));
+}
+
+TEST(ExplorationGridTest, SemanticPriorIsTheMeanRelevanceOfOccupiedNeighbours) {
+  auto tree = test::empty_tree();
+  // rho(vessel-certain) = 5 * (0.6 * 0.96 + 0.1 * 0.04) = 5 * 0.58 = 2.9
+  test::set_occupied(*tree, {2.25, 2.25, 1.25}, {0.01f, 0.01f, 0.96f, 0.01f, 0.01f});
+  // rho(wall-certain) = 5 * (0.1 * 0.96 + 0.6 * 0.01 + 0.1 * 0.03) = 5 * 0.105 = 0.525
+  test::set_occupied(*tree, {2.75, 2.25, 1.25}, {0.01f, 0.01f, 0.01f, 0.96f, 0.01f});
+  ExplorationGrid g = make_grid(GainKind::kSemanticPrior, 1);
+  g.rebuild(*tree);
+  EXPECT_NEAR(g.gain(g.index({3, 4, 2})), 2.9, 1e-3);                  // next to the hull only
+  EXPECT_NEAR(g.gain(g.index({4, 5, 3})), (2.9 + 0.525) / 2.0, 1e-3);  // next to both
+  EXPECT_NEAR(g.gain(g.index({6, 4, 2})), 0.525, 1e-3);                // next to the wall only
+  EXPECT_NEAR(g.gain(g.index({8, 4, 2})), 1.0, 1e-6);                  // no neighbours
+  // The occupied voxel itself: H(p) / ln 2 * own rho.
+  const double p = probability_of_log_odds(2.0);
+  EXPECT_NEAR(g.gain(g.index({4, 4, 2})), occupancy_entropy(p) / std::log(2.0) * 2.9, 1e-3);
+}
+
+}  // namespace
+}  // namespace semex

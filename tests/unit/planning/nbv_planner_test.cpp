@@ -1,0 +1,222 @@
+// The RRT next-best-view planner on hand-made maps: bounds and collision rules, the
+// degressive gain, best-branch reuse, done / stuck outcomes, determinism.
+#include "semex/planning/nbv_planner.hpp"
+
+#include <gtest/gtest.h>
+#include <tbb/global_control.h>
+
+#include <cmath>
+
+#include "planning_maps.hpp"
+#include "semex/core/camera_config.hpp"
+#include "semex/core/errors.hpp"
+
+namespace semex {
+namespace {
+
+using test::kRes;
+
+ViewFrustum test_frustum() {
+  const PinholeCamera cam = PinholeCamera::from_hfov(512, 288, 90.0, 0.3, 10.0);
+  Eigen::Isometry3d T_B_C = Eigen::Isometry3d::Identity();
+  T_B_C.linear() = R_body_optical();
+  return ViewFrustum::of_camera(cam, T_B_C, 4.0);
+}
+
+PlannerConfig test_config() {
+  PlannerConfig c;
+  c.gain = GainKind::kBircher;
+  c.class_weights = {0.2, 0.2, 0.2, 0.2, 0.2};
+  c.bounds_min = {0.5, 0.5, 0.5};
+  c.bounds_max = {19.5, 9.5, 4.5};
+  c.extension_range = 1.0;
+  c.initial_nodes = 20;
+  c.max_nodes = 200;
+  c.gain_range = 4.0;
+  c.gain_threshold = 2.0;
+  return c;
+}
+
+const Eigen::Vector3d kBody{0.3, 0.3, 0.15};
+
+// A 20 x 10 x 5 m world: the part x < 10 is known free, the rest unknown.
+struct HalfKnown {
+  std::unique_ptr<SemanticOcTree> tree = test::empty_tree();
+  ExplorationGrid grid{{0, 0, 0},
+                       {20, 10, 5},
+                       kRes,
+                       0.7,
+                       VoxelGainModel(GainKind::kBircher, {0.2, 0.2, 0.2, 0.2, 0.2}),
+                       0};
+  explicit HalfKnown(double known_until = 10.0) {
+    test::set_free_box(*tree, {0.25, 0.25, 0.25}, {known_until - 0.25, 9.75, 4.75});
+    grid.rebuild(*tree);
+  }
+};
+
+TEST(NbvPlannerTest, CollisionBoxContainsTheBodyAtEveryYaw) {
+  const NbvPlanner p(test_config(), test_frustum(), kBody, 1);
+  EXPECT_NEAR(p.check_half_extents().x(), std::hypot(0.3, 0.3), 1e-12);
+  EXPECT_NEAR(p.check_half_extents().z(), 0.15, 1e-12);
+}
+
+TEST(NbvPlannerTest, EdgesMustStayInKnownFreeSpaceAndInsideTheBounds) {
+  HalfKnown m;
+  const NbvPlanner p(test_config(), test_frustum(), kBody, 1);
+  EXPECT_TRUE(p.edge_is_free(m.grid, {2, 5, 2}, {8, 5, 2}));
+  EXPECT_FALSE(p.edge_is_free(m.grid, {8, 5, 2}, {11, 5, 2}));  // into unknown space
+  // The box reaches 0.42 m beyond the centre: x = 9.5 touches the unknown cell at 10.
+  EXPECT_TRUE(p.edge_is_free(m.grid, {8, 5, 2}, {9.5, 5, 2}));
+  EXPECT_FALSE(p.edge_is_free(m.grid, {8, 5, 2}, {9.7, 5, 2}));
+  EXPECT_FALSE(p.edge_is_free(m.grid, {2, 5, 2}, {2, 5, 0.2}));  // below the bounds
+  EXPECT_FALSE(p.edge_is_free(m.grid, {2, 5, 2}, {2, 5, NAN}));
+  // An occupied voxel on the way.
+  test::set_occupied(*m.tree, {5.25, 5.25, 2.25});
+  m.grid.rebuild(*m.tree);
+  EXPECT_FALSE(p.edge_is_free(m.grid, {2, 5, 2}, {8, 5, 2}));
+  EXPECT_TRUE(p.edge_is_free(m.grid, {2, 3, 2}, {8, 3, 2}));
+}
+
+TEST(NbvPlannerTest, UnknownSpaceIsFlyableOnlyWhenConfigured) {
+  HalfKnown m;
+  PlannerConfig c = test_config();
+  c.unknown_is_obstacle = false;
+  const NbvPlanner p(c, test_frustum(), kBody, 1);
+  EXPECT_TRUE(p.edge_is_free(m.grid, {8, 5, 2}, {11, 5, 2}));
+}
+
+TEST(NbvPlannerTest, FlownCellsAreFlyable) {
+  HalfKnown m;
+  const NbvPlanner p(test_config(), test_frustum(), kBody, 1);
+  EXPECT_FALSE(p.box_is_free(m.grid, {10.5, 5, 2}));
+  m.grid.mark_flown({10.5, 5, 2}, p.check_half_extents());
+  EXPECT_TRUE(p.box_is_free(m.grid, {10.5, 5, 2}));
+}
+
+TEST(NbvPlannerTest, PlansTowardsTheUnknownWithDegressiveBranchGains) {
+  HalfKnown m;
+  NbvPlanner p(test_config(), test_frustum(), kBody, 3);
+  const PlanResult r = p.plan(m.grid, {7.0, 5.0, 2.5}, 0.0);
+  ASSERT_EQ(r.status, PlanStatus::kPlanned);
+  ASSERT_FALSE(r.branch.empty());
+  EXPECT_GT(r.max_view_gain, 2.0);
+  // G(n) = G(parent) + gain(n) * exp(-0.5 * cost(n)) for every node, and the best node wins.
+  double best = 0.0;
+  for (std::size_t i = 1; i < r.tree.size(); ++i) {
+    const PlannerNode& n = r.tree[i];
+    const PlannerNode& parent = r.tree[static_cast<std::size_t>(n.parent)];
+    ASSERT_NEAR(n.cost, parent.cost + (n.position - parent.position).norm(), 1e-9);
+    ASSERT_LE((n.position - parent.position).norm(), 1.0 + 1e-9);  // extension range
+    ASSERT_NEAR(n.gain, parent.gain + n.view_gain * std::exp(-0.5 * n.cost), 1e-9);
+    best = std::max(best, n.gain);
+  }
+  EXPECT_DOUBLE_EQ(r.best_gain, best);
+  // Every node is inside the bounds with a collision-free edge to its parent.
+  for (std::size_t i = 1; i < r.tree.size(); ++i) {
+    const PlannerNode& n = r.tree[i];
+    EXPECT_TRUE(
+        p.edge_is_free(m.grid, r.tree[static_cast<std::size_t>(n.parent)].position, n.position));
+  }
+  EXPECT_TRUE(r.next.position.isApprox(r.branch.front().position));
+  EXPECT_GT(r.nodes, 1u);
+}
+
+TEST(NbvPlannerTest, KeepsTheRestOfTheBestBranchToSeedTheNextTree) {
+  HalfKnown m;
+  NbvPlanner p(test_config(), test_frustum(), kBody, 5);
+  const PlanResult first = p.plan(m.grid, {2.0, 5.0, 2.5}, 0.0);
+  ASSERT_EQ(first.status, PlanStatus::kPlanned);
+  ASSERT_GE(first.branch.size(), 2u);
+  ASSERT_EQ(p.kept_branch().size(), first.branch.size() - 1);
+  const std::vector<Waypoint> kept = p.kept_branch();
+  const PlanResult second = p.plan(m.grid, first.next.position, first.next.yaw);
+  EXPECT_EQ(second.seeded, kept.size());
+  for (std::size_t i = 0; i < kept.size(); ++i) {
+    EXPECT_TRUE(second.tree[i + 1].position.isApprox(kept[i].position));
+    EXPECT_EQ(second.tree[i + 1].parent, static_cast<int>(i));
+  }
+}
+
+TEST(NbvPlannerTest, KeptBranchIsCutWhereTheMapNowBlocksIt) {
+  HalfKnown m;
+  NbvPlanner p(test_config(), test_frustum(), kBody, 5);
+  const PlanResult first = p.plan(m.grid, {2.0, 5.0, 2.5}, 0.0);
+  ASSERT_GE(first.branch.size(), 2u);
+  // An obstacle fills the space around the second branch node.
+  const Eigen::Vector3d blocked = first.branch[1].position;
+  for (double dx = -0.5; dx <= 0.5; dx += kRes) {
+    for (double dy = -0.5; dy <= 0.5; dy += kRes) {
+      for (double dz = -0.5; dz <= 0.5; dz += kRes) {
+        test::set_occupied(*m.tree, blocked + Eigen::Vector3d(dx, dy, dz));
+      }
+    }
+  }
+  m.grid.rebuild(*m.tree);
+  const PlanResult second = p.plan(m.grid, first.next.position, first.next.yaw);
+  EXPECT_EQ(second.seeded, 0u);
+}
+
+TEST(NbvPlannerTest, FullyKnownMapIsDone) {
+  HalfKnown m(20.0);
+  NbvPlanner p(test_config(), test_frustum(), kBody, 1);
+  const PlanResult r = p.plan(m.grid, {5.0, 5.0, 2.5}, 0.0);
+  EXPECT_EQ(r.status, PlanStatus::kDone);
+  EXPECT_LE(r.max_view_gain, 2.0);
+  EXPECT_TRUE(r.branch.empty());
+  EXPECT_GE(r.nodes, 200u);  // it grew to the cutoff before concluding
+}
+
+TEST(NbvPlannerTest, BoxedInByUnknownSpaceIsStuckAndEnds) {
+  auto tree = test::empty_tree();
+  ExplorationGrid grid({0, 0, 0}, {20, 10, 5}, kRes, 0.7,
+                       VoxelGainModel(GainKind::kBircher, {0.2, 0.2, 0.2, 0.2, 0.2}), 0);
+  grid.rebuild(*tree);
+  NbvPlanner p(test_config(), test_frustum(), kBody, 1);
+  const PlanResult r = p.plan(grid, {5.0, 5.0, 2.5}, 0.0);
+  EXPECT_EQ(r.status, PlanStatus::kStuck);
+  EXPECT_EQ(r.nodes, 1u);
+  EXPECT_EQ(r.samples, 20u * 200u);  // bounded: a stuck plan never hangs
+}
+
+TEST(NbvPlannerTest, SameSeedSameTreeWhateverTheThreadCount) {
+  HalfKnown m;
+  auto plan_with = [&](int threads) {
+    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
+    NbvPlanner p(test_config(), test_frustum(), kBody, 11);
+    return p.plan(m.grid, {3.0, 5.0, 2.5}, 0.3);
+  };
+  const PlanResult a = plan_with(1);
+  const PlanResult b = plan_with(2);
+  ASSERT_EQ(a.tree.size(), b.tree.size());
+  for (std::size_t i = 0; i < a.tree.size(); ++i) {
+    EXPECT_EQ(a.tree[i].position, b.tree[i].position);
+    EXPECT_EQ(a.tree[i].yaw, b.tree[i].yaw);
+    EXPECT_EQ(a.tree[i].view_gain, b.tree[i].view_gain);
+  }
+  NbvPlanner other(test_config(), test_frustum(), kBody, 12);
+  EXPECT_NE(other.plan(m.grid, {3.0, 5.0, 2.5}, 0.3).tree[1].position, a.tree[1].position);
+}
+
+TEST(NbvPlannerTest, BestSectorYawFacesTheUnknown) {
+  HalfKnown m;
+  PlannerConfig c = test_config();
+  c.yaw_mode = YawMode::kBestSector;
+  c.yaw_sectors = 8;
+  NbvPlanner p(c, test_frustum(), kBody, 2);
+  const PlanResult r = p.plan(m.grid, {8.0, 5.0, 2.5}, 3.0);
+  ASSERT_EQ(r.status, PlanStatus::kPlanned);
+  // The unknown half lies at +x: the chosen view looks within 45 degrees of it.
+  EXPECT_LE(std::fabs(r.next.yaw), M_PI / 4 + 1e-9);
+}
+
+TEST(NbvPlannerTest, RejectsBadConfig) {
+  PlannerConfig c = test_config();
+  c.class_weights = {0.5, 0.6};
+  EXPECT_THROW(NbvPlanner(c, test_frustum(), kBody, 1), InvalidField);
+  c = test_config();
+  c.max_nodes = 5;
+  EXPECT_THROW(NbvPlanner(c, test_frustum(), kBody, 1), InvalidField);
+}
+
+}  // namespace
+}  // namespace semex

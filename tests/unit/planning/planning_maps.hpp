@@ -1,0 +1,52 @@
+#pragma once
+// Hand-made maps for the planner tests: a semantic octree with chosen voxels free or
+// occupied (with a class), and the planner's grid over it.
+
+#include <Eigen/Core>
+#include <memory>
+#include <stdexcept>
+
+#include "semex/mapping/map_fuser.hpp"
+#include "semex/mapping/voxel_key.hpp"
+#include "semex/planning/exploration_grid.hpp"
+#include "support/class_log_probs.hpp"
+
+namespace semex::test {
+
+inline constexpr double kRes = 0.5;  // exact in binary: cell boundaries at k / 2
+
+[[nodiscard]] inline std::unique_ptr<SemanticOcTree> empty_tree(int classes = 5) {
+  MappingConfig c;
+  c.resolution = kRes;
+  return make_semantic_octree(c, classes);
+}
+
+[[nodiscard]] inline octomap::OcTreeKey key_at(const Eigen::Vector3d& p) {
+  octomap::OcTreeKey k;
+  if (!VoxelGrid(kRes).point_to_key(p.x(), p.y(), p.z(), k)) throw std::out_of_range("key_at");
+  return k;
+}
+
+// Every voxel whose centre lies in [lo, hi] becomes free (log-odds -2).
+inline void set_free_box(SemanticOcTree& tree, const Eigen::Vector3d& lo,
+                         const Eigen::Vector3d& hi) {
+  for (double z = lo.z(); z <= hi.z() + 1e-9; z += kRes) {
+    for (double y = lo.y(); y <= hi.y() + 1e-9; y += kRes) {
+      for (double x = lo.x(); x <= hi.x() + 1e-9; x += kRes) {
+        tree.updateNode(key_at({x, y, z}), -2.0f);
+      }
+    }
+  }
+}
+
+// The voxel at p becomes occupied (log-odds +2) with the class distribution `probs`.
+inline void set_occupied(SemanticOcTree& tree, const Eigen::Vector3d& p,
+                         std::initializer_list<float> probs = {0.1f, 0.1f, 0.6f, 0.1f, 0.1f}) {
+  const octomap::OcTreeKey k = key_at(p);
+  SemanticOcTreeNode* n = tree.search(k);
+  const float current = n != nullptr ? n->getLogOdds() : 0.0f;
+  tree.updateNode(k, 2.0f - current);
+  (void)tree.integrate_class_log_likelihood(k, log_of(probs));
+}
+
+}  // namespace semex::test
