@@ -6,10 +6,11 @@ planner:
   # (without it: the scene's default_viewpoint, by the vessel's stern quarter).
   iterations: 300
   # Per-voxel information gain: bircher (unknown voxels), occupancy (entropy),
-  # semantic (the paper: H_o * sum_k w_k H_s,k) or semantic_prior (ours: semantic entropy
-  # times the expected relevance of the voxel's class, with a prior from its neighbours
-  # for voxels never observed, so it can prefer unseen parts of the classes weighted up).
-  gain: semantic
+  # semantic (the paper: H_o * sum_k w_k H_s,k) or semantic_prior (ours, the default: the
+  # occupancy entropy a view can still remove, times the expected relevance of the voxel's
+  # class, with a prior from its neighbours for voxels never observed, so it prefers
+  # unseen parts of the classes weighted up; see include/semex/planning/information_gain.hpp).
+  gain: semantic_prior
   # One weight per class of classes.yaml (sky, floor, vessel, harbor_wall, unknown); sum 1.
   class_weights: [0.1, 0.1, 0.6, 0.1, 0.1]
   # Where the vehicle's centre may fly (m); inside the workspace, clear of floor and walls

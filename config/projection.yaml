@@ -3,5 +3,9 @@
 projection:
   pixel_stride: 1              # use every n-th pixel in u and v; 1 = every pixel, in [1, 64]
   downsample_voxel: 0.0        # m; merge returns in one world voxel (centroid, geometric-mean classes); 0 = off
-  no_return_as_free: false     # no-return pixels (depth 0, NaN, +inf) clear free space up to max_range
+  # No-return pixels (depth 0, NaN, +inf) clear free space up to max_range. On for the
+  # simulator, where no return means sky or a surface beyond max_range: without it the
+  # space towards the sky is never observed and stays unknown (and unflyable) forever.
+  # Turn it off for a sensor that also loses returns on dark or specular surfaces.
+  no_return_as_free: true
   probability_tolerance: 0.001 # largest |sum of the class planes - 1| at a pixel before the frame is rejected

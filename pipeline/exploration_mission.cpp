@@ -40,7 +40,8 @@ ExplorationGrid make_grid(const MissionConfig& c) {
   const Aabb& ws = c.scene.workspace;
   return ExplorationGrid(ws.min.cast<double>(), ws.max.cast<double>(), c.mapping.resolution,
                          c.mapping.occupied_threshold,
-                         VoxelGainModel(c.planner.gain, c.planner.class_weights),
+                         VoxelGainModel(c.planner.gain, c.planner.class_weights,
+                                        c.mapping.clamp_min, c.mapping.clamp_max),
                          c.planner.prior_radius);
 }
 

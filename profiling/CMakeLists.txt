@@ -6,3 +6,7 @@ target_link_libraries(semex_bench_render PRIVATE semex_pipeline)
 add_executable(semex_bench_map bench_map.cpp)
 target_compile_options(semex_bench_map PRIVATE ${SEMEX_WARNINGS})
 target_link_libraries(semex_bench_map PRIVATE semex_pipeline)
+
+add_executable(semex_bench_plan bench_plan.cpp)
+target_compile_options(semex_bench_plan PRIVATE ${SEMEX_WARNINGS})
+target_link_libraries(semex_bench_plan PRIVATE semex_pipeline)

@@ -51,4 +51,9 @@ AppConfig load_app_config(const std::filesystem::path& file,
   return c;
 }
 
+MissionConfig mission_config(const AppConfig& c) {
+  return {c.classes,    c.camera,  c.vehicle, c.scene,    c.segmentation,
+          c.projection, c.mapping, c.planner, c.sky_class};
+}
+
 }  // namespace semex::app

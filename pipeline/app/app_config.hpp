@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "pipeline/exploration_mission.hpp"
 #include "semex/core/camera_config.hpp"
 #include "semex/core/class_set.hpp"
 #include "semex/core/config/config_document.hpp"
@@ -40,5 +41,8 @@ struct AppConfig {
 // Throws ConfigError (file + key path) on any problem.
 [[nodiscard]] AppConfig load_app_config(const std::filesystem::path& file,
                                         const std::vector<std::string>& assignments);
+
+// The component configurations the exploration mission takes.
+[[nodiscard]] MissionConfig mission_config(const AppConfig& config);
 
 }  // namespace semex::app

@@ -21,11 +21,6 @@ struct RunOptions {
   std::uint64_t seed = 0;
 };
 
-MissionConfig mission_config(const AppConfig& c) {
-  return {c.classes,    c.camera,  c.vehicle, c.scene,    c.segmentation,
-          c.projection, c.mapping, c.planner, c.sky_class};
-}
-
 std::size_t class_index(const ClassSet& classes, const char* name) {
   const auto id = classes.find(name);
   return id ? static_cast<std::size_t>(*id) : 0;

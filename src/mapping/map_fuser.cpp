@@ -239,6 +239,10 @@ struct MapFuser::Scratch {
   tbb::enumerable_thread_specific<detail::VoxelBitSet> thread_free;
   detail::VoxelBitSet free_set;
   detail::VoxelBitSet endpoint_set;
+  // Free rays, one per distinct end voxel (as for endpoints): a sky of no-return pixels
+  // ends in ~1,500 voxels at 10 m, not 40,000 rays.
+  detail::VoxelBitSet free_end_set;
+  std::vector<octomap::OcTreeKey> free_ends;
   std::vector<std::pair<std::uint64_t, std::uint32_t>> block_order;
   // The prepared frame.
   std::vector<VoxelUpdate> updates;
@@ -316,13 +320,13 @@ FusionResult MapFuser::prepare(const SemanticCloud& cloud) {
     box.add(s.chunks[c].box);
     stats.points_outside_map += s.chunks[c].outside;
   }
-  std::size_t free_rays_outside = 0;
+  stats.free_rays = cloud.free_ray_ends.size();
   for (const Eigen::Vector3f& e : cloud.free_ray_ends) {
     octomap::OcTreeKey k;
     if (grid.point_to_key(e.x(), e.y(), e.z(), k)) {
       box.add(k);
     } else {
-      ++free_rays_outside;
+      ++stats.free_rays_outside_map;
     }
   }
   box.pad();
@@ -337,6 +341,17 @@ FusionResult MapFuser::prepare(const SemanticCloud& cloud) {
   }
   s.window.reset(box.lo, box.hi);
   stats.window_voxels = s.window.num_voxels();
+  s.free_ends.clear();
+  s.free_end_set.resize(s.window.num_blocks());
+  for (const Eigen::Vector3f& e : cloud.free_ray_ends) {
+    octomap::OcTreeKey k;
+    if (!grid.point_to_key(e.x(), e.y(), e.z(), k) || !s.window.contains(k)) continue;
+    const std::uint32_t v = s.window.index(k);
+    if (s.free_end_set.contains(v)) continue;
+    s.free_end_set.insert(v);
+    s.free_ends.push_back(k);
+  }
+  s.free_end_set.clear();
   stats.keys_ns = elapsed_ns(t);
 
   // 2. Endpoint voxels: the runs of all chunks, in chunk order, merged by voxel.
@@ -374,7 +389,7 @@ FusionResult MapFuser::prepare(const SemanticCloud& cloud) {
 
   // 3. Rays, in parallel, into per-thread bit sets on the window.
   t = Clock::now();
-  const std::size_t num_free_rays = cloud.free_ray_ends.size();
+  const std::size_t num_free_rays = s.free_ends.size();
   const std::size_t num_rays = s.endpoints.size() + num_free_rays;
   stats.rays = num_rays;
   const std::size_t window_blocks = s.window.num_blocks();
@@ -392,10 +407,9 @@ FusionResult MapFuser::prepare(const SemanticCloud& cloud) {
                           for (int d = 0; d < 3; ++d)
                             end[d] = static_cast<float>(grid.key_to_coord(k[d]));
                         } else {
-                          const Eigen::Vector3f& e = cloud.free_ray_ends[i - s.endpoints.size()];
-                          end[0] = e.x();
-                          end[1] = e.y();
-                          end[2] = e.z();
+                          const octomap::OcTreeKey& k = s.free_ends[i - s.endpoints.size()];
+                          for (int d = 0; d < 3; ++d)
+                            end[d] = static_cast<float>(grid.key_to_coord(k[d]));
                         }
                         (void)for_each_ray_key(grid, origin, end, mark);
                       }

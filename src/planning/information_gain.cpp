@@ -27,8 +27,14 @@ double class_relevance(std::span<const float> probabilities, std::span<const dou
   return static_cast<double>(weights.size()) * r;
 }
 
-VoxelGainModel::VoxelGainModel(GainKind kind, std::vector<double> weights)
-    : kind_(kind), weights_(std::move(weights)) {
+VoxelGainModel::VoxelGainModel(GainKind kind, std::vector<double> weights, double clamp_min,
+                               double clamp_max)
+    : kind_(kind), weights_(std::move(weights)), clamp_min_(clamp_min), clamp_max_(clamp_max) {
+  if (!(clamp_min > 0.0 && clamp_min < 0.5 && clamp_max > 0.5 && clamp_max < 1.0)) {
+    throw std::invalid_argument("VoxelGainModel: clamping must satisfy 0 < min < 0.5 < max < 1");
+  }
+  floor_min_ = occupancy_entropy(clamp_min);
+  floor_max_ = occupancy_entropy(clamp_max);
   if (weights_.size() < 2) {
     throw std::invalid_argument("VoxelGainModel: needs one weight per class (at least 2)");
   }
@@ -45,6 +51,15 @@ VoxelGainModel::VoxelGainModel(GainKind kind, std::vector<double> weights)
   }
   const double k = static_cast<double>(weights_.size());
   semantic_norm_ = std::numbers::ln2 * std::log(k) / k;  // sum_k w_k = 1
+  reducible_norm_ = 1.0;
+  reducible_norm_ = reducible_occupancy_entropy(0.5);
+}
+
+double VoxelGainModel::reducible_occupancy_entropy(double p) const {
+  if (!(p > clamp_min_ && p < clamp_max_)) return 0.0;
+  const double t = (p - clamp_min_) / (clamp_max_ - clamp_min_);
+  const double floor = floor_min_ + (floor_max_ - floor_min_) * t;
+  return std::max(0.0, occupancy_entropy(p) - floor) / reducible_norm_;
 }
 
 double VoxelGainModel::known_voxel_gain(double p, std::span<const float> probabilities,
@@ -60,7 +75,7 @@ double VoxelGainModel::known_voxel_gain(double p, std::span<const float> probabi
     case GainKind::kSemanticPrior: {
       const double rho =
           classes_observed ? class_relevance(probabilities, weights_) : prior_relevance;
-      return occupancy_entropy(p) / std::numbers::ln2 * rho;
+      return reducible_occupancy_entropy(p) * rho;
     }
   }
   return 0.0;

@@ -11,7 +11,8 @@
 // - voxels the rays traverse: a miss (OctoMap's prob_miss, or p_free). Endpoint voxels are
 //   never cleared in the frame that holds their return, even when the hit carries no
 //   information (occupied wins).
-// - free rays (cloud.free_ray_ends) clear up to their end and update no endpoint.
+// - free rays (cloud.free_ray_ends) clear up to their end and update no endpoint; like the
+//   returns, one ray is cast per distinct end voxel, to its centre.
 // One ray is cast per endpoint VOXEL, from the camera to the voxel's centre, as OctoMap's
 // insertPointCloud does with discretize = true; the `octomap` mode gives the same occupied
 // and free voxel sets as that call (tested on rendered frames).
@@ -58,7 +59,9 @@ struct FusionStats {
   std::size_t uninformative_endpoints = 0;  // p_hit <= 0.5: no update, not cleared
   std::size_t free_updates = 0;             // traversed voxels given a miss
   std::size_t class_updates = 0;            // voxels whose class distribution was fused
-  std::size_t rays = 0;                     // rays cast (endpoint voxels + free rays)
+  std::size_t rays = 0;                     // rays cast (endpoint voxels + free-ray end voxels)
+  std::size_t free_rays = 0;                // free rays in the cloud
+  std::size_t free_rays_outside_map = 0;    // ... whose end has no key (outside the map)
   std::size_t window_voxels = 0;            // voxels of the frame's dense window
   std::size_t nodes_after = 0;              // tree nodes after apply()
   // Steady-clock nanoseconds per phase: keys + logarithms, endpoint merge, ray casting,

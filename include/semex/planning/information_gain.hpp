@@ -6,17 +6,26 @@
 //   bircher         1 if unknown, else 0                        (Bircher et al. 2016)
 //   occupancy       H_o(p) / ln 2
 //   semantic        H_o(p) * sum_k w_k H_s,k(P) / (ln 2 * ln K / K)   (the paper; sum w = 1)
-//   semantic_prior  H_o(p) / ln 2 * rho,  rho = K * sum_k w_k P_k       (ours)
+//   semantic_prior  R(p) / R(0.5) * rho,  rho = K * sum_k w_k P_k       (ours)
 //
-// Ours: the paper's semantic gain cannot prefer never-observed voxels of a weighted class,
-// because every unknown voxel has the same uniform distribution (DESIGN §4 note). We weigh
-// occupancy uncertainty by the expected relevance rho of the voxel's class: its own
-// distribution once its class was observed, else a prior, the mean rho of the occupied,
-// classified voxels around it (1, indifferent, when there are none). rho is 1 for uniform
-// weights (the gain is then exactly `occupancy`), up to K * max_k w_k for a voxel believed
-// to be of the most weighted class. Unknown voxels next to mapped hull count 3x (vessel
-// weight 0.6 of 5 classes), those next to mapped walls 0.5x: the planner is drawn to where
-// the hull continues.
+// Ours, two changes to the paper's semantic gain:
+// 1. Class relevance for voxels never observed. The paper's semantic gain cannot prefer
+//    never-observed voxels of a weighted class, because every unknown voxel has the same
+//    uniform distribution (DESIGN §4 note). We weigh uncertainty by the expected relevance
+//    rho of the voxel's class: its own distribution once its class was observed, else a
+//    prior, the mean rho of the occupied, classified voxels around it (1, indifferent, when
+//    there are none). rho is 1 for uniform weights, up to K * max_k w_k for a voxel believed
+//    to be of the most weighted class: unknown voxels next to mapped hull count 3x (vessel
+//    weight 0.6 of 5 classes), those next to mapped walls 0.5x, so the planner is drawn to
+//    where the hull continues.
+// 2. Only the uncertainty a view can still remove. The map clamps occupancy to
+//    [clamp_min, clamp_max] (0.12, 0.97), so a voxel observed free a hundred times keeps
+//    H_o(0.12) = 0.37 nats, 53 % of an unknown voxel's: with H_o itself, mapped free space
+//    stays almost as attractive as unexplored space and the paper's entropy gains circle in
+//    known space. R(p) = H_o(p) - F(p) is the entropy above the floor F that the clamping
+//    leaves, F interpolating linearly between H_o(clamp_min) and H_o(clamp_max); R is 0 at
+//    both clamps and largest near p = 0.5. (Free voxels carry no class: the paper's
+//    semantic entropy of free space, uniform forever, is left out for the same reason.)
 
 #include <cmath>
 #include <span>
@@ -37,8 +46,14 @@ namespace semex {
 
 class VoxelGainModel {
  public:
-  // weights: one per class, >= 0, summing to 1 (std::invalid_argument otherwise).
-  VoxelGainModel(GainKind kind, std::vector<double> weights);
+  // weights: one per class, >= 0, summing to 1; the clamping bounds of the map (used by
+  // semantic_prior) with 0 < clamp_min < 0.5 < clamp_max < 1. std::invalid_argument
+  // otherwise.
+  VoxelGainModel(GainKind kind, std::vector<double> weights, double clamp_min = 0.12,
+                 double clamp_max = 0.97);
+
+  // R(p) / R(0.5): the removable occupancy entropy, in unknown-voxel units.
+  [[nodiscard]] double reducible_occupancy_entropy(double p) const;
 
   // Gain of a voxel in the map with occupancy probability p. `probabilities` is its class
   // distribution (K entries); `classes_observed` false means it was never classified
@@ -59,6 +74,9 @@ class VoxelGainModel {
   GainKind kind_;
   std::vector<double> weights_;
   double semantic_norm_;  // ln 2 * sum_k w_k ln K / K: the semantic gain of an unknown voxel
+  double clamp_min_, clamp_max_;
+  double floor_min_, floor_max_;  // H_o at the clamps
+  double reducible_norm_;         // R(0.5)
 };
 
 }  // namespace semex

@@ -31,7 +31,7 @@ enum class YawMode {
 [[nodiscard]] std::string_view to_string(YawMode mode);
 
 struct PlannerConfig {
-  GainKind gain = GainKind::kSemantic;
+  GainKind gain = GainKind::kSemanticPrior;
   // One weight per class (classes.yaml order), non-negative, summing to 1.
   std::vector<double> class_weights{0.1, 0.1, 0.6, 0.1, 0.1};
   // Where the vehicle's centre may go (m, world frame); its body box must fit inside too.

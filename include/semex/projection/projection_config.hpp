@@ -10,8 +10,11 @@ struct ProjectionConfig {
   int pixel_stride = 1;  // use every n-th pixel in u and v (1 = all)
   // Edge of the world-aligned voxel grid that merges returns (metres); 0 = keep every point.
   double downsample_voxel = 0.0;
-  // Whether no-return pixels (depth 0, NaN, +inf) clear free space up to max range.
-  bool no_return_as_free = false;
+  // Whether no-return pixels (depth 0, NaN, +inf) clear free space up to max range. True:
+  // in the simulator no return means sky or a surface beyond max range, and without it
+  // the space towards the sky is never observed. False suits a sensor that also loses
+  // returns on dark or specular surfaces.
+  bool no_return_as_free = true;
   // Largest accepted |sum_k P_k - 1| at a pixel; beyond it the frame is rejected.
   double probability_tolerance = 1e-3;
 

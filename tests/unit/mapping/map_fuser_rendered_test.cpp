@@ -48,7 +48,10 @@ TEST(MapFuserRendered, OctomapModeMatchesInsertPointCloudDiscretized) {
   reference.setClampingThresMin(config.clamp_min);
   reference.setClampingThresMax(config.clamp_max);
   std::size_t occupied = 0, free = 0;
-  for (const SemanticCloud& cloud : clouds()) {
+  for (SemanticCloud cloud : clouds()) {
+    // OctoMap gets the returns only: its free rays (points beyond maxrange) are not the
+    // projection's no-return rays, so those are compared in other tests.
+    cloud.free_ray_ends.clear();
     octomap::Pointcloud scan;
     for (const auto& p : cloud.points) scan.push_back(p.x(), p.y(), p.z());
     ASSERT_GT(scan.size(), 10000u);

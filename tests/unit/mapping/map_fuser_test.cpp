@@ -195,6 +195,25 @@ TEST(MapFuser, FreeRaysClearUpToTheirEndAndHitNothing) {
   EXPECT_EQ(r.stats.occupied_updates, 0u);
 }
 
+TEST(MapFuser, FreeRaysEndingInOneVoxelAreCastOnce) {
+  MapFuser fuser(config_for(FusionMode::kGeometric), 3);
+  auto tree = make_semantic_octree(fuser.config(), 3);
+  SemanticCloud cloud = cloud_of({0.1f, 0.2f, 0.2f}, {});
+  // Three ends in the voxel of key 10, one in key 12, one outside the map (no key).
+  cloud.free_ray_ends = {{4.1f, 0.2f, 0.2f},
+                         {4.2f, 0.3f, 0.1f},
+                         {4.3f, 0.35f, 0.05f},
+                         {4.9f, 0.2f, 0.2f},
+                         {1e6f, 0.2f, 0.2f}};
+  const FusionResult r = fuser.fuse(cloud, *tree);
+  ASSERT_TRUE(r.ok());
+  EXPECT_EQ(r.stats.free_rays, 5u);
+  EXPECT_EQ(r.stats.free_rays_outside_map, 1u);
+  EXPECT_EQ(r.stats.rays, 2u);
+  for (int i = 0; i < 12; ++i) EXPECT_FLOAT_EQ(row_voxel(*tree, i)->getLogOdds(), kMiss) << i;
+  EXPECT_EQ(row_voxel(*tree, 12), nullptr);
+}
+
 TEST(MapFuser, RejectsACloudWithAnotherClassCount) {
   MapFuser fuser(config_for(FusionMode::kSemantic), 3);
   auto tree = make_semantic_octree(fuser.config(), 3);

@@ -150,9 +150,9 @@ TEST(ExplorationGridTest, SemanticPriorIsTheMeanRelevanceOfOccupiedNeighbours) {
   EXPECT_NEAR(g.gain(g.index({4, 5, 3})), (2.9 + 0.525) / 2.0, 1e-3);  // next to both
   EXPECT_NEAR(g.gain(g.index({6, 4, 2})), 0.525, 1e-3);                // next to the wall only
   EXPECT_NEAR(g.gain(g.index({8, 4, 2})), 1.0, 1e-6);                  // no neighbours
-  // The occupied voxel itself: H(p) / ln 2 * own rho.
+  // The occupied voxel itself: its removable entropy times its own rho.
   const double p = probability_of_log_odds(2.0);
-  EXPECT_NEAR(g.gain(g.index({4, 4, 2})), occupancy_entropy(p) / std::log(2.0) * 2.9, 1e-3);
+  EXPECT_NEAR(g.gain(g.index({4, 4, 2})), g.model().reducible_occupancy_entropy(p) * 2.9, 1e-3);
 }
 
 }  // namespace

@@ -52,23 +52,41 @@ TEST(InformationGainTest, SemanticWeightsDoNotChangeAnUnknownVoxel) {
               vessel.known_voxel_gain(0.6, kUniformP, false, 1.0), 1e-12);
 }
 
-TEST(InformationGainTest, SemanticPriorWeighsOccupancyEntropyByClassRelevance) {
+TEST(InformationGainTest, ReducibleEntropyIsWhatTheClampingLeavesToRemove) {
+  const VoxelGainModel m(GainKind::kSemanticPrior, kVessel, 0.12, 0.97);
+  // H(0.12) = 0.366925, H(0.97) = 0.134742; the floor at p is their linear interpolation.
+  // p = 0.5: floor 0.263126, R = 0.430021 (the unit). p = 0.7: floor 0.208495,
+  // R = 0.402369, 0.935697 units.
+  EXPECT_NEAR(m.reducible_occupancy_entropy(0.5), 1.0, 1e-12);
+  EXPECT_NEAR(m.reducible_occupancy_entropy(0.7), 0.935697, 1e-5);
+  EXPECT_DOUBLE_EQ(m.reducible_occupancy_entropy(0.12), 0.0);
+  EXPECT_DOUBLE_EQ(m.reducible_occupancy_entropy(0.97), 0.0);
+  EXPECT_DOUBLE_EQ(m.reducible_occupancy_entropy(0.05), 0.0);
+  EXPECT_GT(m.reducible_occupancy_entropy(0.13), 0.0);
+  EXPECT_THROW(VoxelGainModel(GainKind::kSemanticPrior, kVessel, 0.6, 0.97), std::invalid_argument);
+}
+
+TEST(InformationGainTest, SemanticPriorWeighsRemovableEntropyByClassRelevance) {
   const VoxelGainModel m(GainKind::kSemanticPrior, kVessel);
   // rho = 5 * (0.1*.05*4 + 0.6*.8) = 5 * (0.02 + 0.48) = 2.5
   EXPECT_NEAR(class_relevance(kVesselP, kVessel), 2.5, 1e-6);
-  EXPECT_NEAR(m.known_voxel_gain(0.7, kVesselP, true, 99.0), kH07 / std::numbers::ln2 * 2.5, 1e-6);
+  EXPECT_NEAR(m.known_voxel_gain(0.7, kVesselP, true, 99.0), 0.935697 * 2.5, 1e-5);
   // Not classified: the neighbourhood prior decides.
   EXPECT_NEAR(m.known_voxel_gain(0.5, kUniformP, false, 3.0), 3.0, 1e-12);
+  // Free space observed to the clamp has nothing left to give (the paper's gains keep 53 %).
+  EXPECT_DOUBLE_EQ(m.known_voxel_gain(0.12, kUniformP, false, 1.0), 0.0);
+  const VoxelGainModel paper(GainKind::kSemantic, kVessel);
+  EXPECT_NEAR(paper.known_voxel_gain(0.12, kUniformP, false, 1.0), 0.366925 / std::numbers::ln2,
+              1e-5);
   EXPECT_DOUBLE_EQ(m.unknown_voxel_gain(3.0), 3.0);
   EXPECT_DOUBLE_EQ(m.unknown_voxel_gain(0.5), 0.5);
   EXPECT_TRUE(m.uses_prior());
 }
 
-TEST(InformationGainTest, SemanticPriorWithUniformWeightsIsOccupancy) {
+TEST(InformationGainTest, SemanticPriorWithUniformWeightsIsTheRemovableEntropy) {
   const VoxelGainModel prior(GainKind::kSemanticPrior, kUniform);
-  const VoxelGainModel occ(GainKind::kOccupancy, kUniform);
   EXPECT_NEAR(prior.known_voxel_gain(0.7, kVesselP, true, 1.0),
-              occ.known_voxel_gain(0.7, kVesselP, true, 1.0), 1e-6);
+              prior.reducible_occupancy_entropy(0.7), 1e-6);
 }
 
 TEST(InformationGainTest, RejectsBadWeights) {

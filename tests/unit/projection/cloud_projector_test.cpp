@@ -88,7 +88,9 @@ std::array<float, 12> mixed_depth() {
 }
 
 TEST(CloudProjectorTest, CountsEveryInvalidDepthReason) {
-  const CloudProjector projector({}, small_camera(), 2);
+  ProjectionConfig config;
+  config.no_return_as_free = false;  // only the return beyond max range makes a free ray
+  const CloudProjector projector(config, small_camera(), 2);
   const ProjectionResult r = projector.project(small_frame(mixed_depth()));
   ASSERT_TRUE(r.ok()) << r.detail;
   const ProjectionStats& s = r.cloud.stats;

@@ -26,17 +26,17 @@ TEST(ProjectionConfigTest, DefaultsAreValid) {
   EXPECT_NO_THROW(c.validate());
   EXPECT_EQ(c.pixel_stride, 1);
   EXPECT_EQ(c.downsample_voxel, 0.0);
-  EXPECT_FALSE(c.no_return_as_free);
+  EXPECT_TRUE(c.no_return_as_free);
   EXPECT_DOUBLE_EQ(c.probability_tolerance, 1e-3);
 }
 
 TEST(ProjectionConfigTest, ReadsEveryKey) {
   const ProjectionConfig c = load(
-      "projection:\n  pixel_stride: 3\n  downsample_voxel: 0.2\n  no_return_as_free: true\n"
+      "projection:\n  pixel_stride: 3\n  downsample_voxel: 0.2\n  no_return_as_free: false\n"
       "  probability_tolerance: 0.01\n");
   EXPECT_EQ(c.pixel_stride, 3);
   EXPECT_DOUBLE_EQ(c.downsample_voxel, 0.2);
-  EXPECT_TRUE(c.no_return_as_free);
+  EXPECT_FALSE(c.no_return_as_free);
   EXPECT_DOUBLE_EQ(c.probability_tolerance, 0.01);
 }
 

@@ -1,0 +1,119 @@
+// semex_bench_plan: planning time per iteration for each gain on the same map states.
+//
+// Flies the default mission (semantic gain, seed 0) for --states iterations and keeps the
+// map and vehicle pose after each one. Then, for every gain (bircher, occupancy, semantic,
+// semantic_prior), it builds the planner's grid of each state (not timed: in a run the
+// mapping stage keeps it up to date) and times --plans plans from the state's pose with
+// different seeds. Prints one JSON object: per gain `median_ms`, `p95_ms`, `nodes_median`,
+// `samples_median`, `gain_ms_median` (of which view gains), and `ratio_semantic_to_bircher`
+// (median over median, same run). The default settings are those of config/planner.yaml.
+//
+//   ./build/profiling/semex_bench_plan [--states 40] [--plans 5] [--config FILE] [--set k=v]...
+
+#include <CLI/CLI.hpp>
+#include <algorithm>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "bench_support.hpp"
+#include "pipeline/app/app_config.hpp"
+#include "pipeline/exploration_mission.hpp"
+#include "semex/core/errors.hpp"
+
+namespace {
+
+struct MapState {
+  std::unique_ptr<semex::SemanticOcTree> tree;
+  Eigen::Vector3d position;
+  double yaw = 0.0;
+  std::size_t poses = 0;  // trajectory poses flown up to this state
+};
+
+double median_of(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  return semex::bench::percentile(v, 0.5);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App cli{"Planning time per iteration for each gain on the same map states"};
+  std::string config_file = semex::app::default_config_path().string();
+  std::vector<std::string> sets;
+  int states = 40;
+  int plans = 5;
+  cli.add_option("--config", config_file);
+  cli.add_option("--set", sets)->expected(1)->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+  cli.add_option("--states", states, "Map states (mission iterations)")
+      ->check(CLI::Range(1, 10000));
+  cli.add_option("--plans", plans, "Plans per state and gain")->check(CLI::Range(1, 1000));
+  CLI11_PARSE(cli, argc, argv);
+
+  try {
+    const semex::app::AppConfig config = semex::app::load_app_config(config_file, sets);
+    semex::MissionConfig mc = semex::app::mission_config(config);
+    mc.planner.gain = semex::GainKind::kSemantic;
+    semex::ExplorationMission mission(mc, 0);
+    std::vector<MapState> snapshots;
+    (void)mission.start();
+    for (int i = 0; i < states && mission.termination() == semex::Termination::kRunning; ++i) {
+      (void)mission.iterate();
+      const Eigen::Isometry3d T = mission.trajectory().back().T_W_B;
+      snapshots.push_back({std::make_unique<semex::SemanticOcTree>(mission.map()), T.translation(),
+                           std::atan2(T.linear()(1, 0), T.linear()(0, 0)),
+                           mission.trajectory().size()});
+    }
+
+    nlohmann::json out;
+    out["states"] = snapshots.size();
+    out["plans_per_state"] = plans;
+    const semex::Aabb& ws = config.scene.workspace;
+    const semex::ViewFrustum frustum = semex::ViewFrustum::of_camera(
+        config.camera.intrinsics(), config.camera.T_B_C(), config.planner.gain_range);
+    for (semex::GainKind kind : {semex::GainKind::kBircher, semex::GainKind::kOccupancy,
+                                 semex::GainKind::kSemantic, semex::GainKind::kSemanticPrior}) {
+      semex::PlannerConfig pc = config.planner;
+      pc.gain = kind;
+      std::vector<double> ms, gain_ms, nodes, samples;
+      for (const MapState& s : snapshots) {
+        semex::ExplorationGrid grid(
+            ws.min.cast<double>(), ws.max.cast<double>(), config.mapping.resolution,
+            config.mapping.occupied_threshold,
+            semex::VoxelGainModel(kind, pc.class_weights, config.mapping.clamp_min,
+                                  config.mapping.clamp_max),
+            pc.prior_radius);
+        grid.rebuild(*s.tree);
+        // The cells the vehicle's box has been in, as the mission marks them.
+        const semex::NbvPlanner probe(pc, frustum, config.vehicle.body_half_extents, 0);
+        for (std::size_t i = 0; i < s.poses; ++i) {
+          grid.mark_flown(mission.trajectory()[i].T_W_B.translation(), probe.check_half_extents());
+        }
+        for (int k = 0; k < plans; ++k) {
+          semex::NbvPlanner planner(pc, frustum, config.vehicle.body_half_extents,
+                                    static_cast<std::uint64_t>(k) + 1);
+          const semex::PlanResult r = planner.plan(grid, s.position, s.yaw);
+          ms.push_back(static_cast<double>(r.total_ns) / 1e6);
+          gain_ms.push_back(static_cast<double>(r.gain_ns) / 1e6);
+          nodes.push_back(static_cast<double>(r.nodes));
+          samples.push_back(static_cast<double>(r.samples));
+        }
+      }
+      std::sort(ms.begin(), ms.end());
+      out[std::string(semex::to_string(kind))] = {{"median_ms", semex::bench::percentile(ms, 0.5)},
+                                                  {"p95_ms", semex::bench::percentile(ms, 0.95)},
+                                                  {"gain_ms_median", median_of(gain_ms)},
+                                                  {"nodes_median", median_of(nodes)},
+                                                  {"samples_median", median_of(samples)}};
+    }
+    out["ratio_semantic_to_bircher"] =
+        out["semantic"]["median_ms"].get<double>() / out["bircher"]["median_ms"].get<double>();
+    std::cout << out.dump(2) << "\n";
+  } catch (const semex::Error& e) {
+    std::cerr << "semex_bench_plan: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,76 @@
+// The sequential mission's endings on the real shipyard (small camera, a few iterations):
+// stuck handling backs off (turning on the spot when there is no flown path) and ends the
+// mission after max_stuck attempts; a mission with nothing worth seeing ends "done".
+
+#include "pipeline/exploration_mission.hpp"
+
+#include <gtest/gtest.h>
+
+#include <string>
+#include <vector>
+
+#include "pipeline/app/app_config.hpp"
+
+namespace semex {
+namespace {
+
+MissionConfig small_mission(std::vector<std::string> sets) {
+  sets.push_back("camera.width=128");
+  sets.push_back("camera.height=72");
+  return app::mission_config(app::load_app_config(app::default_config_path(), sets));
+}
+
+TEST(ExplorationMissionTest, StuckBacksOffThenEndsAfterMaxStuckAttempts) {
+  // A body 8 m tall cannot fit between the floor and the top of the map anywhere: every
+  // plan is stuck.
+  MissionConfig c =
+      small_mission({"planner.max_stuck=3", "vehicle.body_half_extents=[0.3,0.3,4.0]"});
+  c.planner.max_nodes = c.planner.initial_nodes;  // keep the stuck plans short
+  ExplorationMission m(c, 1);
+  const IterationRecord first = m.start();
+  EXPECT_EQ(first.action, "turn");
+  EXPECT_GT(first.frames, 30u);  // the 360-degree turn at 45 deg/s and 10 Hz
+  std::vector<std::string> actions;
+  for (int i = 0; i < 10 && m.termination() == Termination::kRunning; ++i) {
+    actions.push_back(m.iterate().action);
+  }
+  // No flown path to retrace: each back-off is a turn on the spot.
+  EXPECT_EQ(actions, (std::vector<std::string>{"backoff", "backoff", "backoff", "stuck"}));
+  EXPECT_EQ(m.termination(), Termination::kStuck);
+  EXPECT_EQ(m.stuck_events(), 4);
+  // After the end, iterate() changes nothing.
+  const std::size_t frames = m.frames_fused();
+  EXPECT_EQ(m.iterate().action, "stuck");
+  EXPECT_EQ(m.frames_fused(), frames);
+}
+
+TEST(ExplorationMissionTest, NothingWorthSeeingIsDone) {
+  MissionConfig c = small_mission({});
+  c.planner.gain_threshold = 1e9;
+  ExplorationMission m(c, 1);
+  (void)m.start();
+  const IterationRecord r = m.iterate();
+  EXPECT_EQ(r.action, "done");
+  EXPECT_EQ(m.termination(), Termination::kDone);
+  EXPECT_GT(r.nodes, 1u);
+}
+
+TEST(ExplorationMissionTest, PlannedIterationsFlyAndMapAndRecordTheirCost) {
+  ExplorationMission m(small_mission({}), 2);
+  const IterationRecord start = m.start();
+  const IterationRecord r = m.iterate();
+  ASSERT_EQ(r.action, "planned");
+  EXPECT_GT(r.frames, 0u);
+  EXPECT_GT(r.planning_ms, 0.0);
+  EXPECT_GT(r.mapping_ms, 0.0);
+  EXPECT_GT(r.view_gain, 0.0);
+  EXPECT_GT(r.path_length_m, start.path_length_m);
+  EXPECT_LE(r.path_length_m - start.path_length_m, m.config().planner.extension_range + 1e-6);
+  EXPECT_GE(r.occupied_total, start.occupied_total / 2);
+  EXPECT_EQ(r.occupied_per_class.size(), 5u);
+  EXPECT_EQ(r.coverage_per_class.size(), 5u);
+  EXPECT_TRUE(m.rejected().empty());
+}
+
+}  // namespace
+}  // namespace semex

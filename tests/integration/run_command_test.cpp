@@ -1,0 +1,121 @@
+// `semex run` and `semex experiment` end to end with the real binary, on a small camera so
+// a mission of a few iterations takes seconds: every output is written and readable, the
+// same seed flies the same trajectory, and the experiment aggregates real runs.
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <sstream>
+#include <string>
+
+#include "semex/mapping/semantic_octree.hpp"
+#include "support/cli_test.hpp"
+
+namespace semex {
+namespace {
+
+namespace fs = std::filesystem;
+
+// 128 x 72 at the same field of view: 16x cheaper to render than the default camera.
+const std::string kSmall = "--set camera.width=128 --set camera.height=72 ";
+
+std::string read(const fs::path& file) {
+  std::ifstream in(file);
+  return {std::istreambuf_iterator<char>(in), {}};
+}
+
+std::size_t lines_of(const std::string& text) {
+  std::istringstream in(text);
+  std::size_t n = 0;
+  for (std::string line; std::getline(in, line);) n += line.empty() ? 0 : 1;
+  return n;
+}
+
+class RunCommand : public test::CliTest {};
+
+TEST_F(RunCommand, FliesTheMissionAndWritesEveryOutput) {
+  const fs::path out = dir_ / "run";
+  ASSERT_EQ(run(kSmall + "run --iterations 4 --seed 3 --out " + out.string()), 0) << log();
+  for (const char* name : {"metrics.csv", "trajectory.txt", "summary.json", "map.ot",
+                           "map_color.ot", "map.ply", "map.png", "coverage.png", "entropy.png"}) {
+    EXPECT_TRUE(fs::exists(out / name)) << name;
+  }
+  const std::string csv = read(out / "metrics.csv");
+  EXPECT_EQ(csv.rfind("iteration,sim_time_s,path_length_m,entropy_total,", 0), 0u);
+  EXPECT_NE(csv.find(",occupied_vessel,"), std::string::npos);
+  EXPECT_NE(csv.find(",coverage_vessel,"), std::string::npos);
+  EXPECT_EQ(lines_of(csv), 1u + 5u);  // header, the initial turn, 4 iterations
+  const nlohmann::json s = nlohmann::json::parse(read(out / "summary.json"));
+  for (const char* key :
+       {"iterations", "termination", "coverage", "coverage_total", "occupied", "entropy_final",
+        "path_length_m", "planning_ms_median", "mapping_ms_median", "seed", "gain"}) {
+    EXPECT_TRUE(s.contains(key)) << key;
+  }
+  EXPECT_EQ(s["iterations"], 4);
+  EXPECT_EQ(s["termination"], "iterations");
+  EXPECT_EQ(s["seed"], 3);
+  EXPECT_EQ(s["gain"], "semantic_prior");
+  EXPECT_GT(s["path_length_m"].get<double>(), 1.0);
+  EXPECT_GT(s["occupied"]["floor"].get<int>(), 0);
+  // The 360-degree turn and four legs at 10 Hz: dozens of frames, one pose line each.
+  const std::string traj = read(out / "trajectory.txt");
+  EXPECT_GT(lines_of(traj), 2u + 60u);
+  const auto tree = SemanticOcTree::load(out / "map.ot", 5);
+  EXPECT_GT(tree->size(), 1000u);
+  EXPECT_FALSE(cv::imread((out / "map.png").string()).empty());
+  EXPECT_FALSE(cv::imread((out / "coverage.png").string()).empty());
+}
+
+TEST_F(RunCommand, SameSeedSameTrajectoryOtherSeedAnother) {
+  const fs::path a = dir_ / "a", b = dir_ / "b", c = dir_ / "c";
+  ASSERT_EQ(run(kSmall + "run --iterations 3 --seed 5 --out " + a.string()), 0) << log();
+  ASSERT_EQ(run(kSmall + "run --iterations 3 --seed 5 --out " + b.string()), 0) << log();
+  ASSERT_EQ(run(kSmall + "run --iterations 3 --seed 6 --out " + c.string()), 0) << log();
+  EXPECT_EQ(read(a / "trajectory.txt"), read(b / "trajectory.txt"));
+  EXPECT_NE(read(a / "trajectory.txt"), read(c / "trajectory.txt"));
+}
+
+TEST_F(RunCommand, GainAndWeightsComeFromTheConfig) {
+  const fs::path out = dir_ / "prior";
+  ASSERT_EQ(run(kSmall +
+                "--set planner.gain=occupancy "
+                "--set planner.class_weights=[0.2,0.2,0.2,0.2,0.2] run --iterations 1 "
+                "--out " +
+                out.string()),
+            0)
+      << log();
+  const nlohmann::json s = nlohmann::json::parse(read(out / "summary.json"));
+  EXPECT_EQ(s["gain"], "occupancy");
+  EXPECT_EQ(s["class_weights"], nlohmann::json({0.2, 0.2, 0.2, 0.2, 0.2}));
+}
+
+TEST_F(RunCommand, BadGainOrWeightsAreConfigErrors) {
+  EXPECT_EQ(run("--set planner.gain=curiosity run --iterations 1 --out " + dir_.string()), 2);
+  EXPECT_NE(log().find("planner.gain"), std::string::npos) << log();
+  EXPECT_EQ(run("--set planner.class_weights=[0.5,0.5] run --iterations 1 --out " + dir_.string()),
+            2);
+  EXPECT_NE(log().find("planner.class_weights"), std::string::npos) << log();
+  EXPECT_EQ(run("run --iterations -3 --out " + dir_.string()), 2);
+}
+
+TEST_F(RunCommand, ExperimentRunsRealMissionsAndWritesThePapersTables) {
+  const fs::path out = dir_ / "exp";
+  ASSERT_EQ(run(kSmall + "experiment --out " + out.string() +
+                " --seeds 0 --iterations 2 --methods bircher,semantic_prior --jobs 2"),
+            0)
+      << log();
+  EXPECT_TRUE(fs::exists(out / "runs" / "bircher" / "seed_0" / "summary.json"));
+  EXPECT_TRUE(fs::exists(out / "runs" / "semantic_prior" / "seed_0" / "summary.json"));
+  const std::string md = read(out / "experiment.md");
+  EXPECT_NE(md.find("bircher"), std::string::npos) << md;
+  EXPECT_NE(md.find("semantic_prior"), std::string::npos) << md;
+  EXPECT_NE(md.find("170.2"), std::string::npos) << md;  // the paper's figures beside ours
+  EXPECT_TRUE(fs::exists(out / "coverage_vessel.png"));
+}
+
+}  // namespace
+}  // namespace semex
