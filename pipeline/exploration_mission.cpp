@@ -66,14 +66,7 @@ ExplorationMission::ExplorationMission(MissionConfig config, std::uint64_t seed)
       grid_(make_grid(config_)),
       planner_(config_.planner, make_frustum(config_), config_.vehicle.body_half_extents, seed),
       vehicle_(config_.vehicle, start_pose(config_.planner)),
-      ground_truth_(compute_surface_voxels(config_.scene, config_.mapping.resolution)) {
-  // A leg is at most one extension (or a back-off), flown from rest: generous bounds on
-  // the time it can take, so a flight always ends.
-  const double leg = std::max(config_.planner.extension_range, config_.planner.backoff_distance);
-  flight_timeout_s_ =
-      10.0 + 4.0 * (leg / config_.vehicle.v_max + config_.vehicle.v_max / config_.vehicle.a_max +
-                    360.0 / config_.vehicle.yaw_rate_max_deg);
-}
+      ground_truth_(compute_surface_voxels(config_.scene, config_.mapping.resolution)) {}
 
 ExplorationMission::~ExplorationMission() = default;
 
@@ -125,22 +118,41 @@ void ExplorationMission::map_frame(const StampedPose& pose, IterationRecord& rec
   ++frames_fused_;
 }
 
-void ExplorationMission::fly(std::vector<Waypoint> path, IterationRecord& record,
+double ExplorationMission::flight_timeout(const std::vector<Waypoint>& path) const {
+  // Each leg flown from rest: its length at top speed, the time to speed up and brake, and
+  // its turn at the yaw rate; four times that plus 10 s, so only a vehicle that cannot
+  // reach its waypoint (never, for the kinematic one) runs into it.
+  const VehicleConfig& v = config_.vehicle;
+  double t = 0.0;
+  Eigen::Vector3d from = vehicle_.position();
+  double yaw = vehicle_.yaw();
+  for (const Waypoint& w : path) {
+    const double turn = std::fabs(std::remainder(w.yaw - yaw, 2.0 * std::numbers::pi));
+    t += (w.position - from).norm() / v.v_max + v.v_max / v.a_max + turn / v.yaw_rate_max();
+    from = w.position;
+    yaw = w.yaw;
+  }
+  return 10.0 + 4.0 * t;
+}
+
+bool ExplorationMission::fly(std::vector<Waypoint> path, IterationRecord& record,
                              bool record_flown) {
-  if (path.empty()) return;
+  if (path.empty()) return true;
   const std::vector<Waypoint> targets = path;
+  const double timeout = flight_timeout(path);
   vehicle_.set_path(std::move(path));
-  const Flight flight = vehicle_.fly(config_.camera.rate_hz, flight_timeout_s_);
+  const Flight flight = vehicle_.fly(config_.camera.rate_hz, timeout);
   if (!flight.done) {
     spdlog::warn("iteration {}: the flight did not reach its waypoint within {:.0f} s",
-                 record.iteration, flight_timeout_s_);
+                 record.iteration, timeout);
   }
   // poses[0] is where the last flight ended, already rendered.
   for (std::size_t i = 1; i < flight.poses.size(); ++i) map_frame(flight.poses[i], record);
-  if (!record_flown) return;
+  if (!record_flown) return flight.done;
   const std::size_t reached = vehicle_.waypoints_reached();
   for (std::size_t i = 0; i < reached && i < targets.size(); ++i) flown_.push_back(targets[i]);
   if (!flight.done) flown_.push_back({vehicle_.position(), vehicle_.yaw()});
+  return flight.done;
 }
 
 void ExplorationMission::measure(IterationRecord& r) const {
@@ -163,7 +175,7 @@ IterationRecord ExplorationMission::start() {
   iteration_ = 0;
   flown_.push_back({vehicle_.position(), vehicle_.yaw()});
   map_frame({vehicle_.time(), vehicle_.T_W_B()}, r);
-  fly(turn_on_spot(config_.planner.initial_turn_deg), r, true);
+  (void)fly(turn_on_spot(config_.planner.initial_turn_deg), r, true);
   measure(r);
   return r;
 }
@@ -185,7 +197,7 @@ IterationRecord ExplorationMission::iterate() {
       stuck_in_a_row_ = 0;
       r.action = "planned";
       r.view_gain = plan.next_view_gain;
-      fly({plan.next}, r, true);
+      (void)fly({plan.next}, r, true);
       break;
     case PlanStatus::kDone:
       r.action = "done";
@@ -210,10 +222,13 @@ IterationRecord ExplorationMission::iterate() {
       planner_.clear_branch();
       r.action = "backoff";
       if (turn) {
-        fly(turn_on_spot(90.0), r, true);
+        (void)fly(turn_on_spot(90.0), r, true);
       } else {
-        fly(std::move(path), r, false);
-        flown_ = flown_after_backoff(flown_, d);
+        // Retrace the flown path by as much as was actually flown back (all of d, unless
+        // the flight timed out), so the path never holds a chord that was not flown.
+        const double before = vehicle_.path_length();
+        const bool done = fly(std::move(path), r, false);
+        flown_ = flown_after_backoff(flown_, done ? d : vehicle_.path_length() - before);
         flown_.back() = {vehicle_.position(), vehicle_.yaw()};
       }
       break;

@@ -105,7 +105,10 @@ class ExplorationMission {
  private:
   // Flies `path`, rendering and fusing each new frame; adds the timings to `record`.
   // record_flown: append the waypoints reached to the flown path (not when retracing it).
-  void fly(std::vector<Waypoint> path, IterationRecord& record, bool record_flown);
+  // Returns whether the flight reached its last waypoint.
+  bool fly(std::vector<Waypoint> path, IterationRecord& record, bool record_flown);
+  // A time bound for flying `path` from the vehicle's pose that only a stuck vehicle hits.
+  [[nodiscard]] double flight_timeout(const std::vector<Waypoint>& path) const;
   void map_frame(const StampedPose& pose, IterationRecord& record);
   void measure(IterationRecord& record) const;
   [[nodiscard]] std::vector<Waypoint> turn_on_spot(double degrees) const;
@@ -121,7 +124,6 @@ class ExplorationMission {
   NbvPlanner planner_;
   Vehicle vehicle_;
   GroundTruthSurface ground_truth_;
-  double flight_timeout_s_;
 
   Termination termination_ = Termination::kRunning;
   int iteration_ = 0;

@@ -17,18 +17,22 @@ namespace {
 
 struct RunOptions {
   std::string out_dir = "out/run";
-  int iterations = -1;  // -1: planner.iterations from the config
+  int iterations = -1;  // not given: planner.iterations from the config
+  bool iterations_given = false;
   std::uint64_t seed = 0;
 };
 
+// SIZE_MAX when there is no such class (the progress line then leaves it out).
 std::size_t class_index(const ClassSet& classes, const char* name) {
   const auto id = classes.find(name);
-  return id ? static_cast<std::size_t>(*id) : 0;
+  return id ? static_cast<std::size_t>(*id) : SIZE_MAX;
 }
 
 void run_mission(const GlobalOptions& global, const RunOptions& opt) {
   const AppConfig config = load_app_config(global.config_file, global.assignments);
-  if (opt.iterations < -1) throw UsageError("--iterations must be >= 0");
+  if (opt.iterations < -1 || (opt.iterations == -1 && opt.iterations_given)) {
+    throw UsageError("--iterations must be >= 0");
+  }
   const int iterations = opt.iterations >= 0 ? opt.iterations : config.planner.iterations;
   const auto t0 = std::chrono::steady_clock::now();
   spdlog::info("exploring {} with the {} gain, weights [{}], {} iterations at most, seed {}",
@@ -89,7 +93,8 @@ void add_run_command(CLI::App& app, const GlobalOptions& global) {
       "(map.ot, map_color.ot, map.ply) and map.png, coverage.png, entropy.png");
   cmd->add_option("--out", opt->out_dir, "Output directory")->capture_default_str();
   cmd->add_option("--iterations", opt->iterations,
-                  "Planning iterations at most (default: planner.iterations)");
+                  "Planning iterations at most (default: planner.iterations)")
+      ->each([opt](const std::string&) { opt->iterations_given = true; });
   cmd->add_option("--seed", opt->seed, "Seed of the planner, the depth noise and the oracle")
       ->capture_default_str();
   cmd->callback([&global, opt] { run_mission(global, *opt); });

@@ -76,7 +76,7 @@ void ExplorationGrid::reset() {
   std::fill(log_odds_.begin(), log_odds_.end(), 0.0f);
   std::fill(gain_.begin(), gain_.end(), static_cast<float>(model_.unknown_voxel_gain(1.0)));
   std::fill(relevance_.begin(), relevance_.end(), 0.0f);
-  std::fill(prior_sum_.begin(), prior_sum_.end(), 0.0f);
+  std::fill(prior_sum_.begin(), prior_sum_.end(), 0.0);
   std::fill(prior_count_.begin(), prior_count_.end(), std::uint16_t{0});
   known_count_ = 0;
 }
@@ -94,7 +94,7 @@ bool ExplorationGrid::cell_of(const Eigen::Vector3d& p, Eigen::Vector3i& cell) c
 
 double ExplorationGrid::prior_of(std::size_t i) const {
   if (!model_.uses_prior() || prior_count_[i] == 0) return 1.0;
-  return static_cast<double>(prior_sum_[i]) / prior_count_[i];
+  return prior_sum_[i] / prior_count_[i];
 }
 
 void ExplorationGrid::update_prior_gain(std::size_t i) {
@@ -117,7 +117,7 @@ void ExplorationGrid::spread_prior(const Eigen::Vector3i& cell, double delta_sum
     for (int y = lo.y(); y <= hi.y(); ++y) {
       std::size_t i = index({lo.x(), y, z});
       for (int x = lo.x(); x <= hi.x(); ++x, ++i) {
-        prior_sum_[i] += static_cast<float>(delta_sum);
+        prior_sum_[i] += delta_sum;
         prior_count_[i] = static_cast<std::uint16_t>(prior_count_[i] + delta_count);
         update_prior_gain(i);
       }

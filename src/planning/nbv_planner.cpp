@@ -78,9 +78,9 @@ NbvPlanner::NbvPlanner(PlannerConfig config, ViewFrustum frustum, Eigen::Vector3
 bool NbvPlanner::box_is_free(const ExplorationGrid& grid, const Eigen::Vector3d& centre) const {
   const Eigen::Vector3d lo = centre - check_half_;
   const Eigen::Vector3d hi = centre + check_half_;
-  if (!centre.allFinite() ||
-      (lo.array() < config_.bounds_min.array() - check_half_.array()).any() ||
-      (hi.array() > config_.bounds_max.array() + check_half_.array()).any()) {
+  // The bounds hold the vehicle's centre; its box must lie on the grid (checked below).
+  if (!centre.allFinite() || (centre.array() < config_.bounds_min.array()).any() ||
+      (centre.array() > config_.bounds_max.array()).any()) {
     return false;
   }
   Eigen::Vector3i c0;
@@ -165,7 +165,12 @@ PlanResult NbvPlanner::plan(const ExplorationGrid& grid, const Eigen::Vector3d& 
   // 1. The kept branch, re-checked against the new map.
   for (const Waypoint& w : kept_branch_) {
     const int parent = static_cast<int>(nodes.size()) - 1;
-    if (!edge_is_free(grid, nodes.back().position, w.position)) break;
+    // The vehicle may have stopped short of the last plan's first node (a flight that timed
+    // out): an edge longer than the extension range is not an RRT edge any more.
+    if ((w.position - nodes.back().position).norm() > config_.extension_range + 1e-9 ||
+        !edge_is_free(grid, nodes.back().position, w.position)) {
+      break;
+    }
     add_node(w.position, w.yaw, false, parent);
     ++result.seeded;
   }
@@ -229,9 +234,12 @@ PlanResult NbvPlanner::plan(const ExplorationGrid& grid, const Eigen::Vector3d& 
   result.nodes = nodes.size();
   result.max_view_gain = max_view_gain();
   result.gain_ns = gain_ns;
-  if (nodes.size() == 1) {
+  // "Done" needs a full-grown tree: when the samples ran out first (nearly every sample
+  // collided: a cramped spot), low gains say nothing about the rest of the map.
+  const bool full_grown = nodes.size() >= max_nodes;
+  if (nodes.size() == 1 || (best == 0 && !full_grown)) {
     result.status = PlanStatus::kStuck;
-  } else if (result.max_view_gain <= config_.gain_threshold || best == 0) {
+  } else if (best == 0 || (result.max_view_gain <= config_.gain_threshold && full_grown)) {
     result.status = PlanStatus::kDone;
   } else {
     result.status = PlanStatus::kPlanned;

@@ -57,6 +57,9 @@ bool line_of_sight(const ExplorationGrid& grid, const Eigen::Vector3d& from,
     } else if (d[a] < 0.0) {
       step[a] = -1;
       t_delta[a] = -1.0 / d[a];
+      // Starting exactly on a boundary and heading down, the ray never enters the cell
+      // above it (floor's choice): start in the one below.
+      if (static_cast<double>(cell[a]) == g0[a]) --cell[a];
       t_max[a] = (g0[a] - cell[a]) * t_delta[a];
     } else {
       step[a] = 0;
@@ -100,6 +103,7 @@ bool cell_range(const ExplorationGrid& grid, const Eigen::Vector3d& lo, const Ei
 ViewGain view_gain(const ExplorationGrid& grid, const ViewFrustum& frustum,
                    const Eigen::Vector3d& position, double yaw) {
   ViewGain out;
+  if (!position.allFinite() || !std::isfinite(yaw)) return out;
   const Eigen::Isometry3d T_W_C = camera_pose(frustum, position, yaw);
   const Eigen::Matrix3d R_C_W = T_W_C.linear().transpose();
   const Eigen::Vector3d o = T_W_C.translation();
@@ -137,6 +141,7 @@ ViewGain view_gain(const ExplorationGrid& grid, const ViewFrustum& frustum,
 double best_view_yaw(const ExplorationGrid& grid, const ViewFrustum& frustum,
                      const Eigen::Vector3d& position, int sectors) {
   sectors = std::max(sectors, 1);
+  if (!position.allFinite()) return 0.0;
   std::vector<double> yaws(static_cast<std::size_t>(sectors));
   std::vector<Eigen::Matrix3d> R_C_W(yaws.size());
   std::vector<Eigen::Vector3d> origins(yaws.size());

@@ -47,6 +47,11 @@ TEST(ExplorationMissionTest, StuckBacksOffThenEndsAfterMaxStuckAttempts) {
 TEST(ExplorationMissionTest, NothingWorthSeeingIsDone) {
   MissionConfig c = small_mission({});
   c.planner.gain_threshold = 1e9;
+  // A small tree that surely grows to its cutoff (samples near the vehicle): "done" needs a
+  // full-grown tree.
+  c.planner.initial_nodes = 10;
+  c.planner.max_nodes = 10;
+  c.planner.sample_radius = 2.0;
   ExplorationMission m(c, 1);
   (void)m.start();
   const IterationRecord r = m.iterate();

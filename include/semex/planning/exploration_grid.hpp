@@ -38,7 +38,9 @@ class ExplorationGrid {
   // Re-reads the voxels in `updates` (Morton codes; those outside the grid are ignored).
   void refresh(const SemanticOcTree& tree, std::span<const VoxelUpdate> updates);
   // The vehicle's body (an axis-aligned box) has been here: its cells are free space for
-  // flight, though the camera never sees them (closer than its minimum range). A cell
+  // flight, though the camera never sees them (closer than its minimum range). The mission
+  // marks the collision box (the body at every yaw, a little more than the body), so the
+  // box the planner checks at the vehicle's own pose is always flyable. A cell
   // the map knows as occupied (p >= occupied_threshold) still blocks flight.
   void mark_flown(const Eigen::Vector3d& centre, const Eigen::Vector3d& half_extents);
 
@@ -113,7 +115,7 @@ class ExplorationGrid {
   // Prior (semantic_prior only): each cell's own relevance if it contributes, and the sum
   // and count of the contributions within prior_radius.
   std::vector<float> relevance_;
-  std::vector<float> prior_sum_;
+  std::vector<double> prior_sum_;  // double: it sums signed deltas over a whole mission
   std::vector<std::uint16_t> prior_count_;
 };
 

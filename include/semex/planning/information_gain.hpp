@@ -60,8 +60,8 @@ class VoxelGainModel {
   // (uniform), and then semantic_prior uses prior_relevance instead of its own rho.
   [[nodiscard]] double known_voxel_gain(double p, std::span<const float> probabilities,
                                         bool classes_observed, double prior_relevance) const;
-  // Gain of a never-observed voxel: 1, except bircher's 1 too and semantic_prior's
-  // prior_relevance.
+  // Gain of a never-observed voxel: 1 for bircher, occupancy and semantic (the unit);
+  // prior_relevance for semantic_prior.
   [[nodiscard]] double unknown_voxel_gain(double prior_relevance) const;
 
   // Whether gains depend on the neighbourhood prior (the grid then keeps it).

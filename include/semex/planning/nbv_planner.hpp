@@ -16,8 +16,10 @@
 //    sample collides, so a plan always ends).
 // 3. G(n) = G(parent) + view_gain(n) * exp(-lambda * cost(n)), cost = path length from the
 //    root. The best node has the largest G; its branch is the plan.
-// Outcomes: kPlanned (fly result.next), kDone (no node's view gain exceeds the threshold:
-// exploration is complete), kStuck (no collision-free extension at all).
+// Outcomes: kPlanned (fly result.next), kDone (a tree grown to max_nodes has no node whose
+// view gain exceeds the threshold: exploration is complete), kStuck (no collision-free
+// extension at all, or samples ran out in a cramped spot before any node gained anything).
+// When samples run out early but some node gains something, the plan goes there.
 //
 // Deterministic: the tree depends only on the seed, the grid and the inputs (the sampling
 // is sequential, the parallel part writes one slot per node), not on the thread count.
@@ -76,8 +78,9 @@ class NbvPlanner {
   void clear_branch() { kept_branch_.clear(); }
   [[nodiscard]] const std::vector<Waypoint>& kept_branch() const { return kept_branch_; }
 
-  // Whether the vehicle's box can fly the straight segment a -> b: every grid cell the
-  // swept box overlaps is free for flight, and the box stays inside the planner bounds.
+  // Whether the vehicle's box can fly the straight segment a -> b: its centre stays inside
+  // the planner bounds, its box on the grid, and every grid cell the swept box overlaps is
+  // free for flight.
   [[nodiscard]] bool edge_is_free(const ExplorationGrid& grid, const Eigen::Vector3d& a,
                                   const Eigen::Vector3d& b) const;
   [[nodiscard]] bool box_is_free(const ExplorationGrid& grid, const Eigen::Vector3d& centre) const;

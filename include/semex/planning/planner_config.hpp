@@ -34,7 +34,8 @@ struct PlannerConfig {
   GainKind gain = GainKind::kSemanticPrior;
   // One weight per class (classes.yaml order), non-negative, summing to 1.
   std::vector<double> class_weights{0.1, 0.1, 0.6, 0.1, 0.1};
-  // Where the vehicle's centre may go (m, world frame); its body box must fit inside too.
+  // Where the vehicle's centre may go (m, world frame). Its box must stay on the mapped
+  // grid (the workspace), so leave a margin of the box's size to the workspace's faces.
   Eigen::Vector3d bounds_min{0.0, 0.0, 1.0};
   Eigen::Vector3d bounds_max{145.0, 30.0, 7.5};
   // RRT growth (nbvplanner's names in brackets).

@@ -31,7 +31,7 @@ TEST(ExplorationGridTest, CellsAreTheTreeVoxelsWithCentresInTheBox) {
   EXPECT_TRUE(g.centre_of(c).isApprox(Eigen::Vector3d(1.25, 0.25, 2.75)));
   EXPECT_FALSE(g.cell_of({5.01, 1, 1}, c));
   EXPECT_FALSE(g.cell_of({NAN, 1, 1}, c));
-  // The default shipyard at 0.4 m: 145 / 0.4 = 362.5 -> centres 0.2 ... 144.6 (363 cells).
+  // The default shipyard at 0.4 m: centres 0.2, 0.6, ..., 145.0 (363 cells; 145.0 <= max).
   const ExplorationGrid yard({0, 0, 0}, {145, 30, 8}, 0.4, 0.7,
                              VoxelGainModel(GainKind::kBircher, {0.5, 0.5}), 0);
   EXPECT_EQ(yard.dims(), Eigen::Vector3i(363, 75, 20));
@@ -82,6 +82,41 @@ TEST(ExplorationGridTest, PrunedLeavesFillEveryCellTheyCover) {
   EXPECT_EQ(g.known_count(), 8u);
   EXPECT_TRUE(g.known(g.index({1, 1, 1})));
   EXPECT_FALSE(g.known(g.index({2, 1, 1})));
+}
+
+TEST(ExplorationGridTest, RebuildMatchesTheTreeWithANegativeUnalignedBox) {
+  auto tree = test::empty_tree();
+  // A pruned 1 m block (depth 14: 2 x 2 x 2 voxels of 0.5 m... 4 x 4 x 4 here) at the
+  // origin sticks out of the box on the high side; scattered voxels around it.
+  test::set_free_box(*tree, {0.25, 0.25, 0.25}, {1.75, 1.75, 1.75});
+  tree->prune();
+  test::set_occupied(*tree, {-1.25, -0.25, 0.75});
+  test::set_occupied(*tree, {-0.25, 1.75, -0.25});
+  const ExplorationGrid g({-1.3, -0.7, -0.2}, {1.1, 2.0, 1.0}, kRes, 0.7,
+                          VoxelGainModel(GainKind::kBircher, {0.5, 0.5, 0.0, 0.0, 0.0}), 0);
+  // Centres in [-1.3, 1.1] x [-0.7, 2.0] x [-0.2, 1.0]: x -1.25 .. 0.75, y -0.25 .. 1.75,
+  // z 0.25 .. 0.75 (-0.25 lies below -0.2).
+  ASSERT_EQ(g.dims(), Eigen::Vector3i(5, 5, 2));
+  EXPECT_TRUE(g.origin().isApprox(Eigen::Vector3d(-1.5, -0.5, 0.0)));
+  ExplorationGrid rebuilt = g;
+  rebuilt.rebuild(*tree);
+  std::size_t known = 0;
+  for (int z = 0; z < 2; ++z) {
+    for (int y = 0; y < 5; ++y) {
+      for (int x = 0; x < 5; ++x) {
+        const Eigen::Vector3d c = rebuilt.centre_of({x, y, z});
+        const SemanticOcTreeNode* n = tree->search(c.x(), c.y(), c.z());
+        const std::size_t i = rebuilt.index({x, y, z});
+        ASSERT_EQ(rebuilt.known(i), n != nullptr) << c.transpose();
+        if (n != nullptr) {
+          EXPECT_FLOAT_EQ(rebuilt.log_odds(i), n->getLogOdds());
+        }
+        known += n != nullptr ? 1 : 0;
+      }
+    }
+  }
+  EXPECT_EQ(known, 2u * 4u * 2u + 1u);  // the block's part inside (x 0.25, 0.75) + one voxel
+  EXPECT_EQ(rebuilt.known_count(), known);
 }
 
 TEST(ExplorationGridTest, RefreshFromFusionUpdatesEqualsRebuild) {

@@ -65,7 +65,8 @@ TEST(NbvPlannerTest, EdgesMustStayInKnownFreeSpaceAndInsideTheBounds) {
   const NbvPlanner p(test_config(), test_frustum(), kBody, 1);
   EXPECT_TRUE(p.edge_is_free(m.grid, {2, 5, 2}, {8, 5, 2}));
   EXPECT_FALSE(p.edge_is_free(m.grid, {8, 5, 2}, {11, 5, 2}));  // into unknown space
-  // The box reaches 0.42 m beyond the centre: x = 9.5 touches the unknown cell at 10.
+  // The box reaches 0.42 m beyond the centre: from x = 9.5 it ends at 9.92, short of the
+  // unknown cell at 10; from 9.7 it reaches into it.
   EXPECT_TRUE(p.edge_is_free(m.grid, {8, 5, 2}, {9.5, 5, 2}));
   EXPECT_FALSE(p.edge_is_free(m.grid, {8, 5, 2}, {9.7, 5, 2}));
   EXPECT_FALSE(p.edge_is_free(m.grid, {2, 5, 2}, {2, 5, 0.2}));  // below the bounds
@@ -164,6 +165,54 @@ TEST(NbvPlannerTest, FullyKnownMapIsDone) {
   EXPECT_LE(r.max_view_gain, 2.0);
   EXPECT_TRUE(r.branch.empty());
   EXPECT_GE(r.nodes, 200u);  // it grew to the cutoff before concluding
+}
+
+// Everything known free, with a closed shell of occupied voxels around a 2 x 2 x 2 m
+// pocket: nothing left to see anywhere.
+struct Pocket {
+  std::unique_ptr<SemanticOcTree> tree = test::empty_tree();
+  ExplorationGrid grid{{0, 0, 0},
+                       {20, 10, 5},
+                       kRes,
+                       0.7,
+                       VoxelGainModel(GainKind::kBircher, {0.2, 0.2, 0.2, 0.2, 0.2}),
+                       0};
+  Pocket() {
+    test::set_free_box(*tree, {0.25, 0.25, 0.25}, {19.75, 9.75, 4.75});
+    for (double x = 3.75; x <= 6.3; x += kRes) {
+      for (double y = 3.75; y <= 6.3; y += kRes) {
+        for (double z = 0.75; z <= 3.3; z += kRes) {
+          const bool shell = x < 4.0 || x > 6.0 || y < 4.0 || y > 6.0 || z < 1.0 || z > 3.0;
+          if (shell) test::set_occupied(*tree, {x, y, z});
+        }
+      }
+    }
+    grid.rebuild(*tree);
+  }
+};
+
+TEST(NbvPlannerTest, CrampedWithNothingToSeeIsStuckNotDone) {
+  Pocket m;
+  PlannerConfig c = test_config();
+  c.max_nodes = 200;  // more nodes than fit: the samples run out first
+  NbvPlanner p(c, test_frustum(), kBody, 1);
+  const PlanResult r = p.plan(m.grid, {5.0, 5.0, 2.0}, 0.0);
+  EXPECT_LT(r.nodes, 200u);
+  EXPECT_EQ(r.samples, 20u * 200u);
+  EXPECT_EQ(r.status, PlanStatus::kStuck)
+      << r.nodes << " nodes, best gain " << r.best_gain << ", max view gain " << r.max_view_gain;
+}
+
+TEST(NbvPlannerTest, FullGrownTreeWithNothingToSeeIsDone) {
+  Pocket m;
+  PlannerConfig c = test_config();
+  c.initial_nodes = 5;
+  c.max_nodes = 5;
+  c.sample_radius = 0.6;  // samples inside the pocket, so the tree grows
+  NbvPlanner p(c, test_frustum(), kBody, 1);
+  const PlanResult r = p.plan(m.grid, {5.0, 5.0, 2.0}, 0.0);
+  ASSERT_EQ(r.nodes, 6u);  // root + 5
+  EXPECT_EQ(r.status, PlanStatus::kDone);
 }
 
 TEST(NbvPlannerTest, BoxedInByUnknownSpaceIsStuckAndEnds) {

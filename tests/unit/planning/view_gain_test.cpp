@@ -57,7 +57,7 @@ TEST(ViewGainTest, NothingOutsideTheFrustumOrRangeCounts) {
   const ViewFrustum f = square_frustum(6.0);
   EXPECT_DOUBLE_EQ(view_gain(m.grid, f, {1.0, 5.0, 3.0}, std::numbers::pi).gain, 0.0);  // behind
   EXPECT_DOUBLE_EQ(view_gain(m.grid, f, {1.0, 5.0, 3.0}, std::numbers::pi / 2).gain, 0.0);
-  // Range 1.4 from x = 1.0 reaches centres up to x = 2.4: the block starts at 2.5.
+  // Range 1.4 from (1, 5, 3): the block's nearest centre is 1.79 m away.
   EXPECT_DOUBLE_EQ(view_gain(m.grid, square_frustum(1.4), {1.0, 5.0, 3.0}, 0.0).gain, 0.0);
   // Range 2.0 reaches the near layer's centres (x = 2.75, distance 1.79) but not the far
   // layer's (x = 3.25, distance 2.28).
@@ -89,6 +89,15 @@ TEST(ViewGainTest, LineOfSightStopsAtOccupiedCellsOnly) {
   EXPECT_FALSE(line_of_sight(m.grid, {1.0, 5.2, 3.2}, {7, 10, 6}));  // through the occupied cell
   EXPECT_TRUE(line_of_sight(m.grid, {1.0, 5.2, 3.2}, {4, 10, 6}));   // the occupied cell itself
   EXPECT_TRUE(line_of_sight(m.grid, {1.0, 5.2, 3.2}, {7, 4, 6}));    // beside it
+}
+
+TEST(ViewGainTest, LineOfSightFromACellBoundaryHeadingDownIgnoresTheCellAbove) {
+  BlockMap m;
+  // Occupied voxel just above x = 2.0, the start's boundary; the ray goes towards -x.
+  test::set_occupied(*m.tree, {2.25, 5.25, 3.25});
+  m.grid.rebuild(*m.tree);
+  EXPECT_TRUE(line_of_sight(m.grid, {2.0, 5.25, 3.25}, {1, 10, 6}));   // towards -x
+  EXPECT_FALSE(line_of_sight(m.grid, {1.9, 5.25, 3.25}, {6, 10, 6}));  // through it, +x
 }
 
 TEST(ViewGainTest, BestYawLooksAtTheUnknownBlock) {
