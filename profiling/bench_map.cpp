@@ -2,10 +2,12 @@
 // shipyard, turns them into semantic clouds (ground-truth labels as class probabilities,
 // confidence 0.8) and fuses the same clouds with OctoMap's own insertPointCloud (discretize
 // false and true) and with our `octomap`, `geometric` and `semantic` modes, each at 2 threads
-// and at 1 thread. Rendering and projection are not timed; each fusion call is, on a fresh
-// map per mode. Prints one JSON object: per mode `median_ms` and `p95_ms` (2 threads), a
-// `threads_1` object with the same at 1 thread, `nodes` and `bytes` of the final map, and
-// `ratios` of each median to `octomap_discretized` measured in the same run.
+// and at 1 thread, all on the returns only (what OctoMap gets); `semantic_free_rays` adds the
+// no-return rays that the mission fuses too (projection.no_return_as_free). Rendering and
+// projection are not timed; each fusion call is, on a fresh map per mode. Prints one JSON object:
+// per mode `median_ms` and `p95_ms` (2 threads), a `threads_1` object with the same at 1 thread,
+// `nodes` and `bytes` of the final map, and `ratios` of each median to `octomap_discretized`
+// measured in the same run.
 //
 //   ./build/profiling/semex_bench_map [--frames 100] [--config FILE] [--set key=value]...
 
@@ -144,20 +146,32 @@ int main(int argc, char** argv) {
       clouds.push_back(std::move(r.cloud));
     }
 
+    // OctoMap gets the returns only, so the comparison runs on returns only too; the
+    // no-return rays the mission also fuses (projection.no_return_as_free) are timed on
+    // their own as `semantic_free_rays`.
+    std::vector<semex::SemanticCloud> returns_only = clouds;
+    std::vector<double> free_rays;
+    for (semex::SemanticCloud& c : returns_only) {
+      free_rays.push_back(static_cast<double>(c.free_ray_ends.size()));
+      c.free_ray_ends.clear();
+    }
     const double max_range = config.camera.max_range;
     struct Mode {
       const char* name;
       std::function<Series()> run;
     };
     const std::vector<Mode> modes = {
-        {"octomap", [&] { return run_octomap(clouds, scans, config.mapping, max_range, false); }},
+        {"octomap",
+         [&] { return run_octomap(returns_only, scans, config.mapping, max_range, false); }},
         {"octomap_discretized",
-         [&] { return run_octomap(clouds, scans, config.mapping, max_range, true); }},
+         [&] { return run_octomap(returns_only, scans, config.mapping, max_range, true); }},
         {"semex_octomap",
-         [&] { return run_semex(clouds, config.mapping, semex::FusionMode::kOctomap, K); }},
+         [&] { return run_semex(returns_only, config.mapping, semex::FusionMode::kOctomap, K); }},
         {"geometric",
-         [&] { return run_semex(clouds, config.mapping, semex::FusionMode::kGeometric, K); }},
+         [&] { return run_semex(returns_only, config.mapping, semex::FusionMode::kGeometric, K); }},
         {"semantic",
+         [&] { return run_semex(returns_only, config.mapping, semex::FusionMode::kSemantic, K); }},
+        {"semantic_free_rays",
          [&] { return run_semex(clouds, config.mapping, semex::FusionMode::kSemantic, K); }},
     };
 
@@ -194,6 +208,7 @@ int main(int argc, char** argv) {
     out["width"] = config.camera.width;
     out["height"] = config.camera.height;
     out["points_per_frame_median"] = median_of(points);
+    out["free_rays_per_frame_median"] = median_of(free_rays);
     std::cout << out.dump() << std::endl;
   } catch (const std::exception& e) {
     std::cerr << "semex_bench_map: " << e.what() << "\n";
