@@ -14,6 +14,7 @@
 
 #include "semex/mapping/semantic_octree.hpp"
 #include "support/cli_test.hpp"
+#include "support/file_text.hpp"
 
 namespace semex {
 namespace {
@@ -23,10 +24,7 @@ namespace fs = std::filesystem;
 // 128 x 72 at the same field of view: 16x cheaper to render than the default camera.
 const std::string kSmall = "--set camera.width=128 --set camera.height=72 ";
 
-std::string read(const fs::path& file) {
-  std::ifstream in(file);
-  return {std::istreambuf_iterator<char>(in), {}};
-}
+std::string read(const fs::path& file) { return test::read_text(file); }
 
 std::size_t lines_of(const std::string& text) {
   std::istringstream in(text);

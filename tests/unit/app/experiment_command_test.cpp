@@ -13,6 +13,7 @@
 #include "pipeline/app/experiment_report.hpp"
 #include "pipeline/app/global_options.hpp"
 #include "support/cli_test.hpp"
+#include "support/file_text.hpp"
 #include "support/temp_dir.hpp"
 #include "unit/app/run_dir_fixture.hpp"
 
@@ -21,10 +22,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string read(const fs::path& file) {
-  std::ifstream in(file);
-  return {std::istreambuf_iterator<char>(in), {}};
-}
+std::string read(const fs::path& file) { return test::read_text(file); }
 
 std::vector<std::string> lines_of(const fs::path& file) {
   std::ifstream in(file);

@@ -14,6 +14,7 @@
 
 #include "semex/core/errors.hpp"
 #include "support/error_message.hpp"
+#include "support/file_text.hpp"
 #include "support/temp_dir.hpp"
 #include "unit/app/run_dir_fixture.hpp"
 
@@ -30,10 +31,7 @@ using test::write_run;
 
 constexpr double kNan = std::numeric_limits<double>::quiet_NaN();
 
-std::string read(const fs::path& file) {
-  std::ifstream in(file);
-  return {std::istreambuf_iterator<char>(in), {}};
-}
+std::string read(const fs::path& file) { return test::read_text(file); }
 
 // Method "A", seed 0: 4 rows, reaches 95 % of the vessel at iteration 2.
 //   planning (it >= 1) 100, 110, 120 -> 110; mapping 150, 160, 170 -> 160; gain 4, 2, 0 -> 2;

@@ -16,6 +16,7 @@
 #include <iterator>
 
 #include "semex/core/errors.hpp"
+#include "support/file_text.hpp"
 #include "support/temp_dir.hpp"
 
 namespace semex::app {
@@ -23,10 +24,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string read(const fs::path& file) {
-  std::ifstream in(file);
-  return {std::istreambuf_iterator<char>(in), {}};
-}
+std::string read(const fs::path& file) { return test::read_text(file); }
 
 class ProcessRunnerTest : public ::testing::Test {
  protected:

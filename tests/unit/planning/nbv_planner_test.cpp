@@ -42,12 +42,7 @@ const Eigen::Vector3d kBody{0.3, 0.3, 0.15};
 // A 20 x 10 x 5 m world: the part x < 10 is known free, the rest unknown.
 struct HalfKnown {
   std::unique_ptr<SemanticOcTree> tree = test::empty_tree();
-  ExplorationGrid grid{{0, 0, 0},
-                       {20, 10, 5},
-                       kRes,
-                       0.7,
-                       VoxelGainModel(GainKind::kBircher, {0.2, 0.2, 0.2, 0.2, 0.2}),
-                       0};
+  ExplorationGrid grid = test::bircher_grid({20, 10, 5});
   explicit HalfKnown(double known_until = 10.0) {
     test::set_free_box(*tree, {0.25, 0.25, 0.25}, {known_until - 0.25, 9.75, 4.75});
     grid.rebuild(*tree);
@@ -171,12 +166,7 @@ TEST(NbvPlannerTest, FullyKnownMapIsDone) {
 // pocket: nothing left to see anywhere.
 struct Pocket {
   std::unique_ptr<SemanticOcTree> tree = test::empty_tree();
-  ExplorationGrid grid{{0, 0, 0},
-                       {20, 10, 5},
-                       kRes,
-                       0.7,
-                       VoxelGainModel(GainKind::kBircher, {0.2, 0.2, 0.2, 0.2, 0.2}),
-                       0};
+  ExplorationGrid grid = test::bircher_grid({20, 10, 5});
   Pocket() {
     test::set_free_box(*tree, {0.25, 0.25, 0.25}, {19.75, 9.75, 4.75});
     for (double x = 3.75; x <= 6.3; x += kRes) {
@@ -217,8 +207,7 @@ TEST(NbvPlannerTest, FullGrownTreeWithNothingToSeeIsDone) {
 
 TEST(NbvPlannerTest, BoxedInByUnknownSpaceIsStuckAndEnds) {
   auto tree = test::empty_tree();
-  ExplorationGrid grid({0, 0, 0}, {20, 10, 5}, kRes, 0.7,
-                       VoxelGainModel(GainKind::kBircher, {0.2, 0.2, 0.2, 0.2, 0.2}), 0);
+  ExplorationGrid grid = test::bircher_grid({20, 10, 5});
   grid.rebuild(*tree);
   NbvPlanner p(test_config(), test_frustum(), kBody, 1);
   const PlanResult r = p.plan(grid, {5.0, 5.0, 2.5}, 0.0);

@@ -27,6 +27,12 @@ inline constexpr double kRes = 0.5;  // exact in binary: cell boundaries at k / 
   return k;
 }
 
+// A grid over [0, size] at kRes with the bircher gain (uniform weights, no prior).
+[[nodiscard]] inline ExplorationGrid bircher_grid(const Eigen::Vector3d& size) {
+  return ExplorationGrid(Eigen::Vector3d::Zero(), size, kRes, 0.7,
+                         VoxelGainModel(GainKind::kBircher, {0.2, 0.2, 0.2, 0.2, 0.2}), 0);
+}
+
 // Every voxel whose centre lies in [lo, hi] becomes free (log-odds -2).
 inline void set_free_box(SemanticOcTree& tree, const Eigen::Vector3d& lo,
                          const Eigen::Vector3d& hi) {

@@ -27,12 +27,7 @@ ViewFrustum square_frustum(double range) {
 // the camera's axis at x = 3.
 struct BlockMap {
   std::unique_ptr<SemanticOcTree> tree = test::empty_tree();
-  ExplorationGrid grid{{0, 0, 0},
-                       {10, 10, 6},
-                       kRes,
-                       0.7,
-                       VoxelGainModel(GainKind::kBircher, {0.2, 0.2, 0.2, 0.2, 0.2}),
-                       0};
+  ExplorationGrid grid = test::bircher_grid({10, 10, 6});
   BlockMap() {
     test::set_free_box(*tree, {0.25, 0.25, 0.25}, {9.75, 9.75, 5.75});
     for (double x : {2.75, 3.25}) {
