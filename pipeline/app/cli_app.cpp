@@ -63,7 +63,8 @@ int run_cli(int argc, char** argv) {
     return kExitFailure;
   }
   if (app.get_subcommands().empty()) {
-    std::cerr << app.help() << "\nerror: a subcommand is required (render, record)\n";
+    std::cerr << app.help()
+              << "\nerror: a subcommand is required (run, map, record, render, experiment)\n";
     return kExitUsage;
   }
   return kExitOk;
