@@ -2,13 +2,13 @@
 
 #include <algorithm>
 #include <nlohmann/json.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <sstream>
 
 #include "semex/core/atomic_file.hpp"
 #include "semex/core/errors.hpp"
 #include "semex/core/number_text.hpp"
+#include "semex/io/image_file.hpp"
 #include "semex/io/line_plot.hpp"
 #include "semex/io/tum_index_file.hpp"
 #include "semex/mapping/class_colours.hpp"
@@ -30,13 +30,6 @@ double median(std::vector<double> v) {
 // JSON has no NaN: a ratio with nothing to measure is null.
 nlohmann::json number_or_null(double v) {
   return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
-}
-
-void write_png(const fs::path& file, const cv::Mat& image) {
-  std::vector<uchar> bytes;
-  if (!cv::imencode(".png", image, bytes)) throw IoError(file, "PNG encoding failed");
-  write_file_atomically(
-      file, std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
 }
 
 // The overview and the top view of the map, the flown trajectory drawn on the top view.
@@ -124,7 +117,7 @@ void write_run_outputs(const ExplorationMission& mission,
   const ClassColours colours = class_colours(classes);
   export_color_octree(mission.map(), colours, out / "map_color.ot");
   export_ply(mission.map(), colours, out / "map.ply");
-  write_png(out / "map.png", map_picture(mission));
+  write_png_atomically(out / "map.png", map_picture(mission));
 
   // Plots.
   const std::vector<double> it =

@@ -70,7 +70,14 @@ cv::Mat read_png(const ImageRef& ref, int expected_type, cv::Size expected_size)
 }
 
 void write_png_atomically(const std::filesystem::path& file, const cv::Mat& image) {
-  replace_file_atomically(file, [&](const std::filesystem::path& tmp) { write_png(tmp, image); });
+  // Errors name the file asked for, not the temporary one beside it.
+  replace_file_atomically(file, [&](const std::filesystem::path& tmp) {
+    try {
+      write_png(tmp, image);
+    } catch (const IoError&) {
+      throw IoError(file, "cannot write PNG (through a temporary file in its directory)");
+    }
+  });
 }
 
 }  // namespace semex

@@ -13,6 +13,7 @@
 
 #include "semex/core/atomic_file.hpp"
 #include "semex/core/errors.hpp"
+#include "semex/io/image_file.hpp"
 
 namespace semex {
 namespace {
@@ -457,17 +458,7 @@ cv::Mat render_line_plot(const std::vector<PlotSeries>& series, const PlotOption
 
 void write_line_plot(const std::filesystem::path& png, const std::vector<PlotSeries>& series,
                      const PlotOptions& options) {
-  const cv::Mat image = render_line_plot(series, options);
-  std::vector<uchar> bytes;
-  bool encoded = false;
-  try {
-    encoded = cv::imencode(".png", image, bytes);
-  } catch (const cv::Exception& e) {
-    throw IoError(png, std::string("cannot encode the plot as PNG: ") + e.what());
-  }
-  if (!encoded) throw IoError(png, "cannot encode the plot as PNG");
-  write_file_atomically(
-      png, std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
+  write_png_atomically(png, render_line_plot(series, options));
 }
 
 }  // namespace semex

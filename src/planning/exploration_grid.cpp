@@ -60,6 +60,7 @@ ExplorationGrid::ExplorationGrid(const Eigen::Vector3d& min, const Eigen::Vector
     throw std::invalid_argument("ExplorationGrid: " + std::to_string(cells) +
                                 " cells is more than the 2^28 allowed");
   }
+  std::fill_n(uniform_.begin(), num_classes_, 1.0f / static_cast<float>(num_classes_));
   flags_.resize(cells);
   log_odds_.resize(cells);
   gain_.resize(cells);
@@ -164,13 +165,8 @@ void ExplorationGrid::set_cell(std::size_t i, const Eigen::Vector3i& cell,
         1.0));
   } else if (f & kKnown) {
     const double p = probability_of_log_odds(log_odds_[i]);
-    const ClassArray uniform = [&] {
-      ClassArray u{};
-      std::fill_n(u.begin(), num_classes_, 1.0f / static_cast<float>(num_classes_));
-      return u;
-    }();
     gain_[i] = static_cast<float>(model_.known_voxel_gain(
-        p, std::span<const float>(uniform.data(), static_cast<std::size_t>(num_classes_)), false,
+        p, std::span<const float>(uniform_.data(), static_cast<std::size_t>(num_classes_)), false,
         prior_of(i)));
   } else {
     gain_[i] = static_cast<float>(model_.unknown_voxel_gain(prior_of(i)));
@@ -223,18 +219,26 @@ void ExplorationGrid::refresh(const SemanticOcTree& tree, std::span<const VoxelU
   }
 }
 
+bool ExplorationGrid::overlapping_cells(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi,
+                                        Eigen::Vector3i& c0, Eigen::Vector3i& c1,
+                                        bool whole_box) const {
+  if (!lo.allFinite() || !hi.allFinite()) return false;
+  for (int a = 0; a < 3; ++a) {
+    const double s0 = std::floor((lo[a] - origin_[a]) / resolution_);
+    const double s1 = std::floor((hi[a] - origin_[a]) / resolution_);
+    if (s1 < 0.0 || s0 >= dims_[a]) return false;
+    if (whole_box && (s0 < 0.0 || s1 >= dims_[a])) return false;
+    c0[a] = static_cast<int>(std::max(s0, 0.0));
+    c1[a] = static_cast<int>(std::min(s1, static_cast<double>(dims_[a] - 1)));
+  }
+  return true;
+}
+
 void ExplorationGrid::mark_flown(const Eigen::Vector3d& centre,
                                  const Eigen::Vector3d& half_extents) {
-  if (!centre.allFinite() || !half_extents.allFinite()) return;
   Eigen::Vector3i lo;
   Eigen::Vector3i hi;
-  for (int a = 0; a < 3; ++a) {
-    const double s0 = std::floor((centre[a] - half_extents[a] - origin_[a]) / resolution_);
-    const double s1 = std::floor((centre[a] + half_extents[a] - origin_[a]) / resolution_);
-    lo[a] = static_cast<int>(std::clamp(s0, 0.0, static_cast<double>(dims_[a] - 1)));
-    hi[a] = static_cast<int>(std::clamp(s1, -1.0, static_cast<double>(dims_[a] - 1)));
-    if (s1 < 0.0 || s0 > dims_[a] - 1) return;  // entirely outside
-  }
+  if (!overlapping_cells(centre - half_extents, centre + half_extents, lo, hi)) return;
   for (int z = lo.z(); z <= hi.z(); ++z) {
     for (int y = lo.y(); y <= hi.y(); ++y) {
       for (int x = lo.x(); x <= hi.x(); ++x) flags_[index({x, y, z})] |= kFlown;

@@ -51,15 +51,17 @@ VoxelGainModel::VoxelGainModel(GainKind kind, std::vector<double> weights, doubl
   }
   const double k = static_cast<double>(weights_.size());
   semantic_norm_ = std::numbers::ln2 * std::log(k) / k;  // sum_k w_k = 1
-  reducible_norm_ = 1.0;
-  reducible_norm_ = reducible_occupancy_entropy(0.5);
+  reducible_norm_ = occupancy_entropy(0.5) - reducible_floor(0.5);
+}
+
+double VoxelGainModel::reducible_floor(double p) const {
+  const double t = (p - clamp_min_) / (clamp_max_ - clamp_min_);
+  return floor_min_ + (floor_max_ - floor_min_) * t;
 }
 
 double VoxelGainModel::reducible_occupancy_entropy(double p) const {
   if (!(p > clamp_min_ && p < clamp_max_)) return 0.0;
-  const double t = (p - clamp_min_) / (clamp_max_ - clamp_min_);
-  const double floor = floor_min_ + (floor_max_ - floor_min_) * t;
-  return std::max(0.0, occupancy_entropy(p) - floor) / reducible_norm_;
+  return std::max(0.0, occupancy_entropy(p) - reducible_floor(p)) / reducible_norm_;
 }
 
 double VoxelGainModel::known_voxel_gain(double p, std::span<const float> probabilities,

@@ -85,14 +85,8 @@ bool NbvPlanner::box_is_free(const ExplorationGrid& grid, const Eigen::Vector3d&
   }
   Eigen::Vector3i c0;
   Eigen::Vector3i c1;
-  for (int a = 0; a < 3; ++a) {
-    const double s0 = std::floor((lo[a] - grid.origin()[a]) / grid.resolution());
-    const double s1 = std::floor((hi[a] - grid.origin()[a]) / grid.resolution());
-    // The box must lie on the grid: beyond it nothing is known.
-    if (s0 < 0.0 || s1 >= grid.dims()[a]) return false;
-    c0[a] = static_cast<int>(s0);
-    c1[a] = static_cast<int>(s1);
-  }
+  // The box must lie on the grid: beyond it nothing is known.
+  if (!grid.overlapping_cells(lo, hi, c0, c1, /*whole_box=*/true)) return false;
   const bool unknown_blocks = config_.unknown_is_obstacle;
   for (int z = c0.z(); z <= c1.z(); ++z) {
     for (int y = c0.y(); y <= c1.y(); ++y) {
@@ -135,7 +129,7 @@ Eigen::Vector3d NbvPlanner::sample(const Eigen::Vector3d& root) {
       .cwiseMin(config_.bounds_max);
 }
 
-double NbvPlanner::node_yaw(const ExplorationGrid& /*grid*/, const Eigen::Vector3d& /*p*/) {
+double NbvPlanner::random_yaw() {
   std::uniform_real_distribution<double> yaw(-std::numbers::pi, std::numbers::pi);
   return yaw(rng_);
 }
@@ -152,13 +146,13 @@ PlanResult NbvPlanner::plan(const ExplorationGrid& grid, const Eigen::Vector3d& 
   NodeIndex index(3, cloud, nanoflann::KDTreeSingleIndexAdaptorParams(10),
                   static_cast<std::size_t>(config_.max_nodes) + kept_branch_.size() + 2);
 
+  // best_sector: grown nodes get their yaw when their gain is evaluated; the seeded ones
+  // (indices 1 .. seeded) keep the yaw of the last plan.
   const bool best_sector = config_.yaw_mode == YawMode::kBestSector;
-  std::vector<char> yaw_pending(1, 0);
-  auto add_node = [&](const Eigen::Vector3d& p, double node_yaw_value, bool pending, int parent) {
+  auto add_node = [&](const Eigen::Vector3d& p, double node_yaw_value, int parent) {
     const double cost = nodes[static_cast<std::size_t>(parent)].cost +
                         (p - nodes[static_cast<std::size_t>(parent)].position).norm();
     nodes.push_back({p, node_yaw_value, parent, cost, 0.0, 0.0});
-    yaw_pending.push_back(pending ? 1 : 0);
     index.addPoints(nodes.size() - 1, nodes.size() - 1);
   };
 
@@ -171,7 +165,7 @@ PlanResult NbvPlanner::plan(const ExplorationGrid& grid, const Eigen::Vector3d& 
         !edge_is_free(grid, nodes.back().position, w.position)) {
       break;
     }
-    add_node(w.position, w.yaw, false, parent);
+    add_node(w.position, w.yaw, parent);
     ++result.seeded;
   }
   kept_branch_.clear();
@@ -186,7 +180,8 @@ PlanResult NbvPlanner::plan(const ExplorationGrid& grid, const Eigen::Vector3d& 
     const std::size_t first = evaluated;
     tbb::parallel_for(first, nodes.size(), [&](std::size_t i) {
       PlannerNode& n = nodes[i];
-      if (yaw_pending[i]) n.yaw = best_view_yaw(grid, frustum_, n.position, config_.yaw_sectors);
+      if (best_sector && i > result.seeded)
+        n.yaw = best_view_yaw(grid, frustum_, n.position, config_.yaw_sectors);
       n.view_gain = view_gain(grid, frustum_, n.position, n.yaw).gain;
     });
     evaluated = nodes.size();
@@ -214,8 +209,7 @@ PlanResult NbvPlanner::plan(const ExplorationGrid& grid, const Eigen::Vector3d& 
       const double d = std::sqrt(dist2);
       if (d > config_.extension_range) to = from + (s - from) * (config_.extension_range / d);
       if (d < 1e-6 || !edge_is_free(grid, from, to)) continue;
-      const double y = best_sector ? 0.0 : node_yaw(grid, to);
-      add_node(to, y, best_sector, static_cast<int>(nearest));
+      add_node(to, best_sector ? 0.0 : random_yaw(), static_cast<int>(nearest));
     }
     evaluate_new();
     const bool enough = max_view_gain() > config_.gain_threshold;

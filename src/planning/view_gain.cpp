@@ -83,23 +83,6 @@ bool line_of_sight(const ExplorationGrid& grid, const Eigen::Vector3d& from,
   return true;
 }
 
-namespace {
-
-// The cells of the grid that the box [lo, hi] (metres) overlaps; false when none.
-bool cell_range(const ExplorationGrid& grid, const Eigen::Vector3d& lo, const Eigen::Vector3d& hi,
-                Eigen::Vector3i& c0, Eigen::Vector3i& c1) {
-  for (int a = 0; a < 3; ++a) {
-    const double s0 = std::floor((lo[a] - grid.origin()[a]) / grid.resolution());
-    const double s1 = std::floor((hi[a] - grid.origin()[a]) / grid.resolution());
-    if (s1 < 0.0 || s0 >= grid.dims()[a]) return false;
-    c0[a] = static_cast<int>(std::max(s0, 0.0));
-    c1[a] = static_cast<int>(std::min(s1, static_cast<double>(grid.dims()[a] - 1)));
-  }
-  return true;
-}
-
-}  // namespace
-
 ViewGain view_gain(const ExplorationGrid& grid, const ViewFrustum& frustum,
                    const Eigen::Vector3d& position, double yaw) {
   ViewGain out;
@@ -122,7 +105,7 @@ ViewGain view_gain(const ExplorationGrid& grid, const ViewFrustum& frustum,
   hi = hi.cwiseMin((o.array() + frustum.gain_range).matrix());
   Eigen::Vector3i c0;
   Eigen::Vector3i c1;
-  if (!cell_range(grid, lo, hi, c0, c1)) return out;
+  if (!grid.overlapping_cells(lo, hi, c0, c1)) return out;
   for (int z = c0.z(); z <= c1.z(); ++z) {
     for (int y = c0.y(); y <= c1.y(); ++y) {
       for (int x = c0.x(); x <= c1.x(); ++x) {
@@ -157,7 +140,8 @@ double best_view_yaw(const ExplorationGrid& grid, const ViewFrustum& frustum,
   Eigen::Vector3i c0;
   Eigen::Vector3i c1;
   std::vector<double> gains(yaws.size(), 0.0);
-  if (cell_range(grid, position.array() - reach, position.array() + reach, c0, c1)) {
+  if (grid.overlapping_cells((position.array() - reach).matrix(),
+                             (position.array() + reach).matrix(), c0, c1)) {
     std::vector<int> members;
     members.reserve(yaws.size());
     for (int z = c0.z(); z <= c1.z(); ++z) {

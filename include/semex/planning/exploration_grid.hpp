@@ -55,6 +55,11 @@ class ExplorationGrid {
   [[nodiscard]] Eigen::Vector3d centre_of(const Eigen::Vector3i& cell) const {
     return origin_ + (cell.cast<double>().array() + 0.5).matrix() * resolution_;
   }
+  // The cells the box [lo, hi] (metres) overlaps, clipped to the grid; false when it
+  // overlaps none. With whole_box, also false unless the box lies entirely on the grid.
+  [[nodiscard]] bool overlapping_cells(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi,
+                                       Eigen::Vector3i& c0, Eigen::Vector3i& c1,
+                                       bool whole_box = false) const;
   [[nodiscard]] bool in_grid(const Eigen::Vector3i& c) const {
     return (c.array() >= 0).all() && (c.array() < dims_.array()).all();
   }
@@ -108,6 +113,7 @@ class ExplorationGrid {
   int prior_radius_;
   int num_classes_;
   octomap::OcTreeKey key_min_;
+  ClassArray uniform_{};  // the class distribution of a never-classified voxel
   std::size_t known_count_ = 0;
   std::vector<std::uint8_t> flags_;
   std::vector<float> log_odds_;

@@ -71,6 +71,9 @@ class VoxelGainModel {
   [[nodiscard]] const std::vector<double>& weights() const { return weights_; }
 
  private:
+  // F(p): H_o at the clamps, interpolated linearly in p.
+  [[nodiscard]] double reducible_floor(double p) const;
+
   GainKind kind_;
   std::vector<double> weights_;
   double semantic_norm_;  // ln 2 * sum_k w_k ln K / K: the semantic gain of an unknown voxel

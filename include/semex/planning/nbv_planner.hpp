@@ -92,7 +92,7 @@ class NbvPlanner {
 
  private:
   [[nodiscard]] Eigen::Vector3d sample(const Eigen::Vector3d& root);
-  [[nodiscard]] double node_yaw(const ExplorationGrid& grid, const Eigen::Vector3d& position);
+  [[nodiscard]] double random_yaw();
 
   PlannerConfig config_;
   ViewFrustum frustum_;
