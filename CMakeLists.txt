@@ -45,9 +45,13 @@ target_compile_options(semex_core PRIVATE ${SEMEX_WARNINGS})
 target_include_directories(semex_core SYSTEM PUBLIC ${OCTOMAP_INCLUDE_DIRS})
 target_compile_definitions(semex_core PUBLIC SEMEX_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 target_link_libraries(semex_core
-  PUBLIC Eigen3::Eigen semex_opencv_core semex_opencv_imgproc semex_opencv_imgcodecs
+  PUBLIC Eigen3::Eigen semex_opencv_core semex_opencv_imgproc semex_opencv_imgcodecs semex_opencv_dnn
          yaml-cpp spdlog::spdlog TBB::tbb Threads::Threads ${OCTOMAP_LIBRARIES}
   PRIVATE nlohmann_json::nlohmann_json)
+
+# Latency recorder, histograms, Chrome traces (DESIGN §6): the runtime records through it, so
+# it is built with or without the benchmarks.
+add_subdirectory(profiling/recorder)
 
 # Runtime library: the commands and (later) stage threads and queues; the CLI is a thin main.
 file(GLOB_RECURSE SEMEX_PIPELINE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/pipeline/*.cpp)
@@ -55,7 +59,8 @@ list(FILTER SEMEX_PIPELINE_SOURCES EXCLUDE REGEX "pipeline/app/main\\.cpp$")
 add_library(semex_pipeline ${SEMEX_PIPELINE_SOURCES})
 target_include_directories(semex_pipeline PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_options(semex_pipeline PRIVATE ${SEMEX_WARNINGS})
-target_link_libraries(semex_pipeline PUBLIC semex_core CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(semex_pipeline PUBLIC semex_core semex_profiling CLI11::CLI11
+                                            nlohmann_json::nlohmann_json)
 
 add_executable(semex pipeline/app/main.cpp)
 target_compile_options(semex PRIVATE ${SEMEX_WARNINGS})

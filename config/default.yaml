@@ -9,4 +9,5 @@ include:
   - projection.yaml
   - mapping.yaml
   - planner.yaml
+  - pipeline.yaml
   - scenes/shipyard.yaml

@@ -1,5 +1,7 @@
-# Domain randomisation for dataset rendering (semex dataset, a later issue): appearance
-# only, never geometry, seeded per image. Read by semex::DomainRandomizationConfig.
+# Domain randomisation for dataset rendering (semex dataset): appearance (colours, textures,
+# light, haze, exposure), geometry (placement jitter of `movable` objects, clutter) and the
+# camera (height, pitch). Seeded per image; labels and depth are rendered from the variant,
+# so they stay true. Read by semex::DomainRandomizationConfig.
 domain_randomization:
   texture_colours: true      # per-material brightness and tint jitter
   colour_jitter: 0.15        # relative, per channel
@@ -18,3 +20,20 @@ domain_randomization:
   exposure: true             # exposure gain in [min, max]
   exposure_min: 0.7
   exposure_max: 1.4
+  colour_swap_probability: 0.3  # per material: an entirely random base/secondary colour
+  camera_pose: true          # dataset poses: height above the floor and pitch in range
+  camera_height_min: 0.6     # m
+  camera_height_max: 7.5
+  camera_pitch_min_deg: -15.0  # positive = looking down
+  camera_pitch_max_deg: 35.0
+  look_at_probability: 0.5   # else a random yaw: look at a random point of this class
+  look_at_class: vessel
+  placement_jitter: true     # objects marked `movable: true` shift horizontally
+  placement_jitter_m: 1.5    # up to this much on x and y
+  hull_shape: true           # hulls: length, beam, depth scaled, bow/bilge/sheer drawn anew
+  hull_scale: 0.15           # up to +-15 % on length, beam and depth
+  texture_swap_probability: 0.2  # per material: another texture kind (paint, rust, ...)
+  clutter: true              # extra boxes and cylinders of class unknown on the floor
+  clutter_count_max: 12      # 0..max per image
+  clutter_size_min: 0.3      # m, each edge
+  clutter_size_max: 2.5

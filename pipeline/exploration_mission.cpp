@@ -59,7 +59,7 @@ ExplorationMission::ExplorationMission(MissionConfig config, std::uint64_t seed)
     : config_(std::move(config)),
       seed_(seed),
       renderer_(config_.scene, config_.camera, config_.sky_class),
-      segmenter_(config_.segmentation.oracle, config_.classes.size(), seed),
+      segmenter_(make_segmenter(config_.segmentation, config_.classes, seed)),
       projector_(config_.projection, renderer_.camera(), config_.classes.size()),
       fuser_(config_.mapping, config_.classes.size()),
       tree_(make_semantic_octree(config_.mapping, config_.classes.size())),
@@ -91,7 +91,7 @@ void ExplorationMission::map_frame(const StampedPose& pose, IterationRecord& rec
   grid_.mark_flown(pose.T_W_B.translation(), planner_.check_half_extents());
 
   const auto t_map = Clock::now();
-  const SegmentationResult seg = segmenter_.segment(frame);
+  const SegmentationResult seg = segmenter_->segment(frame);
   if (!seg.ok()) {
     spdlog::warn("segmentation rejected {}", seg.detail);
     ++rejected_["segmentation: " + std::string(to_string(seg.reason))];

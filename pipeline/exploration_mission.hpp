@@ -26,7 +26,7 @@
 #include "semex/planning/planner_config.hpp"
 #include "semex/projection/cloud_projector.hpp"
 #include "semex/projection/projection_config.hpp"
-#include "semex/segmentation/oracle_segmenter.hpp"
+#include "semex/segmentation/segmentation_config.hpp"
 #include "semex/sim/ground_truth.hpp"
 #include "semex/sim/renderer.hpp"
 #include "semex/sim/scene.hpp"
@@ -116,7 +116,7 @@ class ExplorationMission {
   MissionConfig config_;
   std::uint64_t seed_;
   Renderer renderer_;
-  OracleSegmenter segmenter_;
+  std::unique_ptr<Segmenter> segmenter_;
   CloudProjector projector_;
   MapFuser fuser_;
   std::unique_ptr<SemanticOcTree> tree_;

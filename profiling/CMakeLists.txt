@@ -10,3 +10,7 @@ target_link_libraries(semex_bench_map PRIVATE semex_pipeline)
 add_executable(semex_bench_plan bench_plan.cpp)
 target_compile_options(semex_bench_plan PRIVATE ${SEMEX_WARNINGS})
 target_link_libraries(semex_bench_plan PRIVATE semex_pipeline)
+
+add_executable(semex_bench_seg bench_seg.cpp)
+target_compile_options(semex_bench_seg PRIVATE ${SEMEX_WARNINGS})
+target_link_libraries(semex_bench_seg PRIVATE semex_pipeline)

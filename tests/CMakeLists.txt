@@ -18,7 +18,7 @@ function(semex_add_test_area area)
   gtest_discover_tests(semex_test_${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${name})
 endfunction()
 
-foreach(area unit/core unit/sim unit/io unit/projection unit/mapping unit/metrics unit/planning
-             unit/app integration)
+foreach(area unit/core unit/sim unit/io unit/segmentation unit/projection unit/mapping unit/metrics
+             unit/planning unit/pipeline unit/app integration)
   semex_add_test_area(${area})
 endforeach()

@@ -64,11 +64,11 @@ scene:
     - {name: crane_hook, type: box, class: unknown, material: crane_yellow, min: [131.5, 14.5, 5.8], max: [132.5, 15.5, 6.5]}
 
     # Containers (6.06 x 2.44 x 2.59 m) at the dock head and along the south gangway.
-    - {name: containers_a, type: box, class: unknown, material: container_blue, min: [2.0, 2.0, 0.0], max: [8.06, 4.44, 2.59],
+    - {name: containers_a, type: box, class: unknown, material: container_blue, movable: true, min: [2.0, 2.0, 0.0], max: [8.06, 4.44, 2.59],
        repeat: {count: 3, offset: [0.0, 2.6, 0.0]}}
-    - {name: containers_a_top, type: box, class: unknown, material: container_orange, min: [2.0, 2.0, 2.59], max: [8.06, 4.44, 5.18],
+    - {name: containers_a_top, type: box, class: unknown, material: container_orange, movable: true, min: [2.0, 2.0, 2.59], max: [8.06, 4.44, 5.18],
        repeat: {count: 2, offset: [0.0, 2.6, 0.0]}}
-    - {name: containers_b, type: box, class: unknown, material: container_green, min: [10.0, 21.0, 0.0], max: [16.06, 23.44, 2.59],
+    - {name: containers_b, type: box, class: unknown, material: container_green, movable: true, min: [10.0, 21.0, 0.0], max: [16.06, 23.44, 2.59],
        repeat: {count: 3, offset: [0.0, 2.6, 0.0]}}
-    - {name: container_c, type: box, class: unknown, material: container_orange, min: [60.0, 0.8, 0.0], max: [66.06, 3.24, 2.59]}
-    - {name: container_d, type: box, class: unknown, material: container_blue, centre: [88.0, 27.5, 1.295], size: [6.06, 2.44, 2.59], yaw_deg: 8.0}
+    - {name: container_c, type: box, class: unknown, material: container_orange, movable: true, min: [60.0, 0.8, 0.0], max: [66.06, 3.24, 2.59]}
+    - {name: container_d, type: box, class: unknown, material: container_blue, movable: true, centre: [88.0, 27.5, 1.295], size: [6.06, 2.44, 2.59], yaw_deg: 8.0}

@@ -16,7 +16,7 @@ std::filesystem::path default_config_path() {
 
 AppConfig load_app_config(const std::filesystem::path& file,
                           const std::vector<std::string>& assignments) {
-  AppConfig c{ConfigDocument::load(file), {}, {}, {}, {}, {}, {}, {}, {}, {}, 0};
+  AppConfig c{ConfigDocument::load(file), {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, 0};
   c.document.set_all(assignments);
   const ConfigReader root = c.document.reader();
   c.classes = ClassSet::from_config(root);
@@ -39,6 +39,7 @@ AppConfig load_app_config(const std::filesystem::path& file,
     d.start_yaw_deg = c.scene.default_viewpoint.yaw * 180.0 / M_PI;
     c.planner = PlannerConfig::from_config(root, c.classes.size(), d);
   }
+  c.pipeline = pipeline::PipelineConfig::from_config(root);
   root.finish();
   const Aabb& ws = c.scene.workspace;
   if ((c.planner.bounds_min.cast<float>().array() < ws.min.array()).any() ||

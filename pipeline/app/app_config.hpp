@@ -7,13 +7,14 @@
 #include <vector>
 
 #include "pipeline/exploration_mission.hpp"
+#include "pipeline/pipeline_config.hpp"
 #include "semex/core/camera_config.hpp"
 #include "semex/core/class_set.hpp"
 #include "semex/core/config/config_document.hpp"
 #include "semex/mapping/mapping_config.hpp"
 #include "semex/planning/planner_config.hpp"
 #include "semex/projection/projection_config.hpp"
-#include "semex/segmentation/oracle_segmenter.hpp"
+#include "semex/segmentation/segmentation_config.hpp"
 #include "semex/sim/domain_randomization.hpp"
 #include "semex/sim/scene.hpp"
 #include "semex/sim/vehicle.hpp"
@@ -31,6 +32,7 @@ struct AppConfig {
   SegmentationConfig segmentation;
   MappingConfig mapping;
   PlannerConfig planner;
+  pipeline::PipelineConfig pipeline;
   int sky_class = 0;
 };
 

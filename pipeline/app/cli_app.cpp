@@ -6,6 +6,8 @@
 #include <iostream>
 
 #include "pipeline/app/app_config.hpp"
+#include "pipeline/app/dataset_command.hpp"
+#include "pipeline/app/eval_seg_command.hpp"
 #include "pipeline/app/experiment_command.hpp"
 #include "pipeline/app/global_options.hpp"
 #include "pipeline/app/map_command.hpp"
@@ -43,6 +45,8 @@ int run_cli(int argc, char** argv) {
   add_map_command(app, global);
   add_run_command(app, global);
   add_experiment_command(app, global);
+  add_dataset_command(app, global);
+  add_eval_seg_command(app, global);
 
   try {
     app.parse(argc, argv);
@@ -64,7 +68,8 @@ int run_cli(int argc, char** argv) {
   }
   if (app.get_subcommands().empty()) {
     std::cerr << app.help()
-              << "\nerror: a subcommand is required (run, map, record, render, experiment)\n";
+              << "\nerror: a subcommand is required (run, map, record, render, experiment, "
+                 "dataset, eval-seg)\n";
     return kExitUsage;
   }
   return kExitOk;

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <functional>
 #include <map>
@@ -26,7 +27,8 @@
 #include "semex/metrics/map_metrics.hpp"
 #include "semex/metrics/map_statistics.hpp"
 #include "semex/projection/cloud_projector.hpp"
-#include "semex/segmentation/label_probabilities.hpp"
+#include "semex/segmentation/confusion_matrix.hpp"
+#include "semex/segmentation/segmentation_config.hpp"
 #include "semex/sim/depth_noise.hpp"
 #include "semex/sim/ground_truth.hpp"
 #include "semex/sim/renderer.hpp"
@@ -41,7 +43,7 @@ struct MapOptions {
   std::string waypoints;
   std::string out_dir;
   std::uint64_t seed = 1;
-  float confidence = 0.8f;
+  std::optional<float> confidence;  // oracle backend only
   bool no_ground_truth = false;
 };
 
@@ -58,11 +60,11 @@ class FrameSource {
 
 class SequenceSource : public FrameSource {
  public:
-  explicit SequenceSource(const std::string& dir) : reader_(TumSequenceReader::open(dir)) {
-    if (!reader_.has_labels()) {
+  SequenceSource(const std::string& dir, bool need_labels) : reader_(TumSequenceReader::open(dir)) {
+    if (need_labels && !reader_.has_labels()) {
       throw IoError(dir,
-                    "has no labels/: `semex map` fuses ground-truth labels as class "
-                    "probabilities until the segmentation network is in");
+                    "has no labels/: the oracle segmenter (segmentation.backend=oracle) fuses "
+                    "ground-truth labels; use the network (backend onnx) for unlabelled data");
     }
   }
   std::unique_ptr<Frame> next() override {
@@ -111,6 +113,22 @@ class FlightSource : public FrameSource {
   std::size_t index_ = 0;
 };
 
+nlohmann::json number_or_null(double v) {
+  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json();
+}
+
+void score_pixels(const Frame& frame, ConfusionMatrix& all, ConfusionMatrix& returned) {
+  if (frame.labels.empty() || frame.labels.type() != CV_8UC1) return;
+  const cv::Mat predicted = argmax_labels(frame.class_probs);
+  if (predicted.size() != frame.labels.size()) return;
+  all.add(frame.labels, predicted);
+  if (frame.depth.type() == CV_32FC1 && frame.depth.size() == frame.labels.size()) {
+    // NaN compares false, so it is not a return either.
+    cv::Mat mask = frame.depth > 0.0f;
+    returned.add(frame.labels, predicted, mask);
+  }
+}
+
 double median(std::vector<double> v) {
   if (v.empty()) return 0.0;
   std::sort(v.begin(), v.end());
@@ -122,13 +140,22 @@ void run_map(const GlobalOptions& global, const MapOptions& opt) {
   if (opt.sequence.empty() == opt.waypoints.empty()) {
     throw UsageError("give exactly one of --sequence DIR or --waypoints FILE");
   }
-  if (!(opt.confidence >= 1.0f / static_cast<float>(config.classes.size()) &&
-        opt.confidence <= 1.0f)) {
-    throw UsageError("--confidence must be in [1/K, 1]");
+  SegmentationConfig seg_config = config.segmentation;
+  if (opt.confidence) {
+    if (seg_config.backend != "oracle") {
+      throw UsageError("--confidence sets the oracle's confidence; the backend is '" +
+                       seg_config.backend + "' (--set segmentation.backend=oracle)");
+    }
+    if (!(*opt.confidence >= 1.0f / static_cast<float>(config.classes.size()) &&
+          *opt.confidence <= 1.0f)) {
+      throw UsageError("--confidence must be in [1/K, 1]");
+    }
+    seg_config.oracle.confidence = *opt.confidence;
   }
+  const auto segmenter = make_segmenter(seg_config, config.classes, opt.seed);
   std::unique_ptr<FrameSource> source;
   if (!opt.sequence.empty()) {
-    source = std::make_unique<SequenceSource>(opt.sequence);
+    source = std::make_unique<SequenceSource>(opt.sequence, seg_config.backend == "oracle");
   } else {
     source = std::make_unique<FlightSource>(config, opt.waypoints, opt.seed);
   }
@@ -139,10 +166,12 @@ void run_map(const GlobalOptions& global, const MapOptions& opt) {
   const fs::path out(opt.out_dir);
   fs::create_directories(out);
 
-  spdlog::info(
-      "fusing {} frames ({} mode, {} m voxels, labels as class probabilities with "
-      "confidence {})",
-      source->size(), to_string(config.mapping.mode), config.mapping.resolution, opt.confidence);
+  spdlog::info("fusing {} frames ({} mode, {} m voxels, {} segmentation)", source->size(),
+               to_string(config.mapping.mode), config.mapping.resolution, segmenter->name());
+  // Per-pixel scores of the segmentation where labels exist: over all pixels, and over the
+  // pixels with a depth return (the ones that reach the map), to set beside the map's own
+  // class accuracy.
+  ConfusionMatrix pixels_all(K), pixels_returned(K);
   const StopSignal stop;
   std::size_t fused = 0;
   std::map<std::string, std::size_t> rejected;
@@ -154,18 +183,13 @@ void run_map(const GlobalOptions& global, const MapOptions& opt) {
       stopped = true;
       break;
     }
-    if (frame->labels.empty()) {
-      spdlog::warn("frame {}: no labels, skipped", frame->id);
-      ++rejected["no_labels"];
+    const SegmentationResult seg = segmenter->segment(*frame);
+    if (!seg.ok()) {
+      spdlog::warn("rejected {}", seg.detail);
+      ++rejected[std::string(to_string(seg.reason))];
       continue;
     }
-    try {
-      frame->class_probs = label_probabilities(frame->labels, K, opt.confidence);
-    } catch (const std::invalid_argument& e) {
-      spdlog::warn("frame {}: {}", frame->id, e.what());
-      ++rejected["bad_labels"];
-      continue;
-    }
+    score_pixels(*frame, pixels_all, pixels_returned);
     const ProjectionResult projected = projector.project(*frame);
     if (!projected.ok()) {
       spdlog::warn("rejected {}", projected.detail);
@@ -203,6 +227,11 @@ void run_map(const GlobalOptions& global, const MapOptions& opt) {
   report["fusion_mode"] = to_string(config.mapping.mode);
   report["resolution"] = config.mapping.resolution;
   report["fuse_median_ms"] = median(fuse_ms);
+  report["segmentation"] = {
+      {"backend", seg_config.backend},
+      {"pixel_accuracy", number_or_null(pixels_all.overall_accuracy())},
+      {"pixel_accuracy_with_return", number_or_null(pixels_returned.overall_accuracy())},
+      {"pixel_miou", number_or_null(pixels_all.mean_iou())}};
   report["nodes"] = tree->size();
   report["bytes"] = tree->memoryUsage();
   const double p_occ = config.mapping.occupied_threshold;
@@ -219,9 +248,12 @@ void run_map(const GlobalOptions& global, const MapOptions& opt) {
       "map_perspective.png, map_top.png, map_report.json to {}",
       fused, source->size(), m["occupied"].get<std::uint64_t>(), out.string());
   if (m.contains("coverage") && m["coverage"].is_number()) {
-    spdlog::info("ground-truth surface coverage {:.3f}, class accuracy {:.3f}",
-                 m["coverage"].get<double>(),
-                 m["class_accuracy"].is_number() ? m["class_accuracy"].get<double>() : 0.0);
+    spdlog::info(
+        "ground-truth surface coverage {:.3f}, class accuracy of the mapped voxels {:.4f} "
+        "(per-pixel accuracy of the segmentation {:.4f}, {:.4f} on pixels with a return)",
+        m["coverage"].get<double>(),
+        m["class_accuracy"].is_number() ? m["class_accuracy"].get<double>() : 0.0,
+        pixels_all.overall_accuracy(), pixels_returned.overall_accuracy());
   }
 }
 
@@ -239,8 +271,8 @@ void add_map_command(CLI::App& app, const GlobalOptions& global) {
   cmd->add_option("--out", opt->out_dir, "Output directory")->required();
   cmd->add_option("--seed", opt->seed, "Seed of the simulated depth noise")->capture_default_str();
   cmd->add_option("--confidence", opt->confidence,
-                  "Probability given to the labelled class (the rest shared evenly)")
-      ->capture_default_str();
+                  "Oracle backend: probability given to the labelled class (default: "
+                  "segmentation.oracle.confidence)");
   cmd->add_flag("--no-ground-truth", opt->no_ground_truth,
                 "Skip the coverage and class accuracy against the scene's surfaces");
   cmd->callback([&global, opt] { run_map(global, *opt); });

@@ -208,6 +208,7 @@ void write_run_outputs(const ExplorationMission& mission,
   s["stuck_events"] = mission.stuck_events();
   s["seed"] = info.seed;
   s["gain"] = to_string(c.planner.gain);
+  s["segmentation"] = c.segmentation.backend;
   s["class_weights"] = c.planner.class_weights;
   s["yaw_mode"] = to_string(c.planner.yaw_mode);
   s["wall_s"] = info.wall_s;

@@ -5,26 +5,11 @@
 #include <string>
 #include <vector>
 
-#include "semex/core/config/config_reader.hpp"
 #include "semex/core/errors.hpp"
 #include "semex/segmentation/label_probabilities.hpp"
 #include "semex/sim/depth_noise.hpp"
 
 namespace semex {
-
-std::string_view to_string(SegmentationReject reason) {
-  switch (reason) {
-    case SegmentationReject::kNone:
-      return "none";
-    case SegmentationReject::kNoLabels:
-      return "no_labels";
-    case SegmentationReject::kBadLabels:
-      return "bad_labels";
-    case SegmentationReject::kBadImage:
-      return "bad_image";
-  }
-  return "none";
-}
 
 void OracleConfig::validate() const {
   check_field(std::isfinite(confidence) && confidence > 0.0 && confidence <= 1.0, "confidence",
@@ -33,28 +18,6 @@ void OracleConfig::validate() const {
               "must be in [0, 1]");
   check_field(confusion_block >= 1 && confusion_block <= 4096, "confusion_block",
               "must be in [1, 4096] pixels");
-}
-
-void SegmentationConfig::validate() const {
-  check_field(
-      backend == "oracle", "backend",
-      "must be `oracle` (the network backend `onnx` is not built yet), got '" + backend + "'");
-  oracle.validate();
-}
-
-SegmentationConfig SegmentationConfig::from_config(const ConfigReader& root) {
-  SegmentationConfig c;
-  ConfigReader r = root.child("segmentation");
-  r.get("backend", c.backend);
-  ConfigReader o = r.child("oracle");
-  o.get("confidence", c.oracle.confidence)
-      .get("confusion", c.oracle.confusion)
-      .get("confusion_block", c.oracle.confusion_block);
-  o.finish();
-  o.validate(c.oracle);
-  r.finish();
-  r.validate(c);
-  return c;
 }
 
 OracleSegmenter::OracleSegmenter(OracleConfig config, int num_classes, std::uint64_t seed)

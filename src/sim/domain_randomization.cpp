@@ -5,6 +5,7 @@
 
 #include "semex/core/config/config_reader.hpp"
 #include "semex/core/errors.hpp"
+#include "semex/sim/scene_loader.hpp"
 
 namespace semex {
 namespace {
@@ -26,6 +27,20 @@ void DomainRandomizationConfig::validate() const {
   check_field(haze_density_max >= 0.0f && haze_density_max <= 1.0f, "haze_density_max",
               "must be in [0, 1]");
   check_range(exposure_min, exposure_max, "exposure_min", 0.05f, 10.0f);
+  check_field(colour_swap_probability >= 0.0f && colour_swap_probability <= 1.0f,
+              "colour_swap_probability", "must be in [0, 1]");
+  check_range(camera_height_min, camera_height_max, "camera_height_min", 0.0f, 1000.0f);
+  check_range(camera_pitch_min_deg, camera_pitch_max_deg, "camera_pitch_min_deg", -89.0f, 89.0f);
+  check_field(look_at_probability >= 0.0f && look_at_probability <= 1.0f, "look_at_probability",
+              "must be in [0, 1]");
+  check_field(placement_jitter_m >= 0.0f && placement_jitter_m <= 100.0f, "placement_jitter_m",
+              "must be in [0, 100]");
+  check_field(hull_scale >= 0.0f && hull_scale <= 0.3f, "hull_scale", "must be in [0, 0.3]");
+  check_field(texture_swap_probability >= 0.0f && texture_swap_probability <= 1.0f,
+              "texture_swap_probability", "must be in [0, 1]");
+  check_field(clutter_count_max >= 0 && clutter_count_max <= 1000, "clutter_count_max",
+              "must be in [0, 1000]");
+  check_range(clutter_size_min, clutter_size_max, "clutter_size_min", 0.01f, 100.0f);
 }
 
 DomainRandomizationConfig DomainRandomizationConfig::from_config(const ConfigReader& root) {
@@ -47,7 +62,24 @@ DomainRandomizationConfig DomainRandomizationConfig::from_config(const ConfigRea
       .get("haze_density_max", c.haze_density_max)
       .get("exposure", c.exposure)
       .get("exposure_min", c.exposure_min)
-      .get("exposure_max", c.exposure_max);
+      .get("exposure_max", c.exposure_max)
+      .get("colour_swap_probability", c.colour_swap_probability)
+      .get("camera_pose", c.camera_pose)
+      .get("camera_height_min", c.camera_height_min)
+      .get("camera_height_max", c.camera_height_max)
+      .get("camera_pitch_min_deg", c.camera_pitch_min_deg)
+      .get("camera_pitch_max_deg", c.camera_pitch_max_deg)
+      .get("look_at_probability", c.look_at_probability)
+      .get("look_at_class", c.look_at_class)
+      .get("placement_jitter", c.placement_jitter)
+      .get("placement_jitter_m", c.placement_jitter_m)
+      .get("hull_shape", c.hull_shape)
+      .get("hull_scale", c.hull_scale)
+      .get("texture_swap_probability", c.texture_swap_probability)
+      .get("clutter", c.clutter)
+      .get("clutter_count_max", c.clutter_count_max)
+      .get("clutter_size_min", c.clutter_size_min)
+      .get("clutter_size_max", c.clutter_size_max);
   r.finish();
   r.validate(c);
   return c;
@@ -76,6 +108,24 @@ Scene randomize_appearance(const Scene& base, const DomainRandomizationConfig& c
     }
     if (c.texture_scales) m.texture_scale *= scale;
   }
+  // Colour swaps draw from their own stream so that the draws above stay what they were
+  // before the switch existed.
+  std::mt19937_64 swap_rng(seed ^ 0x9e3779b97f4a7c15ULL);
+  for (Material& m : scene.materials) {
+    std::uniform_real_distribution<float> unit(0.0f, 1.0f);
+    const bool swap = unit(swap_rng) < c.colour_swap_probability;
+    Eigen::Vector3f base, secondary;
+    for (int k = 0; k < 3; ++k) base[k] = unit(swap_rng);
+    for (int k = 0; k < 3; ++k) secondary[k] = unit(swap_rng);
+    if (swap && c.texture_colours) {
+      m.base_colour = base;
+      m.secondary_colour = secondary;
+      m.band_colour = (secondary * 0.5f + base * 0.5f);
+    }
+    const bool swap_texture = unit(swap_rng) < c.texture_swap_probability;
+    const int kind = std::uniform_int_distribution<int>(1, 5)(swap_rng);  // paint .. metal
+    if (swap_texture && c.texture_scales) m.texture = static_cast<TextureKind>(kind);
+  }
   Lighting& l = scene.lighting;
   const float azimuth = uniform(0.0f, 360.0f);
   const float elevation = uniform(c.sun_elevation_min_deg, c.sun_elevation_max_deg);
@@ -92,6 +142,21 @@ Scene randomize_appearance(const Scene& base, const DomainRandomizationConfig& c
   if (c.haze) l.haze_density = haze;
   if (c.exposure) l.exposure = exposure;
   return scene;
+}
+
+SceneVariation scene_variation(const DomainRandomizationConfig& c, std::uint64_t seed) {
+  SceneVariation v;
+  v.seed = seed;
+  v.jitter_m = c.placement_jitter ? c.placement_jitter_m : 0.0;
+  if (c.clutter && c.clutter_count_max > 0) {
+    std::mt19937_64 rng(seed ^ 0xc2b2ae3d27d4eb4fULL);
+    v.clutter_count = std::uniform_int_distribution<int>(0, c.clutter_count_max)(rng);
+  }
+  v.hull_shape = c.hull_shape;
+  v.hull_scale = c.hull_scale;
+  v.clutter_size_min = c.clutter_size_min;
+  v.clutter_size_max = c.clutter_size_max;
+  return v;
 }
 
 }  // namespace semex

@@ -3,6 +3,7 @@
 #include <Eigen/Geometry>
 #include <cmath>
 #include <map>
+#include <random>
 
 #include "semex/core/config/config_reader.hpp"
 #include "semex/core/errors.hpp"
@@ -56,7 +57,7 @@ Shape read_cylinder(ConfigReader& r) {
   return s;
 }
 
-Shape read_hull(ConfigReader& r) {
+Shape read_hull(ConfigReader& r, const SceneVariation& v, std::mt19937_64& rng) {
   Shape s;
   s.object.shape = ShapeKind::kHull;
   HullParams p;
@@ -73,6 +74,19 @@ Shape read_hull(ConfigReader& r) {
       .get("section_points", p.section_points);
   p.yaw = yaw_deg * kDeg;
   r.validate(p);
+  if (v.hull_shape) {
+    // Drawn after validation: the written hull is valid, and the draws stay in range.
+    auto uniform = [&rng](double lo, double hi) {
+      return std::uniform_real_distribution<double>(lo, hi)(rng);
+    };
+    p.length *= 1.0 + uniform(-v.hull_scale, v.hull_scale);
+    p.beam *= 1.0 + uniform(-v.hull_scale, v.hull_scale);
+    p.depth *= 1.0 + uniform(-v.hull_scale, v.hull_scale);
+    p.bow_fraction = uniform(0.15, 0.45);
+    p.bilge_exponent = uniform(2.5, 8.0);
+    p.sheer = uniform(0.0, 1.2);
+    p.yaw += uniform(-3.0, 3.0) * kDeg;
+  }
   s.mesh = build_hull_mesh(p);
   return s;
 }
@@ -105,9 +119,54 @@ void shift(Shape& s, const Eigen::Vector3d& offset) {
   for (auto& v : s.mesh.vertices) v += offset.cast<float>();
 }
 
+void add_clutter(Scene& scene, const ClassSet& classes, const SceneVariation& v,
+                 std::mt19937_64& rng) {
+  if (v.clutter_count <= 0) return;
+  const auto unknown = classes.find("unknown");
+  if (!unknown) throw ConfigError("scene clutter needs a class named 'unknown' in classes.yaml");
+  auto uniform = [&rng](double lo, double hi) {
+    return std::uniform_real_distribution<double>(lo, hi)(rng);
+  };
+  const Aabb& ws = scene.workspace;
+  const auto floor_z = static_cast<double>(ws.min.z());
+  for (int i = 0; i < v.clutter_count; ++i) {
+    SceneObject o;
+    o.class_id = *unknown;
+    o.material =
+        std::uniform_int_distribution<int>(0, static_cast<int>(scene.materials.size()) - 1)(rng);
+    o.name = "clutter_" + std::to_string(i);
+    const double sx = uniform(v.clutter_size_min, v.clutter_size_max);
+    const double sy = uniform(v.clutter_size_min, v.clutter_size_max);
+    const double sz = uniform(v.clutter_size_min, v.clutter_size_max);
+    const double x = uniform(ws.min.x(), ws.max.x());
+    const double y = uniform(ws.min.y(), ws.max.y());
+    const double yaw = uniform(0.0, M_PI);
+    const bool cylinder = uniform(0.0, 1.0) < 0.3;
+    TriangleMesh mesh;
+    if (cylinder) {
+      o.shape = ShapeKind::kCylinder;
+      o.centre = {x, y, floor_z};
+      o.half = {0.5 * sx, 0.5 * sx, sz};
+      mesh = make_cylinder_mesh(o.centre, 0.5 * sx, sz, 16);
+    } else {
+      o.shape = ShapeKind::kBox;
+      o.centre = {x, y, floor_z + 0.5 * sz};
+      o.half = {0.5 * sx, 0.5 * sy, 0.5 * sz};
+      o.yaw = yaw;
+      mesh = make_box_mesh(o.centre, o.half, o.yaw);
+    }
+    scene.add_object(std::move(o), mesh);
+  }
+}
+
 }  // namespace
 
-Scene load_scene(const ConfigReader& root, const ClassSet& classes) {
+Scene load_scene(const ConfigReader& root, const ClassSet& classes,
+                 const SceneVariation& variation) {
+  std::mt19937_64 rng(variation.seed);
+  auto uniform = [&rng](double lo, double hi) {
+    return std::uniform_real_distribution<double>(lo, hi)(rng);
+  };
   ConfigReader r = root.child("scene");
   Scene scene;
   r.get("name", scene.name);
@@ -166,13 +225,15 @@ Scene load_scene(const ConfigReader& root, const ClassSet& classes) {
     } else if (type == "cylinder") {
       shape = read_cylinder(o);
     } else if (type == "hull") {
-      shape = read_hull(o);
+      shape = read_hull(o, variation, rng);
     } else if (type == "mesh") {
       shape = read_mesh(o);
     } else {
       o.fail("type", "unknown object type '" + type + "' (box, cylinder, hull, mesh)");
     }
     o.get("solid", shape.object.solid);
+    bool movable = false;
+    o.get("movable", movable);
     const auto class_id = classes.find(class_name);
     if (!class_id) o.fail("class", "unknown class '" + class_name + "' (see classes.yaml)");
     const auto mat = material_index.find(material_name);
@@ -195,12 +256,18 @@ Scene load_scene(const ConfigReader& root, const ClassSet& classes) {
     o.finish();
     for (int k = 0; k < count; ++k) {
       Shape copy = shape;
-      shift(copy, offset * k);
+      Eigen::Vector3d jitter = Eigen::Vector3d::Zero();
+      if (movable && variation.jitter_m > 0.0) {
+        jitter.x() = uniform(-variation.jitter_m, variation.jitter_m);
+        jitter.y() = uniform(-variation.jitter_m, variation.jitter_m);
+      }
+      shift(copy, offset * k + jitter);
       copy.object.name = count > 1 ? name + "_" + std::to_string(k) : name;
       scene.add_object(std::move(copy.object), copy.mesh);
     }
   }
   r.finish();
+  add_clutter(scene, classes, variation, rng);
   scene.build();
   return scene;
 }

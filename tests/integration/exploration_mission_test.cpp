@@ -17,6 +17,8 @@ namespace {
 MissionConfig small_mission(std::vector<std::string> sets) {
   sets.push_back("camera.width=128");
   sets.push_back("camera.height=72");
+  // The planner and the loop are under test here, not the network: ground truth is faster.
+  sets.push_back("segmentation.backend=oracle");
   return app::mission_config(app::load_app_config(app::default_config_path(), sets));
 }
 

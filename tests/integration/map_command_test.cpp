@@ -31,7 +31,10 @@ class MapCommand : public test::CliTest {
 
 TEST_F(MapCommand, FusesAFlightAndWritesMapExportsPicturesAndReport) {
   const fs::path out = dir_ / "map";
-  ASSERT_EQ(run("map --waypoints " + waypoints().string() + " --out " + out.string()), 0) << log();
+  ASSERT_EQ(run("--set segmentation.backend=oracle map --waypoints " + waypoints().string() +
+                " --out " + out.string()),
+            0)
+      << log();
   for (const char* name : {"map.ot", "map_color.ot", "map.ply", "map_perspective.png",
                            "map_top.png", "map_report.json"}) {
     EXPECT_TRUE(fs::exists(out / name)) << name;
@@ -48,6 +51,26 @@ TEST_F(MapCommand, FusesAFlightAndWritesMapExportsPicturesAndReport) {
   // The flight looks at the hull: vessel voxels are mapped and classified correctly.
   EXPECT_GT(m["coverage_per_class"][2].get<double>(), 0.0);
   EXPECT_GT(m["class_accuracy_per_class"][2].get<double>(), 0.95);
+  EXPECT_EQ(report["segmentation"]["backend"], "oracle");
+  EXPECT_DOUBLE_EQ(report["segmentation"]["pixel_accuracy"].get<double>(), 1.0);
+}
+
+TEST_F(MapCommand, FusesWithTheNetworkAndScoresItsPixelsAgainstTheLabels) {
+  const fs::path out = dir_ / "map";
+  ASSERT_EQ(run("--set camera.width=128 --set camera.height=72 map --waypoints " +
+                waypoints().string() + " --out " + out.string()),
+            0)
+      << log();
+  std::ifstream in(out / "map_report.json");
+  const nlohmann::json report = nlohmann::json::parse(in);
+  EXPECT_EQ(report["segmentation"]["backend"], "onnx");
+  EXPECT_GT(report["segmentation"]["pixel_accuracy"].get<double>(), 0.5);
+  EXPECT_LE(report["segmentation"]["pixel_accuracy"].get<double>(), 1.0);
+  EXPECT_GT(report["fused"].get<int>(), 10);
+  // --confidence belongs to the oracle.
+  EXPECT_EQ(
+      run("map --confidence 0.9 --waypoints " + waypoints().string() + " --out " + out.string()),
+      2);
 }
 
 TEST_F(MapCommand, NeedsExactlyOneSource) {

@@ -21,8 +21,11 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// 128 x 72 at the same field of view: 16x cheaper to render than the default camera.
-const std::string kSmall = "--set camera.width=128 --set camera.height=72 ";
+// 128 x 72 at the same field of view: 16x cheaper to render than the default camera, and
+// the oracle segmenter: these tests are about the mission, and the network would cost
+// ~15 ms per frame (one test below flies with it).
+const std::string kSmall =
+    "--set camera.width=128 --set camera.height=72 --set segmentation.backend=oracle ";
 
 std::string read(const fs::path& file) { return test::read_text(file); }
 
@@ -34,6 +37,17 @@ std::size_t lines_of(const std::string& text) {
 }
 
 class RunCommand : public test::CliTest {};
+
+TEST_F(RunCommand, DefaultMissionSegmentsWithTheNetwork) {
+  const fs::path out = dir_ / "run";
+  ASSERT_EQ(
+      run("--set camera.width=128 --set camera.height=72 run --iterations 1 --out " + out.string()),
+      0)
+      << log();
+  const nlohmann::json s = nlohmann::json::parse(read(out / "summary.json"));
+  EXPECT_EQ(s["segmentation"], "onnx");
+  EXPECT_GT(s["frames_fused"].get<int>(), 10);
+}
 
 TEST_F(RunCommand, FliesTheMissionAndWritesEveryOutput) {
   const fs::path out = dir_ / "run";

@@ -13,24 +13,12 @@
 
 namespace semex {
 
-class ConfigReader;
-
 struct OracleConfig {
   double confidence = 0.8;   // in [1/K, 1]
   double confusion = 0.0;    // probability that a tile is mislabelled, in [0, 1]
   int confusion_block = 16;  // tile size in pixels, in [1, 4096]
 
   void validate() const;  // throws InvalidField (confidence against K: OracleSegmenter)
-};
-
-struct SegmentationConfig {
-  // Which segmenter runs: only `oracle` until the network lands (issue 6 adds `onnx`).
-  std::string backend = "oracle";
-  OracleConfig oracle;
-
-  void validate() const;
-  // Reads the `segmentation` map.
-  [[nodiscard]] static SegmentationConfig from_config(const ConfigReader& root);
 };
 
 class OracleSegmenter final : public Segmenter {

@@ -1,9 +1,13 @@
 #pragma once
-// Domain randomisation for dataset rendering (config key `domain_randomization`): each
-// switch perturbs one aspect of appearance, never geometry, so labels and depth stay true.
-// Seeded: the same (scene, config, seed) always gives the same variant.
+// Domain randomisation for dataset rendering (config key `domain_randomization`). The
+// appearance switches (colours, textures, light, haze, exposure) act in randomize_appearance
+// and never move geometry; the geometry switches (placement jitter, clutter) act when the
+// scene is loaded (scene_variation()), and the camera switches (height, pitch) where the
+// dataset samples its poses. Labels and depth are rendered from the result, so they stay
+// true. Seeded: the same (scene, config, seed) always gives the same variant.
 
 #include <cstdint>
+#include <string>
 
 #include "semex/sim/scene.hpp"
 
@@ -29,13 +33,47 @@ struct DomainRandomizationConfig {
   bool exposure = true;
   float exposure_min = 0.7f;
   float exposure_max = 1.4f;
+  // Per material, with this probability (and texture_colours on): a random base and
+  // secondary colour, so that the network learns classes from shape and context rather than
+  // from one paint scheme.
+  float colour_swap_probability = 0.3f;
+  // Camera: height above the dock floor and pitch (positive = down) of dataset poses.
+  bool camera_pose = true;
+  float camera_height_min = 0.6f;
+  float camera_height_max = 7.5f;
+  float camera_pitch_min_deg = -15.0f;
+  float camera_pitch_max_deg = 35.0f;
+  // With this probability a pose looks at a random point of an object of class
+  // `look_at_class` (the class the mission cares about) instead of a random yaw.
+  float look_at_probability = 0.5f;
+  std::string look_at_class = "vessel";
+  // Objects marked `movable: true` in the scene shift horizontally by up to this much.
+  bool placement_jitter = true;
+  float placement_jitter_m = 1.5f;
+  // Hull shapes (length, beam, depth by up to +-hull_scale; bow, bilge, sheer anew).
+  bool hull_shape = true;
+  float hull_scale = 0.15f;
+  // Per material, with this probability (and texture_scales on): another texture kind.
+  float texture_swap_probability = 0.2f;
+  // Extra boxes and cylinders of class `unknown` on the floor, in scene materials.
+  bool clutter = true;
+  int clutter_count_max = 12;
+  float clutter_size_min = 0.3f;
+  float clutter_size_max = 2.5f;
 
   void validate() const;
   [[nodiscard]] static DomainRandomizationConfig from_config(const ConfigReader& root);
 };
 
+struct SceneVariation;
+
 // A copy of `base` (sharing its geometry) with randomised materials and lighting.
 [[nodiscard]] Scene randomize_appearance(const Scene& base, const DomainRandomizationConfig& config,
                                          std::uint64_t seed);
+
+// The geometry part of the randomisation for load_scene(): jitter and clutter drawn from
+// `seed` where their switches are on.
+[[nodiscard]] SceneVariation scene_variation(const DomainRandomizationConfig& config,
+                                             std::uint64_t seed);
 
 }  // namespace semex

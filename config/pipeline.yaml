@@ -1,0 +1,27 @@
+# The threaded pipeline (DESIGN §5, §6): one queue per stage edge, a deadline per stage and
+# the oneTBB arena of the stages that run parallel loops. Read by semex::pipeline::PipelineConfig.
+pipeline:
+  push_timeout_ms: 5       # block policy: a waiting producer re-checks the stop flag this often, [1, 1000]
+  stop_timeout_ms: 1000    # how long a stop waits for the stage threads to finish, [1, 600000]
+  # Per edge: capacity (frames, [1, 1024]) and policy:
+  #   block        the producer waits for room (backpressure; no frame is lost)
+  #   drop_newest  a full queue drops the new frame (counted, reason "full")
+  #   latest       the consumer takes the newest frame and drops the older ones (reason
+  #                "superseded"); a full queue drops the new frame as under drop_newest
+  # Lossless by default: the simulator can wait, and a run without drops builds the same map
+  # as the sequential mode. A real camera, which cannot be paused, wants drop_newest or latest
+  # on capture_to_segmentation.
+  edges:
+    capture_to_segmentation: {capacity: 4, policy: block}
+    segmentation_to_projection: {capacity: 4, policy: block}
+    projection_to_fusion: {capacity: 4, policy: block}
+    fusion_to_planning: {capacity: 4, policy: block}
+  # Per stage: budget_ms, the deadline of one frame's service time (misses are counted,
+  # (0, 60000]); tbb_threads, the oneTBB arena of the stages with parallel loops
+  # (0 = oneTBB's default, all cores; else [1, 256]), sized so stages do not starve each other.
+  stages:
+    capture: {budget_ms: 33.3}                 # one frame period at 30 Hz
+    segmentation: {budget_ms: 30.0, tbb_threads: 2}
+    projection: {budget_ms: 10.0, tbb_threads: 2}
+    fusion: {budget_ms: 10.0, tbb_threads: 2}
+    planning: {budget_ms: 30.0, tbb_threads: 2}

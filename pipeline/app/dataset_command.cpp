@@ -1,0 +1,124 @@
+#include "pipeline/app/dataset_command.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <chrono>
+
+#include "pipeline/app/app_config.hpp"
+#include "pipeline/app/global_options.hpp"
+#include "semex/core/config/config_reader.hpp"
+#include "semex/io/image_file.hpp"
+#include "semex/io/segmentation_dataset.hpp"
+#include "semex/sim/scene_loader.hpp"
+
+namespace semex::app {
+namespace {
+
+struct DatasetOptions {
+  std::string out_dir;
+  int count = 0;
+  std::string split = "train";
+  std::uint64_t seed = 0;
+  std::string test_scene;
+  int png = 0;  // also write the first N samples as PNG files for people
+};
+
+void run_dataset(const GlobalOptions& global, const DatasetOptions& opt) {
+  if (opt.count <= 0) throw UsageError("--count must be positive");
+  DatasetSplit split;
+  try {
+    split = parse_dataset_split(opt.split);
+  } catch (const Error& e) {
+    throw UsageError(std::string("--split: ") + e.what());
+  }
+  const AppConfig config = load_app_config(global.config_file, global.assignments);
+  const DatasetSampler sampler =
+      make_dataset_sampler(config, global.config_file, split, opt.seed, opt.test_scene);
+  SegmentationDatasetInfo info;
+  info.split = opt.split;
+  info.scene = dataset_scene_file(global.config_file, split, opt.test_scene).string();
+  info.seed = opt.seed;
+  info.width = config.camera.width;
+  info.height = config.camera.height;
+  for (const auto& c : config.classes.all()) info.class_names.push_back(c.name);
+  const std::filesystem::path out(opt.out_dir);
+  SegmentationDatasetWriter writer(out, info);
+  const auto start = std::chrono::steady_clock::now();
+  for (int i = 0; i < opt.count; ++i) {
+    const DatasetSample sample = sampler.render(i);
+    writer.append(sample);
+    if (i < opt.png) {
+      std::filesystem::create_directories(out / "png");
+      const std::string stem = fmt::format("{:06d}", i);
+      write_png_atomically(out / "png" / (stem + "_rgb.png"), sample.bgr);
+      write_png_atomically(out / "png" / (stem + "_labels.png"),
+                           config.classes.colourise(sample.labels));
+    }
+    if ((i + 1) % 100 == 0 || i + 1 == opt.count) {
+      const double s =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      spdlog::info("dataset {}: {}/{} samples ({:.1f} s)", opt.split, i + 1, opt.count, s);
+    }
+  }
+  const SegmentationDatasetInfo& done = writer.finish();
+  std::string fractions;
+  std::uint64_t total = 0;
+  for (auto n : done.class_pixels) total += n;
+  for (std::size_t k = 0; k < done.class_pixels.size(); ++k) {
+    fractions += fmt::format("{}{} {:.3f}", k ? ", " : "", done.class_names[k],
+                             total ? static_cast<double>(done.class_pixels[k]) / total : 0.0);
+  }
+  spdlog::info("wrote {} {} samples of scene {} to {} (pixels: {})", done.count, opt.split,
+               done.scene, out.string(), fractions);
+}
+
+}  // namespace
+
+std::filesystem::path dataset_scene_file(const std::filesystem::path& config_file,
+                                         DatasetSplit split,
+                                         const std::filesystem::path& test_scene) {
+  if (split != DatasetSplit::kTest) return config_file;
+  if (!test_scene.empty()) return test_scene;
+  return config_file.parent_path() / "scenes" / "shipyard_test.yaml";
+}
+
+DatasetSampler make_dataset_sampler(const AppConfig& config,
+                                    const std::filesystem::path& config_file, DatasetSplit split,
+                                    std::uint64_t seed, const std::filesystem::path& test_scene) {
+  if (split != DatasetSplit::kTest) {
+    return DatasetSampler(config.document, config.classes, config.camera, config.randomization,
+                          true, split, seed);
+  }
+  const auto file = dataset_scene_file(config_file, split, test_scene);
+  ConfigDocument doc = ConfigDocument::load(file);
+  {
+    // Loaded once here so that a bad scene file fails before any rendering.
+    const ConfigReader root = doc.reader();
+    (void)load_scene(root, config.classes);
+    root.finish();
+  }
+  return DatasetSampler(std::move(doc), config.classes, config.camera, config.randomization, false,
+                        split, seed);
+}
+
+void add_dataset_command(CLI::App& app, const GlobalOptions& global) {
+  auto opt = std::make_shared<DatasetOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "dataset",
+      "Render a segmentation dataset split (BGR + labels from random poses, domain-randomised "
+      "for train and val; the separate test scene for test) into DIR: dataset.json, rgb.u8, "
+      "labels.u8");
+  cmd->add_option("--out", opt->out_dir, "Output directory")->required();
+  cmd->add_option("--count", opt->count, "Number of samples")->required();
+  cmd->add_option("--split", opt->split, "train, val or test")->capture_default_str();
+  cmd->add_option("--seed", opt->seed, "Base seed (with the split, decides every sample)")
+      ->capture_default_str();
+  cmd->add_option("--scene", opt->test_scene,
+                  "Scene file of the test split (default: scenes/shipyard_test.yaml beside "
+                  "the root config)");
+  cmd->add_option("--png", opt->png, "Also write the first N samples as PNG files under png/")
+      ->capture_default_str();
+  cmd->callback([&global, opt] { run_dataset(global, *opt); });
+}
+
+}  // namespace semex::app

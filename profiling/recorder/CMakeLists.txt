@@ -1,0 +1,7 @@
+# Latency recorder, histograms and the Chrome-trace writer (DESIGN §6). Its own library,
+# built whether or not the benchmarks are, because the runtime (semex_pipeline) records
+# through it. It depends on semex_core only (frames, atomic files), never on pipeline/.
+add_library(semex_profiling latency_histogram.cpp stage_recorder.cpp chrome_trace.cpp)
+target_include_directories(semex_profiling PUBLIC ${PROJECT_SOURCE_DIR})
+target_compile_options(semex_profiling PRIVATE ${SEMEX_WARNINGS})
+target_link_libraries(semex_profiling PUBLIC semex_core nlohmann_json::nlohmann_json)

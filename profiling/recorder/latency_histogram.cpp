@@ -1,0 +1,100 @@
+#include "profiling/recorder/latency_histogram.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "semex/core/errors.hpp"
+
+namespace semex::profiling {
+namespace {
+
+void check_p(double p) {
+  if (!(p >= 0.0 && p <= 1.0)) {
+    throw Error("percentile: p must be in [0, 1], got " + std::to_string(p));
+  }
+}
+
+double ms(double ns) { return ns * 1e-6; }
+
+}  // namespace
+
+double percentile_of_sorted(std::span<const std::int64_t> sorted, double p) {
+  check_p(p);
+  if (sorted.empty()) throw Error("percentile: no samples");
+  const double h = static_cast<double>(sorted.size() - 1) * p;
+  const auto lo = static_cast<std::size_t>(std::floor(h));
+  if (lo + 1 >= sorted.size()) return static_cast<double>(sorted[lo]);
+  const double lo_value = static_cast<double>(sorted[lo]);
+  return lo_value +
+         (h - static_cast<double>(lo)) * (static_cast<double>(sorted[lo + 1]) - lo_value);
+}
+
+LatencyHistogram::LatencyHistogram(std::size_t max_samples) : max_samples_(max_samples) {
+  if (max_samples_ < 1) throw Error("LatencyHistogram: max_samples must be >= 1");
+}
+
+void LatencyHistogram::add(std::int64_t ns) {
+  if (count_ == 0) {
+    min_ = max_ = ns;
+  } else {
+    min_ = std::min(min_, ns);
+    max_ = std::max(max_, ns);
+  }
+  ++count_;
+  sum_ += static_cast<long double>(ns);
+  if (samples_.size() < max_samples_) {
+    // Grow by doubling (a short run stays small) but never past max_samples, which the
+    // vector's own growth would overshoot.
+    if (samples_.size() == samples_.capacity()) {
+      samples_.reserve(std::min(max_samples_, std::max<std::size_t>(64, 2 * samples_.size())));
+    }
+    samples_.push_back(ns);
+    return;
+  }
+  // Algorithm R: the count_-th sample replaces a random kept one with probability
+  // max_samples / count_, which keeps every sample seen equally likely to be in the reservoir.
+  std::uniform_int_distribution<std::uint64_t> pick(0, count_ - 1);
+  const std::uint64_t slot = pick(random_);
+  if (slot < max_samples_) samples_[static_cast<std::size_t>(slot)] = ns;
+}
+
+double LatencyHistogram::percentile(double p) const {
+  check_p(p);
+  if (samples_.empty()) return 0.0;
+  std::vector<std::int64_t> sorted = samples_;
+  std::sort(sorted.begin(), sorted.end());
+  return percentile_of_sorted(sorted, p);
+}
+
+LatencySummary LatencyHistogram::summary() const {
+  LatencySummary s;
+  s.count = count_;
+  s.kept = samples_.size();
+  s.sampled = count_ > samples_.size();
+  if (count_ == 0) return s;
+  s.min_ns = min_;
+  s.max_ns = max_;
+  s.mean_ns = static_cast<double>(sum_ / static_cast<long double>(count_));
+  std::vector<std::int64_t> sorted = samples_;
+  std::sort(sorted.begin(), sorted.end());
+  s.p50_ns = percentile_of_sorted(sorted, 0.50);
+  s.p95_ns = percentile_of_sorted(sorted, 0.95);
+  s.p99_ns = percentile_of_sorted(sorted, 0.99);
+  return s;
+}
+
+void to_json(nlohmann::json& j, const LatencySummary& s) {
+  j = nlohmann::json{{"count", s.count},
+                     {"kept", s.kept},
+                     {"sampled", s.sampled},
+                     {"min_ms", ms(static_cast<double>(s.min_ns))},
+                     {"mean_ms", ms(s.mean_ns)},
+                     {"p50_ms", ms(s.p50_ns)},
+                     {"p95_ms", ms(s.p95_ns)},
+                     {"p99_ms", ms(s.p99_ns)},
+                     {"max_ms", ms(static_cast<double>(s.max_ns))}};
+}
+
+}  // namespace semex::profiling

@@ -1,0 +1,138 @@
+#pragma once
+// The pipeline's latency recorder (DESIGN §6). Per stage: service time (started ->
+// finished), queue wait (enqueued -> started) and deadline misses (service time above the
+// stage's budget); end to end: capture -> map updated (fusion finished) and capture -> plan
+// (planning finished), both from the capture stage's start; per queue: depth over time.
+//
+// Thread safe: every stage thread records into it at once (one lock per stage, one for the
+// end-to-end pair, one for the queue series, so stages do not wait on each other).
+//
+// Bounded memory: each latency histogram keeps at most limits.max_latency_samples samples
+// (then a uniform reservoir, see latency_histogram.hpp). Each queue's depth series keeps at
+// most limits.max_depth_samples points: when full, every other point is dropped and from then
+// on only every 2nd (then 4th, 8th, ...) sample is kept, so the series always spans the whole
+// run at an even stride. The maximum and mean depth stay exact over every sample.
+
+#include <array>
+#include <chrono>
+#include <cstddef>
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <nlohmann/json_fwd.hpp>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "profiling/recorder/latency_histogram.hpp"
+#include "semex/core/frame.hpp"
+
+namespace semex::profiling {
+
+// steady_clock now in nanoseconds, the time base of every stamp (DESIGN §3).
+[[nodiscard]] inline std::int64_t steady_now_ns() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(
+             std::chrono::steady_clock::now().time_since_epoch())
+      .count();
+}
+
+struct RecorderLimits {
+  std::size_t max_latency_samples = LatencyHistogram::kDefaultMaxSamples;  // >= 1
+  // Per queue; >= 2. 4096 points of (time, depth) are 64 KiB and plot legibly.
+  std::size_t max_depth_samples = 4096;
+};
+
+struct DepthSample {
+  std::int64_t t_ns = 0;  // steady clock
+  std::size_t depth = 0;
+};
+
+struct StageReport {
+  std::string name;
+  std::int64_t budget_ns = 0;
+  LatencySummary service;
+  LatencySummary queue_wait;
+  std::uint64_t deadline_misses = 0;
+};
+
+struct QueueDepthReport {
+  std::string name;
+  std::uint64_t recorded = 0;  // samples recorded (all of them, kept or not)
+  std::size_t max_depth = 0;   // exact
+  double mean_depth = 0.0;     // exact
+  std::uint64_t stride = 1;    // the series keeps every stride-th recorded sample
+  std::vector<DepthSample> series;
+};
+
+struct RecorderReport {
+  std::array<StageReport, kStageCount> stages;
+  LatencySummary capture_to_map;
+  LatencySummary capture_to_plan;
+  std::vector<QueueDepthReport> queues;  // by name
+};
+
+// {"stages": {name: {"budget_ms", "service", "queue_wait", "deadline_misses"}},
+//  "end_to_end": {"capture_to_map", "capture_to_plan"},
+//  "queues": {name: {"recorded", "max_depth", "mean_depth", "stride",
+//                    "series": [[t_ms, depth], ...]}}}
+// Series times are milliseconds since `origin_ns` (the run's start).
+[[nodiscard]] nlohmann::json to_json(const RecorderReport& report, std::int64_t origin_ns);
+
+class StageRecorder {
+ public:
+  // budgets: each stage's deadline (> 0). Throws semex::Error for bad budgets or limits.
+  explicit StageRecorder(const std::array<std::chrono::nanoseconds, kStageCount>& budgets,
+                         RecorderLimits limits = {});
+  StageRecorder(const StageRecorder&) = delete;
+  StageRecorder& operator=(const StageRecorder&) = delete;
+
+  // One stage's pass over a frame, from its stamps: service time when started and finished
+  // are set (non-zero), queue wait when enqueued and started are (capture has no queue).
+  void record_stage(Stage stage, const StageStamps& stamps);
+  void record_service(Stage stage, std::chrono::nanoseconds service);
+  void record_queue_wait(Stage stage, std::chrono::nanoseconds wait);
+
+  // End to end from the frame's stamps: capture started -> fusion finished, and capture
+  // started -> planning finished. Each is skipped when one of its stamps is not set.
+  void record_end_to_end(const Frame& frame);
+  void record_capture_to_map(std::chrono::nanoseconds latency);
+  void record_capture_to_plan(std::chrono::nanoseconds latency);
+
+  // The depth of queue `queue` at steady-clock time t_ns.
+  void record_queue_depth(std::string_view queue, std::int64_t t_ns, std::size_t depth);
+
+  [[nodiscard]] std::uint64_t deadline_misses(Stage stage) const;
+  [[nodiscard]] std::chrono::nanoseconds budget(Stage stage) const;
+  // Sorts copies of every histogram: for the end of a run or a periodic report.
+  [[nodiscard]] RecorderReport report() const;
+
+ private:
+  struct StageData {
+    mutable std::mutex mutex;
+    LatencyHistogram service;
+    LatencyHistogram queue_wait;
+    std::uint64_t misses = 0;
+    std::int64_t budget_ns = 0;
+    StageData(std::size_t max_samples, std::int64_t budget);
+  };
+  struct DepthSeries {
+    std::uint64_t recorded = 0;
+    std::size_t max_depth = 0;
+    long double depth_sum = 0.0L;
+    std::uint64_t stride = 1;
+    std::vector<DepthSample> series;
+  };
+
+  [[nodiscard]] StageData& data(Stage stage) const;
+
+  RecorderLimits limits_;
+  std::array<std::unique_ptr<StageData>, kStageCount> stages_;
+  mutable std::mutex end_to_end_mutex_;
+  LatencyHistogram capture_to_map_;
+  LatencyHistogram capture_to_plan_;
+  mutable std::mutex queues_mutex_;
+  std::map<std::string, DepthSeries, std::less<>> queues_;
+};
+
+}  // namespace semex::profiling

@@ -1,0 +1,137 @@
+#include "semex/sim/dataset_sampler.hpp"
+
+#include <array>
+#include <cmath>
+#include <random>
+#include <vector>
+
+#include "semex/core/config/config_reader.hpp"
+#include "semex/core/errors.hpp"
+#include "semex/sim/depth_noise.hpp"
+#include "semex/sim/renderer.hpp"
+#include "semex/sim/scene_loader.hpp"
+
+namespace semex {
+namespace {
+
+constexpr double kDeg = M_PI / 180.0;
+// Poses closer than this to a solid are redrawn: a camera touching a wall sees one colour.
+constexpr double kClearance = 0.6;
+constexpr int kMaxPoseDraws = 1000;
+
+bool clear_of_solids(const Scene& scene, const Eigen::Vector3d& p) {
+  static const std::array<Eigen::Vector3d, 7> kOffsets = {
+      Eigen::Vector3d(0, 0, 0),           Eigen::Vector3d(kClearance, 0, 0),
+      Eigen::Vector3d(-kClearance, 0, 0), Eigen::Vector3d(0, kClearance, 0),
+      Eigen::Vector3d(0, -kClearance, 0), Eigen::Vector3d(0, 0, kClearance),
+      Eigen::Vector3d(0, 0, -kClearance)};
+  for (const auto& d : kOffsets) {
+    if (scene.inside_solid((p + d).cast<float>())) return false;
+  }
+  return true;
+}
+
+DatasetPose sample_pose(const Scene& scene, const DomainRandomizationConfig& c,
+                        const CameraConfig& camera, int look_at_class, std::mt19937_64& rng) {
+  auto uniform = [&rng](double lo, double hi) {
+    return std::uniform_real_distribution<double>(lo, hi)(rng);
+  };
+  const Aabb& ws = scene.workspace;
+  const double floor_z = ws.min.z();
+  // Without the camera switch, poses keep the configured mount pitch and fly at mid height.
+  const double h_lo = c.camera_pose ? c.camera_height_min : 0.5 * (ws.max.z() - ws.min.z());
+  const double h_hi = c.camera_pose ? c.camera_height_max : h_lo;
+  for (int attempt = 0; attempt < kMaxPoseDraws; ++attempt) {
+    DatasetPose pose;
+    pose.position = {uniform(ws.min.x() + kClearance, ws.max.x() - kClearance),
+                     uniform(ws.min.y() + kClearance, ws.max.y() - kClearance),
+                     floor_z + uniform(h_lo, h_hi)};
+    pose.yaw = uniform(-M_PI, M_PI);
+    const double look = uniform(0.0, 1.0);
+    if (look_at_class >= 0 && look < c.look_at_probability) {
+      std::vector<const SceneObject*> targets;
+      for (const auto& o : scene.objects) {
+        if (o.class_id == look_at_class) targets.push_back(&o);
+      }
+      if (!targets.empty()) {
+        const SceneObject& o =
+            *targets[std::uniform_int_distribution<std::size_t>(0, targets.size() - 1)(rng)];
+        const Eigen::Vector3d target(uniform(o.bounds.min.x(), o.bounds.max.x()),
+                                     uniform(o.bounds.min.y(), o.bounds.max.y()), 0.0);
+        pose.yaw = std::atan2(target.y() - pose.position.y(), target.x() - pose.position.x());
+      }
+    }
+    pose.pitch = c.camera_pose ? uniform(c.camera_pitch_min_deg, c.camera_pitch_max_deg) * kDeg
+                               : camera.mount_rpy_deg.y() * kDeg;
+    if (clear_of_solids(scene, pose.position)) return pose;
+  }
+  throw Error("dataset: no camera pose clear of solids found in " + std::to_string(kMaxPoseDraws) +
+              " draws in scene '" + scene.name + "'");
+}
+
+}  // namespace
+
+std::string_view to_string(DatasetSplit split) {
+  switch (split) {
+    case DatasetSplit::kTrain:
+      return "train";
+    case DatasetSplit::kVal:
+      return "val";
+    case DatasetSplit::kTest:
+      return "test";
+  }
+  return "?";
+}
+
+DatasetSplit parse_dataset_split(std::string_view text) {
+  if (text == "train") return DatasetSplit::kTrain;
+  if (text == "val") return DatasetSplit::kVal;
+  if (text == "test") return DatasetSplit::kTest;
+  throw Error("unknown split '" + std::string(text) + "' (train, val, test)");
+}
+
+DatasetSampler::DatasetSampler(ConfigDocument scene_source, ClassSet classes, CameraConfig camera,
+                               DomainRandomizationConfig randomization, bool randomize,
+                               DatasetSplit split, std::uint64_t seed)
+    : scene_source_(std::move(scene_source)),
+      classes_(std::move(classes)),
+      camera_(std::move(camera)),
+      randomization_(randomization),
+      randomize_(randomize),
+      split_(split),
+      seed_(seed) {
+  const auto sky = classes_.find("sky");
+  if (!sky) throw ConfigError("dataset: a class named 'sky' is needed for pixels that hit nothing");
+  sky_class_ = *sky;
+}
+
+std::uint64_t DatasetSampler::sample_seed(int index) const {
+  const auto split_id = static_cast<std::uint64_t>(split_) + 1;
+  return splitmix64(splitmix64(seed_ * 0x100000001b3ULL + split_id) +
+                    static_cast<std::uint64_t>(index));
+}
+
+DatasetSample DatasetSampler::render(int index) const {
+  DatasetSample sample;
+  sample.seed = sample_seed(index);
+  const SceneVariation variation =
+      randomize_ ? scene_variation(randomization_, sample.seed) : SceneVariation{};
+  const Scene loaded = load_scene(scene_source_.reader(), classes_, variation);
+  const Scene scene =
+      randomize_ ? randomize_appearance(loaded, randomization_, splitmix64(sample.seed ^ 1))
+                 : loaded;
+  std::mt19937_64 rng(splitmix64(sample.seed ^ 2));
+  const auto look_at = classes_.find(randomization_.look_at_class);
+  sample.pose = sample_pose(scene, randomization_, camera_, look_at ? *look_at : -1, rng);
+  CameraConfig camera = camera_;
+  camera.mount_rpy_deg.y() = sample.pose.pitch / kDeg;
+  const Renderer renderer(scene, camera, sky_class_);
+  const Eigen::Isometry3d T_W_B = Eigen::Translation3d(sample.pose.position) *
+                                  Eigen::AngleAxisd(sample.pose.yaw, Eigen::Vector3d::UnitZ());
+  RenderedImages images = renderer.render_body(T_W_B, splitmix64(sample.seed ^ 3));
+  sample.bgr = std::move(images.bgr);
+  sample.labels = std::move(images.labels);
+  return sample;
+}
+
+}  // namespace semex

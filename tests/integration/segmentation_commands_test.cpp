@@ -1,0 +1,95 @@
+// `semex dataset` and `semex eval-seg` end to end with the real binary, on a small camera:
+// the split is written, readable and complete; the oracle scores perfectly; the network runs
+// on frames of another size; bad arguments and files give a clear error.
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "semex/io/segmentation_dataset.hpp"
+#include "support/cli_test.hpp"
+#include "support/file_text.hpp"
+
+namespace semex {
+namespace {
+
+namespace fs = std::filesystem;
+
+const std::string kSmall = "--set camera.width=64 --set camera.height=36 ";
+
+class SegmentationCommands : public test::CliTest {};
+
+TEST_F(SegmentationCommands, DatasetWritesACompleteReadableSplit) {
+  const fs::path data = dir_ / "val";
+  ASSERT_EQ(run(kSmall + "dataset --out " + data.string() + " --count 3 --split val --png 1"), 0)
+      << log();
+  const SegmentationDataset d(data);
+  EXPECT_EQ(d.info().count, 3);
+  EXPECT_EQ(d.info().width, 64);
+  EXPECT_EQ(d.info().height, 36);
+  EXPECT_EQ(d.info().split, "val");
+  EXPECT_EQ(fs::file_size(data / "rgb.u8"), 3u * 64 * 36 * 3);
+  EXPECT_TRUE(fs::exists(data / "png" / "000000_rgb.png"));
+  EXPECT_TRUE(fs::exists(data / "png" / "000000_labels.png"));
+  EXPECT_FALSE(fs::exists(data / "png" / "000001_rgb.png"));
+  std::uint64_t pixels = 0;
+  for (auto n : d.info().class_pixels) pixels += n;
+  EXPECT_EQ(pixels, 3u * 64 * 36);
+}
+
+TEST_F(SegmentationCommands, TestSplitRendersTheSeparateTestScene) {
+  const fs::path data = dir_ / "test";
+  ASSERT_EQ(run(kSmall + "dataset --out " + data.string() + " --count 1 --split test"), 0) << log();
+  const auto j = nlohmann::json::parse(test::read_text(data / "dataset.json"));
+  EXPECT_NE(j["scene"].get<std::string>().find("shipyard_test.yaml"), std::string::npos);
+}
+
+TEST_F(SegmentationCommands, EvalSegScoresTheOracleAsPerfect) {
+  const fs::path data = dir_ / "val", out = dir_ / "eval";
+  ASSERT_EQ(run(kSmall + "dataset --out " + data.string() + " --count 2 --split val"), 0) << log();
+  ASSERT_EQ(run(kSmall + "--set segmentation.backend=oracle eval-seg --data " + data.string() +
+                " --out " + out.string() + " --examples 1"),
+            0)
+      << log();
+  const auto j = nlohmann::json::parse(test::read_text(out / "seg_eval.json"));
+  EXPECT_DOUBLE_EQ(j["overall_acc"].get<double>(), 1.0);
+  EXPECT_DOUBLE_EQ(j["mean_acc"].get<double>(), 1.0);
+  EXPECT_DOUBLE_EQ(j["miou"].get<double>(), 1.0);
+  for (const char* c : {"sky", "floor", "vessel", "harbor_wall", "unknown"}) {
+    EXPECT_TRUE(j["per_class_iou"].contains(c)) << c;
+  }
+  EXPECT_EQ(j["count"].get<int>(), 2);
+  EXPECT_TRUE(j.contains("paper_table_ii"));
+  const std::string csv = test::read_text(out / "confusion.csv");
+  EXPECT_EQ(csv.rfind("truth\\predicted,sky,floor,vessel,harbor_wall,unknown\n", 0), 0u);
+  EXPECT_TRUE(fs::exists(out / "confusion.png"));
+  EXPECT_TRUE(fs::exists(out / "examples" / "000.png"));
+}
+
+TEST_F(SegmentationCommands, EvalSegRunsTheNetworkOnRenderedFramesOfAnotherSize) {
+  const fs::path out = dir_ / "eval";
+  ASSERT_EQ(run(kSmall + "eval-seg --split test --count 2 --out " + out.string()), 0) << log();
+  const auto j = nlohmann::json::parse(test::read_text(out / "seg_eval.json"));
+  EXPECT_EQ(j["backend"], "onnx");
+  EXPECT_GE(j["overall_acc"].get<double>(), 0.0);
+  EXPECT_LE(j["overall_acc"].get<double>(), 1.0);
+  EXPECT_EQ(j["rejected"].get<int>(), 0);
+}
+
+TEST_F(SegmentationCommands, BadArgumentsAndFilesGiveAClearError) {
+  EXPECT_EQ(run("dataset --out " + (dir_ / "d").string() + " --count 0"), 2) << log();
+  EXPECT_EQ(run("dataset --out " + (dir_ / "d").string() + " --count 1 --split training"), 2);
+  EXPECT_NE(log().find("training"), std::string::npos) << log();
+  const std::string missing = (dir_ / "no_such_dataset").string();
+  EXPECT_EQ(run("eval-seg --data " + missing + " --out " + (dir_ / "e").string()), 1);
+  EXPECT_NE(log().find(missing), std::string::npos) << log();
+  EXPECT_EQ(run("--set segmentation.onnx.model=" + (dir_ / "none.onnx").string() +
+                " eval-seg --count 1 --out " + (dir_ / "e").string()),
+            1);
+  EXPECT_NE(log().find("none.onnx"), std::string::npos) << log();
+}
+
+}  // namespace
+}  // namespace semex

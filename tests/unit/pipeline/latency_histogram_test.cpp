@@ -1,0 +1,116 @@
+// LatencyHistogram: exact percentiles on sorted samples (linear interpolation between
+// closest ranks) against hand-computed values, and bounded memory past the sample cap.
+
+#include "profiling/recorder/latency_histogram.hpp"
+
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+#include <vector>
+
+#include "semex/core/errors.hpp"
+
+namespace semex::profiling {
+namespace {
+
+TEST(LatencyHistogramTest, PercentilesInterpolateBetweenClosestRanks) {
+  // Sorted: 15 20 35 40 50 (added out of order: the summary sorts).
+  LatencyHistogram h;
+  for (std::int64_t v : {40, 15, 50, 35, 20}) h.add(v);
+  const LatencySummary s = h.summary();
+  EXPECT_EQ(s.count, 5u);
+  EXPECT_EQ(s.kept, 5u);
+  EXPECT_FALSE(s.sampled);
+  EXPECT_EQ(s.min_ns, 15);
+  EXPECT_EQ(s.max_ns, 50);
+  EXPECT_DOUBLE_EQ(s.mean_ns, 32.0);
+  EXPECT_DOUBLE_EQ(s.p50_ns, 35.0);  // h = 4 * 0.50 = 2    -> x[2]
+  EXPECT_DOUBLE_EQ(s.p95_ns, 48.0);  // h = 4 * 0.95 = 3.8  -> 40 + 0.8 * (50 - 40)
+  EXPECT_DOUBLE_EQ(s.p99_ns, 49.6);  // h = 4 * 0.99 = 3.96 -> 40 + 0.96 * 10
+  EXPECT_DOUBLE_EQ(h.percentile(0.0), 15.0);
+  EXPECT_DOUBLE_EQ(h.percentile(1.0), 50.0);
+  EXPECT_DOUBLE_EQ(h.percentile(0.25), 20.0);  // h = 1
+  EXPECT_DOUBLE_EQ(h.percentile(0.1), 17.0);   // h = 0.4 -> 15 + 0.4 * 5
+}
+
+TEST(LatencyHistogramTest, HundredSamples) {
+  // 1..100: h = 99 p, x[i] = i + 1.
+  LatencyHistogram h;
+  for (std::int64_t v = 100; v >= 1; --v) h.add(v);
+  const LatencySummary s = h.summary();
+  EXPECT_DOUBLE_EQ(s.p50_ns, 50.5);   // h = 49.5
+  EXPECT_DOUBLE_EQ(s.p95_ns, 95.05);  // h = 94.05
+  EXPECT_DOUBLE_EQ(s.p99_ns, 99.01);  // h = 98.01
+  EXPECT_EQ(s.max_ns, 100);
+  EXPECT_DOUBLE_EQ(s.mean_ns, 50.5);
+}
+
+TEST(LatencyHistogramTest, MedianOfAnEvenCountIsTheMeanOfTheMiddleTwo) {
+  const std::vector<std::int64_t> sorted = {1, 2, 3, 4};
+  EXPECT_DOUBLE_EQ(percentile_of_sorted(sorted, 0.5), 2.5);
+  const std::vector<std::int64_t> one = {7};
+  EXPECT_DOUBLE_EQ(percentile_of_sorted(one, 0.0), 7.0);
+  EXPECT_DOUBLE_EQ(percentile_of_sorted(one, 0.99), 7.0);
+  EXPECT_DOUBLE_EQ(percentile_of_sorted(one, 1.0), 7.0);
+}
+
+TEST(LatencyHistogramTest, RejectsEmptySpansAndPercentilesOutsideZeroOne) {
+  const std::vector<std::int64_t> none;
+  EXPECT_THROW((void)percentile_of_sorted(none, 0.5), Error);
+  const std::vector<std::int64_t> some = {1, 2};
+  EXPECT_THROW((void)percentile_of_sorted(some, -0.1), Error);
+  EXPECT_THROW((void)percentile_of_sorted(some, 1.5), Error);
+  EXPECT_THROW((void)LatencyHistogram(0), Error);
+}
+
+TEST(LatencyHistogramTest, EmptySummaryIsZero) {
+  const LatencyHistogram h;
+  const LatencySummary s = h.summary();
+  EXPECT_EQ(s.count, 0u);
+  EXPECT_EQ(s.max_ns, 0);
+  EXPECT_DOUBLE_EQ(s.p99_ns, 0.0);
+  EXPECT_DOUBLE_EQ(h.percentile(0.5), 0.0);
+}
+
+TEST(LatencyHistogramTest, PastTheCapKeepsAUniformSampleAndExactExtremes) {
+  LatencyHistogram h(4);
+  for (std::int64_t v = 1; v <= 1000; ++v) h.add(v);
+  const LatencySummary s = h.summary();
+  EXPECT_EQ(s.count, 1000u);
+  EXPECT_EQ(s.kept, 4u);
+  EXPECT_TRUE(s.sampled);
+  EXPECT_EQ(s.min_ns, 1);
+  EXPECT_EQ(s.max_ns, 1000);
+  EXPECT_DOUBLE_EQ(s.mean_ns, 500.5);
+  EXPECT_GE(s.p50_ns, 1.0);
+  EXPECT_LE(s.p99_ns, 1000.0);
+  // Repeatable: the reservoir's generator has a fixed seed.
+  LatencyHistogram again(4);
+  for (std::int64_t v = 1; v <= 1000; ++v) again.add(v);
+  EXPECT_DOUBLE_EQ(again.summary().p50_ns, s.p50_ns);
+  EXPECT_DOUBLE_EQ(again.summary().p95_ns, s.p95_ns);
+}
+
+TEST(LatencyHistogramTest, ReservoirIsRoughlyUniform) {
+  // 100 000 samples 0..99 999 into 10 000 slots: the kept median lands near 50 000 (a
+  // biased rule, such as keeping the first samples, would give ~5 000).
+  LatencyHistogram h(10000);
+  for (std::int64_t v = 0; v < 100000; ++v) h.add(v);
+  EXPECT_NEAR(h.summary().p50_ns, 50000.0, 3000.0);
+}
+
+TEST(LatencyHistogramTest, SummaryToJsonInMilliseconds) {
+  LatencyHistogram h;
+  h.add(1'000'000);
+  h.add(3'000'000);
+  const nlohmann::json j = h.summary();
+  EXPECT_EQ(j.at("count"), 2);
+  EXPECT_DOUBLE_EQ(j.at("p50_ms").get<double>(), 2.0);
+  EXPECT_DOUBLE_EQ(j.at("max_ms").get<double>(), 3.0);
+  EXPECT_DOUBLE_EQ(j.at("min_ms").get<double>(), 1.0);
+  EXPECT_EQ(j.at("sampled"), false);
+  for (const char* key : {"kept", "mean_ms", "p95_ms", "p99_ms"}) EXPECT_TRUE(j.contains(key));
+}
+
+}  // namespace
+}  // namespace semex::profiling

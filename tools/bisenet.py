@@ -1,0 +1,181 @@
+"""BiSeNet v1 (Yu et al. 2018), sized for two CPU cores at 512 x 288.
+
+The parts of the paper, each a module below:
+  * spatial path: three stride-2 3x3 conv-BN-ReLU layers and a 1x1 projection, 1/8 of the
+    input, wide enough to keep boundaries;
+  * context path: a light ResNet-like backbone (a stride-4 stem and one basic block per stage
+    at 1/8, 1/16, 1/32), attention refinement modules (ARM) on the 1/16 and 1/32 features and
+    global average pooling of the 1/32 features as global context;
+  * feature fusion module (FFM): concatenation, 1x1 conv-BN-ReLU and channel attention;
+  * a 3x3 + 1x1 head at 1/8, bilinear upsampling to the input size;
+  * auxiliary heads on the two context outputs, used for the training loss only.
+
+`DeployedBiSeNet` wraps the network for export: it takes raw BGR 0-255 (what OpenCV gives the
+C++ side), normalises inside the graph and returns per-pixel softmax probabilities.
+Upsampling uses fixed output sizes (the export input is fixed at 1x3x288x512), so the ONNX
+graph holds constant Resize sizes that OpenCV 4.6 imports.
+"""
+
+import torch
+import torch.nn as nn
+import torch.nn.functional as F
+
+# Per-channel mean and std of the training images, BGR order, 0-255 scale.
+BGR_MEAN = (118.0, 122.0, 124.0)
+BGR_STD = (58.0, 56.0, 57.0)
+
+
+class ConvBNReLU(nn.Sequential):
+    def __init__(self, cin, cout, k=3, stride=1):
+        super().__init__(
+            nn.Conv2d(cin, cout, k, stride, k // 2, bias=False),
+            nn.BatchNorm2d(cout),
+            nn.ReLU(inplace=True),
+        )
+
+
+class BasicBlock(nn.Module):
+    """ResNet basic block: two 3x3 convs with a projected shortcut when the shape changes."""
+
+    def __init__(self, cin, cout, stride):
+        super().__init__()
+        self.conv1 = ConvBNReLU(cin, cout, 3, stride)
+        self.conv2 = nn.Sequential(nn.Conv2d(cout, cout, 3, 1, 1, bias=False), nn.BatchNorm2d(cout))
+        self.shortcut = None
+        if stride != 1 or cin != cout:
+            self.shortcut = nn.Sequential(
+                nn.Conv2d(cin, cout, 1, stride, bias=False), nn.BatchNorm2d(cout)
+            )
+
+    def forward(self, x):
+        identity = x if self.shortcut is None else self.shortcut(x)
+        return F.relu(self.conv2(self.conv1(x)) + identity)
+
+
+class SpatialPath(nn.Sequential):
+    def __init__(self, width=(16, 32, 64), out=64):
+        super().__init__(
+            ConvBNReLU(3, width[0], 3, 2),
+            ConvBNReLU(width[0], width[1], 3, 2),
+            ConvBNReLU(width[1], width[2], 3, 2),
+            ConvBNReLU(width[2], out, 1, 1),
+        )
+
+
+class Backbone(nn.Module):
+    """Stride-4 stem, then one basic block per stage; returns the 1/16 and 1/32 features."""
+
+    def __init__(self, width=(16, 32, 48, 96, 192)):
+        super().__init__()
+        self.stem = nn.Sequential(ConvBNReLU(3, width[0], 3, 2), ConvBNReLU(width[0], width[1], 3, 2))
+        self.stage8 = BasicBlock(width[1], width[2], 2)
+        self.stage16 = BasicBlock(width[2], width[3], 2)
+        self.stage32 = BasicBlock(width[3], width[4], 2)
+
+    def forward(self, x):
+        x = self.stage8(self.stem(x))
+        f16 = self.stage16(x)
+        f32 = self.stage32(f16)
+        return f16, f32
+
+
+class AttentionRefinement(nn.Module):
+    def __init__(self, cin, cout):
+        super().__init__()
+        self.conv = ConvBNReLU(cin, cout, 3, 1)
+        self.attention = nn.Sequential(nn.Conv2d(cout, cout, 1, bias=False), nn.BatchNorm2d(cout))
+
+    def forward(self, x):
+        x = self.conv(x)
+        a = torch.sigmoid(self.attention(F.adaptive_avg_pool2d(x, 1)))
+        return x * a
+
+
+class ContextPath(nn.Module):
+    def __init__(self, width=(16, 32, 48, 96, 192), out=64):
+        super().__init__()
+        self.backbone = Backbone(width)
+        self.arm16 = AttentionRefinement(width[3], out)
+        self.arm32 = AttentionRefinement(width[4], out)
+        self.global_context = ConvBNReLU(width[4], out, 1, 1)
+        self.refine32 = ConvBNReLU(out, out, 3, 1)
+        self.refine16 = ConvBNReLU(out, out, 3, 1)
+
+    def forward(self, x, size8):
+        f16, f32 = self.backbone(x)
+        h16, w16 = f16.shape[2:]
+        h32, w32 = f32.shape[2:]
+        # Global context broadcast by nearest upsampling to a fixed size: a plain Resize
+        # node, which OpenCV 4.6 imports (unlike a broadcasting Add of a 1x1 map).
+        g = self.global_context(F.adaptive_avg_pool2d(f32, 1))
+        g = F.interpolate(g, size=(int(h32), int(w32)), mode="nearest")
+        c32 = self.arm32(f32) + g
+        c32_up = self.refine32(F.interpolate(c32, size=(int(h16), int(w16)), mode="nearest"))
+        c16 = self.arm16(f16) + c32_up
+        c16_up = self.refine16(F.interpolate(c16, size=size8, mode="nearest"))
+        return c16_up, c32_up, c16
+
+
+class FeatureFusion(nn.Module):
+    def __init__(self, cin, cout):
+        super().__init__()
+        self.conv = ConvBNReLU(cin, cout, 1, 1)
+        self.attention = nn.Sequential(
+            nn.Conv2d(cout, cout // 4, 1),
+            nn.ReLU(inplace=True),
+            nn.Conv2d(cout // 4, cout, 1),
+            nn.Sigmoid(),
+        )
+
+    def forward(self, spatial, context):
+        x = self.conv(torch.cat([spatial, context], dim=1))
+        return x + x * self.attention(F.adaptive_avg_pool2d(x, 1))
+
+
+class Head(nn.Sequential):
+    def __init__(self, cin, mid, classes):
+        super().__init__(ConvBNReLU(cin, mid, 3, 1), nn.Conv2d(mid, classes, 1))
+
+
+class BiSeNet(nn.Module):
+    def __init__(self, num_classes, spatial=(16, 32, 64), context=(16, 32, 48, 96, 192), fused=64):
+        super().__init__()
+        self.spatial = SpatialPath(spatial, fused)
+        self.context = ContextPath(context, fused)
+        self.ffm = FeatureFusion(2 * fused, fused)
+        self.head = Head(fused, 32, num_classes)
+        self.aux16 = Head(fused, 32, num_classes)
+        self.aux32 = Head(fused, 32, num_classes)
+
+    def forward(self, x):
+        """Normalised input -> logits at input size (and the two auxiliary logits in training)."""
+        h, w = x.shape[2:]
+        sp = self.spatial(x)
+        c8, c16, _ = self.context(x, (int(sp.shape[2]), int(sp.shape[3])))
+        logits = F.interpolate(self.head(self.ffm(sp, c8)), size=(int(h), int(w)), mode="bilinear",
+                               align_corners=False)
+        if not self.training:
+            return logits
+        a16 = F.interpolate(self.aux16(c8), size=(h, w), mode="bilinear", align_corners=False)
+        a32 = F.interpolate(self.aux32(c16), size=(h, w), mode="bilinear", align_corners=False)
+        return logits, a16, a32
+
+
+def normalise(bgr):
+    """BGR 0-255 float tensor (N,3,H,W) -> the network's input."""
+    mean = torch.tensor(BGR_MEAN, dtype=bgr.dtype).view(1, 3, 1, 1)
+    std = torch.tensor(BGR_STD, dtype=bgr.dtype).view(1, 3, 1, 1)
+    return (bgr - mean) / std
+
+
+class DeployedBiSeNet(nn.Module):
+    """Raw BGR 0-255 in, per-pixel class probabilities out (softmax over dim 1)."""
+
+    def __init__(self, net):
+        super().__init__()
+        self.net = net
+        self.register_buffer("scale", 1.0 / torch.tensor(BGR_STD).view(1, 3, 1, 1))
+        self.register_buffer("shift", -torch.tensor(BGR_MEAN).view(1, 3, 1, 1) / torch.tensor(BGR_STD).view(1, 3, 1, 1))
+
+    def forward(self, bgr):
+        return torch.softmax(self.net(bgr * self.scale + self.shift), dim=1)

@@ -1,0 +1,128 @@
+"""Exports a trained BiSeNet checkpoint to the ONNX model the C++ side runs with OpenCV DNN.
+
+Writes three files:
+  MODEL.onnx             opset 13, input "bgr" 1x3x288x512 raw BGR 0-255, output
+                         "probabilities" 1xKx288x512 (softmax over classes), fp32 weights;
+  MODEL.json             the sidecar the C++ OnnxSegmenter checks: classes, input shape,
+                         normalisation, and where the weights came from;
+  MODEL.reference.json   PyTorch's output on a fixed pattern input at sampled pixels, which
+                         the C++ test compares with OpenCV's output.
+
+OpenCV 4.6 traps handled here (see issue 6): torch 1.13 emits Identity nodes for weight
+tensors used twice, which OpenCV cannot import, so each is replaced by a copy of the tensor
+under the Identity's output name; softmax is exported at opset 13, where it is a single node
+over axis 1 (below 13 it becomes transposes that cost ~10 ms); weights stay fp32 (fp16 and
+DequantizeLinear weights do not load).
+"""
+
+import json
+import os
+
+import numpy as np
+import onnx
+import torch
+from onnx import numpy_helper
+
+from bisenet import BGR_MEAN, BGR_STD, BiSeNet, DeployedBiSeNet
+
+INPUT_SHAPE = (1, 3, 288, 512)
+
+
+def pattern_input():
+    """A deterministic input both sides can build: value = (7x + 13y + 71c) mod 256."""
+    _, c, h, w = INPUT_SHAPE
+    cc, yy, xx = np.meshgrid(np.arange(c), np.arange(h), np.arange(w), indexing="ij")
+    return ((7 * xx + 13 * yy + 71 * cc) % 256).astype(np.float32)[None]
+
+
+def sample_pixels(count=64, seed=7):
+    rng = np.random.RandomState(seed)
+    return [(int(rng.randint(INPUT_SHAPE[2])), int(rng.randint(INPUT_SHAPE[3]))) for _ in range(count)]
+
+
+def replace_identities(model):
+    """Removes Identity nodes: an Identity of an initializer becomes a copy of that tensor;
+    any other Identity is bypassed by renaming its consumers' inputs."""
+    graph = model.graph
+    before = len(graph.node)
+    initializers = {t.name: t for t in graph.initializer}
+    rename = {}
+    keep = []
+    for node in graph.node:
+        if node.op_type != "Identity":
+            keep.append(node)
+            continue
+        src, dst = node.input[0], node.output[0]
+        if src in initializers:
+            copy = onnx.TensorProto()
+            copy.CopyFrom(initializers[src])
+            copy.name = dst
+            graph.initializer.append(copy)
+        else:
+            rename[dst] = src
+    for node in keep:
+        for i, name in enumerate(node.input):
+            while name in rename:
+                name = rename[name]
+            node.input[i] = name
+    for out in graph.output:
+        if out.name in rename:
+            raise RuntimeError("graph output %s is an Identity of a non-constant" % out.name)
+    del graph.node[:]
+    graph.node.extend(keep)
+    return before - len(keep)
+
+
+def export(checkpoint_path, onnx_path):
+    ckpt = torch.load(checkpoint_path, map_location="cpu")
+    classes = ckpt["classes"]
+    net = BiSeNet(len(classes))
+    net.load_state_dict(ckpt["model"])
+    deployed = DeployedBiSeNet(net).eval()
+    dummy = torch.zeros(INPUT_SHAPE)
+    tmp = onnx_path + ".partial"
+    torch.onnx.export(deployed, dummy, tmp, opset_version=13, input_names=["bgr"],
+                      output_names=["probabilities"], do_constant_folding=True)
+    model = onnx.load(tmp)
+    replaced = replace_identities(model)
+    for t in model.graph.initializer:
+        if t.data_type != onnx.TensorProto.FLOAT and t.data_type != onnx.TensorProto.INT64:
+            raise RuntimeError("initializer %s has data type %d: only fp32 weights load in OpenCV 4.6"
+                               % (t.name, t.data_type))
+    for node in model.graph.node:
+        if node.op_type in ("DequantizeLinear", "QuantizeLinear", "Cast"):
+            raise RuntimeError("node %s (%s) would not import into OpenCV 4.6" % (node.name, node.op_type))
+    onnx.checker.check_model(model)
+    onnx.save(model, tmp)
+    os.replace(tmp, onnx_path)
+
+    base = os.path.splitext(onnx_path)[0]
+    with torch.no_grad():
+        probs = deployed(torch.from_numpy(pattern_input())).numpy()[0]
+    pixels = sample_pixels()
+    reference = {
+        "input": "pattern: value(c, y, x) = (7 x + 13 y + 71 c) mod 256, BGR planes, float",
+        "pixels": [[y, x] for y, x in pixels],
+        "probabilities": [[float(probs[k, y, x]) for k in range(len(classes))] for y, x in pixels],
+        "argmax_histogram": np.bincount(probs.argmax(0).ravel(), minlength=len(classes)).tolist(),
+    }
+    sidecar = {
+        "classes": classes,
+        "input": list(INPUT_SHAPE),
+        "input_format": "raw BGR 0-255 float (cv::dnn::blobFromImage with scale 1, no mean, no swap)",
+        "output": "softmax probabilities, 1 x K x H x W",
+        "normalisation": {"mean_bgr": list(BGR_MEAN), "std_bgr": list(BGR_STD), "inside_graph": True},
+        "opset": 13,
+        "source_checkpoint": os.path.basename(checkpoint_path),
+        "epoch": ckpt.get("epoch", ckpt.get("state", {}).get("epoch")),
+        "validation": ckpt.get("val"),
+        "parameters": int(sum(p.numel() for p in net.parameters())),
+    }
+    for path, obj in ((base + ".json", sidecar), (base + ".reference.json", reference)):
+        with open(path + ".partial", "w") as f:
+            json.dump(obj, f, indent=1)
+            f.write("\n")
+        os.replace(path + ".partial", path)
+    size = os.path.getsize(onnx_path)
+    print("wrote %s (%.2f MB, %d Identity nodes replaced), %s.json, %s.reference.json"
+          % (onnx_path, size / 1e6, replaced, base, base))

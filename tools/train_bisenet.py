@@ -1,0 +1,221 @@
+#!/usr/bin/python3
+"""Trains our BiSeNet on datasets rendered by `semex dataset` and exports it to ONNX.
+
+  /usr/bin/python3 tools/train_bisenet.py --train DATA/train --val DATA/val --out RUN \
+      [--epochs 12] [--batch 8] [--lr 0.004] [--threads 2] [--seed 0] [--resume]
+  /usr/bin/python3 tools/train_bisenet.py --export models/bisenet_shipyard.onnx --out RUN
+
+Training is seeded and resumable: RUN/checkpoint.pt (model, optimiser, schedule, RNG state,
+position in the epoch) is replaced atomically every --checkpoint-every iterations and at
+each epoch's end, so --resume after a kill continues where the last checkpoint stood.
+RUN/train_log.csv has one line per logged iteration, RUN/val_log.csv one per epoch
+(pixel accuracy, mean IoU on --val-count validation images); RUN/best.pt is the epoch with the
+best validation mIoU, which --export writes out.
+
+Export (see onnx_export.py): opset 13, input 1x3x288x512 raw BGR 0-255, normalisation and
+softmax inside the graph, fp32 weights, Identity nodes on shared weights replaced by copies,
+checked with onnx.checker; a reference output on a fixed pattern input is written beside
+the model for the C++ test that compares OpenCV's output with PyTorch's.
+"""
+
+import argparse
+import csv
+import json
+import os
+import random
+import sys
+import time
+
+import numpy as np
+import torch
+import torch.nn.functional as F
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from bisenet import BiSeNet, normalise  # noqa: E402
+
+
+class RenderedSplit:
+    """A `semex dataset` directory, memory-mapped (dataset.json, rgb.u8, labels.u8)."""
+
+    def __init__(self, directory):
+        with open(os.path.join(directory, "dataset.json")) as f:
+            info = json.load(f)
+        self.count, self.h, self.w = info["count"], info["height"], info["width"]
+        self.classes = info["classes"]
+        self.class_pixels = np.array(info["class_pixels"], dtype=np.float64)
+        self.rgb = np.memmap(os.path.join(directory, "rgb.u8"), np.uint8, "r",
+                             shape=(self.count, self.h, self.w, 3))
+        self.labels = np.memmap(os.path.join(directory, "labels.u8"), np.uint8, "r",
+                                shape=(self.count, self.h, self.w))
+
+    def batch(self, indices, flips=None):
+        x = torch.from_numpy(np.ascontiguousarray(self.rgb[indices])).permute(0, 3, 1, 2).float()
+        y = torch.from_numpy(np.ascontiguousarray(self.labels[indices])).long()
+        if flips is not None:
+            for i, flip in enumerate(flips):
+                if flip:
+                    x[i] = x[i].flip(-1)
+                    y[i] = y[i].flip(-1)
+        return x, y
+
+
+def confusion(pred, target, k):
+    return torch.bincount(target.flatten() * k + pred.flatten(), minlength=k * k).reshape(k, k)
+
+
+def scores(cm):
+    cm = cm.double()
+    tp = cm.diag()
+    iou = tp / (cm.sum(0) + cm.sum(1) - tp).clamp(min=1)
+    return {
+        "overall_acc": float(tp.sum() / cm.sum().clamp(min=1)),
+        "mean_acc": float((tp / cm.sum(1).clamp(min=1)).mean()),
+        "miou": float(iou.mean()),
+        "per_class_iou": [float(v) for v in iou],
+    }
+
+
+def evaluate(net, split, count, batch):
+    net.eval()
+    k = len(split.classes)
+    cm = torch.zeros(k, k, dtype=torch.long)
+    with torch.no_grad():
+        for start in range(0, min(count, split.count), batch):
+            idx = list(range(start, min(start + batch, count, split.count)))
+            x, y = split.batch(idx)
+            cm += confusion(net(normalise(x)).argmax(1), y, k)
+    net.train()
+    return scores(cm)
+
+
+def save_atomically(obj, path):
+    tmp = path + ".partial"
+    torch.save(obj, tmp)
+    os.replace(tmp, path)
+
+
+def append_csv(path, header, row):
+    new = not os.path.exists(path)
+    with open(path, "a", newline="") as f:
+        w = csv.writer(f)
+        if new:
+            w.writerow(header)
+        w.writerow(row)
+
+
+def train(args):
+    torch.set_num_threads(args.threads)
+    os.makedirs(args.out, exist_ok=True)
+    train_split, val_split = RenderedSplit(args.train), RenderedSplit(args.val)
+    k = len(train_split.classes)
+    if val_split.classes != train_split.classes:
+        sys.exit("train and val have different classes: %s vs %s" % (train_split.classes, val_split.classes))
+    # Median-frequency class weights, softened (square root) so rare classes count without
+    # swamping the common ones.
+    freq = train_split.class_pixels / max(train_split.class_pixels.sum(), 1.0)
+    weights = np.sqrt(np.median(freq[freq > 0]) / np.maximum(freq, 1e-6))
+    weights = torch.tensor(np.clip(weights, 0.2, 5.0), dtype=torch.float32)
+
+    torch.manual_seed(args.seed)
+    net = BiSeNet(k)
+    opt = torch.optim.AdamW(net.parameters(), lr=args.lr, weight_decay=1e-4)
+    iters_per_epoch = train_split.count // args.batch
+    total_iters = iters_per_epoch * args.epochs
+    state = {"epoch": 0, "iteration": 0, "best_miou": -1.0, "seconds": 0.0}
+    ckpt_path = os.path.join(args.out, "checkpoint.pt")
+    if args.resume and os.path.exists(ckpt_path):
+        ckpt = torch.load(ckpt_path)
+        net.load_state_dict(ckpt["model"])
+        opt.load_state_dict(ckpt["optimizer"])
+        state = ckpt["state"]
+        torch.set_rng_state(ckpt["torch_rng"])
+        print("resumed at epoch %d iteration %d" % (state["epoch"], state["iteration"]), flush=True)
+    net.train()
+
+    def lr_at(it):  # linear warm-up, then poly decay (BiSeNet's schedule)
+        warm = min(1.0, (it + 1) / 200.0)
+        return args.lr * warm * (1.0 - it / max(total_iters, 1)) ** 0.9
+
+    def checkpoint():
+        save_atomically({"model": net.state_dict(), "optimizer": opt.state_dict(), "state": state,
+                         "torch_rng": torch.get_rng_state(), "classes": train_split.classes,
+                         "args": vars(args)}, ckpt_path)
+
+    while state["epoch"] < args.epochs:
+        # The epoch's order depends only on (seed, epoch), so a resumed epoch sees the same
+        # order and skips what it already trained.
+        rng = random.Random(args.seed * 1000 + state["epoch"])
+        order = list(range(train_split.count))
+        rng.shuffle(order)
+        flips = [rng.random() < 0.5 for _ in order]
+        first = state["iteration"] - state["epoch"] * iters_per_epoch
+        for b in range(first, iters_per_epoch):
+            t0 = time.time()
+            sel = sorted(range(b * args.batch, (b + 1) * args.batch), key=lambda i: order[i])
+            x, y = train_split.batch([order[i] for i in sel], [flips[i] for i in sel])
+            for g in opt.param_groups:
+                g["lr"] = lr_at(state["iteration"])
+            logits, aux16, aux32 = net(normalise(x))
+            loss_main = F.cross_entropy(logits, y, weight=weights)
+            loss = loss_main + F.cross_entropy(aux16, y, weight=weights) + F.cross_entropy(aux32, y, weight=weights)
+            opt.zero_grad(set_to_none=True)
+            loss.backward()
+            opt.step()
+            state["iteration"] += 1
+            state["seconds"] += time.time() - t0
+            if state["iteration"] % 10 == 0:
+                append_csv(os.path.join(args.out, "train_log.csv"),
+                           ["iteration", "epoch", "lr", "loss", "loss_main", "train_seconds"],
+                           [state["iteration"], state["epoch"], "%.6f" % lr_at(state["iteration"]),
+                            "%.4f" % loss.item(), "%.4f" % loss_main.item(), "%.1f" % state["seconds"]])
+                print("it %d/%d epoch %d loss %.4f (main %.4f) %.2f s/it" %
+                      (state["iteration"], total_iters, state["epoch"], loss.item(), loss_main.item(),
+                       time.time() - t0), flush=True)
+            if state["iteration"] % args.checkpoint_every == 0:
+                checkpoint()
+        state["epoch"] += 1
+        m = evaluate(net, val_split, args.val_count, args.batch)
+        append_csv(os.path.join(args.out, "val_log.csv"),
+                   ["epoch", "iteration", "overall_acc", "mean_acc", "miou"] + ["iou_" + c for c in train_split.classes],
+                   [state["epoch"], state["iteration"], "%.4f" % m["overall_acc"], "%.4f" % m["mean_acc"],
+                    "%.4f" % m["miou"]] + ["%.4f" % v for v in m["per_class_iou"]])
+        print("epoch %d val: acc %.4f mIoU %.4f %s" % (state["epoch"], m["overall_acc"], m["miou"],
+                                                     ["%.3f" % v for v in m["per_class_iou"]]), flush=True)
+        if m["miou"] > state["best_miou"]:
+            state["best_miou"] = m["miou"]
+            save_atomically({"model": net.state_dict(), "classes": train_split.classes, "val": m,
+                             "epoch": state["epoch"], "iteration": state["iteration"],
+                             "train_seconds": state["seconds"], "args": vars(args)},
+                            os.path.join(args.out, "best.pt"))
+        checkpoint()
+    print("done: %d iterations, %.0f s of training, best val mIoU %.4f" %
+          (state["iteration"], state["seconds"], state["best_miou"]), flush=True)
+
+
+def main():
+    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--train")
+    p.add_argument("--val")
+    p.add_argument("--out", required=True, help="run directory: checkpoints and logs")
+    p.add_argument("--epochs", type=int, default=12)
+    p.add_argument("--batch", type=int, default=8)
+    p.add_argument("--lr", type=float, default=0.004)
+    p.add_argument("--threads", type=int, default=2)
+    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--val-count", type=int, default=200)
+    p.add_argument("--checkpoint-every", type=int, default=50)
+    p.add_argument("--resume", action="store_true")
+    p.add_argument("--export", help="write RUN/best.pt to this ONNX file and stop")
+    p.add_argument("--export-from", default="best.pt", help="checkpoint in RUN to export")
+    args = p.parse_args()
+    if args.export:
+        from onnx_export import export
+        export(os.path.join(args.out, args.export_from), args.export)
+        return
+    if not args.train or not args.val:
+        p.error("--train and --val are required for training")
+    train(args)
+
+
+if __name__ == "__main__":
+    main()
