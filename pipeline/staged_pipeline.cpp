@@ -213,6 +213,14 @@ void StagedPipeline::finish(Stage stage, Frame& frame) {
   (void)trace_.add_stage(stage, frame.id, stamps);
 }
 
+bool StagedPipeline::forwarded(Stage stage, std::unique_ptr<Frame>& frame, FrameOutcome outcome) {
+  if (outcome == FrameOutcome::kForwarded) return true;
+  const std::uint64_t id = frame->id;
+  frame.reset();
+  after(stage, id, outcome);
+  return false;
+}
+
 void StagedPipeline::after(Stage stage, std::uint64_t frame_id, FrameOutcome outcome) {
   if (const auto& hook = hooks_.after_stage[static_cast<int>(stage)]) hook(frame_id, outcome);
 }
@@ -341,13 +349,7 @@ void StagedPipeline::capture_loop(FrameSource& source) {
     StageStamps& stamps = frame->at(Stage::kCapture);
     if (stamps.started_ns == 0) stamps.started_ns = asked;
     stamps.finished_ns = steady_now_ns();
-    const std::uint64_t id = frame->id;
-    const FrameOutcome outcome = work(Stage::kCapture, *frame, nullptr);
-    if (outcome != FrameOutcome::kForwarded) {
-      frame.reset();
-      after(Stage::kCapture, id, outcome);
-      continue;
-    }
+    if (!forwarded(Stage::kCapture, frame, work(Stage::kCapture, *frame, nullptr))) continue;
     (void)forward(Stage::kCapture, to_segmentation_, Edge::kCaptureToSegmentation,
                   std::move(frame));
   }
@@ -355,11 +357,7 @@ void StagedPipeline::capture_loop(FrameSource& source) {
 
 void StagedPipeline::segmentation_loop() {
   consume(to_segmentation_, Edge::kCaptureToSegmentation, [this](std::unique_ptr<Frame> frame) {
-    const std::uint64_t id = frame->id;
-    const FrameOutcome outcome = work(Stage::kSegmentation, *frame, nullptr);
-    if (outcome != FrameOutcome::kForwarded) {
-      frame.reset();
-      after(Stage::kSegmentation, id, outcome);
+    if (!forwarded(Stage::kSegmentation, frame, work(Stage::kSegmentation, *frame, nullptr))) {
       return;
     }
     (void)forward(Stage::kSegmentation, to_projection_, Edge::kSegmentationToProjection,
@@ -369,12 +367,9 @@ void StagedPipeline::segmentation_loop() {
 
 void StagedPipeline::projection_loop() {
   consume(to_projection_, Edge::kSegmentationToProjection, [this](std::unique_ptr<Frame> frame) {
-    const std::uint64_t id = frame->id;
     auto projected = std::make_unique<ProjectedFrame>();
-    const FrameOutcome outcome = work(Stage::kProjection, *frame, &projected->cloud);
-    if (outcome != FrameOutcome::kForwarded) {
-      frame.reset();
-      after(Stage::kProjection, id, outcome);
+    if (!forwarded(Stage::kProjection, frame,
+                   work(Stage::kProjection, *frame, &projected->cloud))) {
       return;
     }
     projected->frame = std::move(frame);

@@ -175,6 +175,9 @@ class StagedPipeline {
   [[nodiscard]] bool begin(Stage stage, Frame& frame);
   void finish(Stage stage, Frame& frame);
   void after(Stage stage, std::uint64_t frame_id, FrameOutcome outcome);
+  // True when the stage forwards the frame; otherwise the frame ends here: it is released and
+  // its outcome recorded (after()).
+  [[nodiscard]] bool forwarded(Stage stage, std::unique_ptr<Frame>& frame, FrameOutcome outcome);
   // Captured-side bookkeeping of frames the source skipped since the last call.
   void account_unreadable(FrameSource& source);
   // One stage's work on a frame, with its accounting, in both modes: kForwarded (accepted,
