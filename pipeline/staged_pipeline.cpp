@@ -336,19 +336,26 @@ void StagedPipeline::consume(FrameQueue<In>& in, Edge edge, Handle&& handle) {
   }
 }
 
+std::unique_ptr<Frame> StagedPipeline::capture_next(FrameSource& source) {
+  const std::int64_t asked = steady_now_ns();
+  std::unique_ptr<Frame> frame = source.next();
+  account_unreadable(source);
+  if (!frame) {
+    source_ended_.store(true, std::memory_order_release);
+    return nullptr;
+  }
+  accounting_.add_captured();
+  StageStamps& stamps = frame->at(Stage::kCapture);
+  // A pacing source stamps the start itself, so its waits do not count as service time.
+  if (stamps.started_ns == 0) stamps.started_ns = asked;
+  stamps.finished_ns = steady_now_ns();
+  return frame;
+}
+
 void StagedPipeline::capture_loop(FrameSource& source) {
   while (!stop_requested()) {
-    const std::int64_t asked = steady_now_ns();
-    std::unique_ptr<Frame> frame = source.next();
-    account_unreadable(source);
-    if (!frame) {
-      source_ended_.store(true, std::memory_order_release);
-      break;
-    }
-    accounting_.add_captured();
-    StageStamps& stamps = frame->at(Stage::kCapture);
-    if (stamps.started_ns == 0) stamps.started_ns = asked;
-    stamps.finished_ns = steady_now_ns();
+    std::unique_ptr<Frame> frame = capture_next(source);
+    if (!frame) break;
     if (!forwarded(Stage::kCapture, frame, work(Stage::kCapture, *frame, nullptr))) continue;
     (void)forward(Stage::kCapture, to_segmentation_, Edge::kCaptureToSegmentation,
                   std::move(frame));
@@ -519,17 +526,8 @@ PipelineResult StagedPipeline::run_sequential(FrameSource& source) {
   if (stop_requested()) source.request_stop();
   try {
     while (!stop_requested()) {
-      const std::int64_t asked = steady_now_ns();
-      std::unique_ptr<Frame> frame = source.next();
-      account_unreadable(source);
-      if (!frame) {
-        source_ended_.store(true, std::memory_order_release);
-        break;
-      }
-      accounting_.add_captured();
-      StageStamps& stamps = frame->at(Stage::kCapture);
-      if (stamps.started_ns == 0) stamps.started_ns = asked;
-      stamps.finished_ns = steady_now_ns();
+      std::unique_ptr<Frame> frame = capture_next(source);
+      if (!frame) break;
       run_sequential_frame(std::move(frame));
     }
   } catch (...) {

@@ -180,6 +180,9 @@ class StagedPipeline {
   [[nodiscard]] bool forwarded(Stage stage, std::unique_ptr<Frame>& frame, FrameOutcome outcome);
   // Captured-side bookkeeping of frames the source skipped since the last call.
   void account_unreadable(FrameSource& source);
+  // The source's next frame, counted as captured and stamped; nullptr at the end (marks the
+  // source ended). Shared by the threaded and the sequential loop.
+  [[nodiscard]] std::unique_ptr<Frame> capture_next(FrameSource& source);
   // One stage's work on a frame, with its accounting, in both modes: kForwarded (accepted,
   // the caller hands it on), kCompleted (fusion accepted it), kRejected or kInFlight. A
   // component or hook that throws rejects the frame ("exception") and stops the run.
