@@ -9,7 +9,6 @@
 #include "semex/core/config/config_reader.hpp"
 #include "semex/io/image_file.hpp"
 #include "semex/io/segmentation_dataset.hpp"
-#include "semex/sim/scene_loader.hpp"
 
 namespace semex::app {
 namespace {
@@ -92,9 +91,10 @@ DatasetSampler make_dataset_sampler(const AppConfig& config,
   const auto file = dataset_scene_file(config_file, split, test_scene);
   ConfigDocument doc = ConfigDocument::load(file);
   {
-    // Loaded once here so that a bad scene file fails before any rendering.
+    // Keys beside `scene` fail here; the sampler loads (and checks) the scene itself, once,
+    // before any rendering.
     const ConfigReader root = doc.reader();
-    (void)load_scene(root, config.classes);
+    root.skip("scene");
     root.finish();
   }
   return DatasetSampler(std::move(doc), config.classes, config.camera, config.randomization, false,

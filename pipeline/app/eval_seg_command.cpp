@@ -13,6 +13,7 @@
 #include "pipeline/app/app_config.hpp"
 #include "pipeline/app/dataset_command.hpp"
 #include "pipeline/app/global_options.hpp"
+#include "pipeline/app/json_number.hpp"
 #include "semex/core/atomic_file.hpp"
 #include "semex/io/image_file.hpp"
 #include "semex/io/segmentation_dataset.hpp"
@@ -35,10 +36,6 @@ struct EvalOptions {
 nlohmann::json paper_table() {
   return {{"val", {{"overall_acc", 0.944}, {"mean_acc", 0.959}, {"miou", 0.922}}},
           {"test", {{"overall_acc", 0.977}, {"mean_acc", 0.965}, {"miou", 0.930}}}};
-}
-
-nlohmann::json number_or_null(double v) {
-  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json();
 }
 
 // Row-normalised confusion matrix as a picture: one cell per (truth, prediction), darker =

@@ -15,6 +15,7 @@
 
 #include "pipeline/app/app_config.hpp"
 #include "pipeline/app/global_options.hpp"
+#include "pipeline/app/json_number.hpp"
 #include "pipeline/app/stop_signal.hpp"
 #include "pipeline/app/waypoint_flight.hpp"
 #include "semex/core/atomic_file.hpp"
@@ -112,10 +113,6 @@ class FlightSource : public FrameSource {
   std::uint64_t seed_;
   std::size_t index_ = 0;
 };
-
-nlohmann::json number_or_null(double v) {
-  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json();
-}
 
 void score_pixels(const Frame& frame, ConfusionMatrix& all, ConfusionMatrix& returned) {
   if (frame.labels.empty() || frame.labels.type() != CV_8UC1) return;

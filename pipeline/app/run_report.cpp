@@ -5,6 +5,7 @@
 #include <opencv2/imgproc.hpp>
 #include <sstream>
 
+#include "pipeline/app/json_number.hpp"
 #include "semex/core/atomic_file.hpp"
 #include "semex/core/errors.hpp"
 #include "semex/core/number_text.hpp"
@@ -28,10 +29,6 @@ double median(std::vector<double> v) {
 }
 
 // JSON has no NaN: a ratio with nothing to measure is null.
-nlohmann::json number_or_null(double v) {
-  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
-}
-
 // The overview and the top view of the map, the flown trajectory drawn on the top view.
 cv::Mat map_picture(const ExplorationMission& mission) {
   const MissionConfig& c = mission.config();

@@ -103,6 +103,7 @@ DatasetSampler::DatasetSampler(ConfigDocument scene_source, ClassSet classes, Ca
   const auto sky = classes_.find("sky");
   if (!sky) throw ConfigError("dataset: a class named 'sky' is needed for pixels that hit nothing");
   sky_class_ = *sky;
+  if (!randomize_) fixed_scene_ = load_scene(scene_source_.reader(), classes_);
 }
 
 std::uint64_t DatasetSampler::sample_seed(int index) const {
@@ -114,12 +115,11 @@ std::uint64_t DatasetSampler::sample_seed(int index) const {
 DatasetSample DatasetSampler::render(int index) const {
   DatasetSample sample;
   sample.seed = sample_seed(index);
-  const SceneVariation variation =
-      randomize_ ? scene_variation(randomization_, sample.seed) : SceneVariation{};
-  const Scene loaded = load_scene(scene_source_.reader(), classes_, variation);
   const Scene scene =
-      randomize_ ? randomize_appearance(loaded, randomization_, splitmix64(sample.seed ^ 1))
-                 : loaded;
+      fixed_scene_ ? *fixed_scene_
+                   : randomize_appearance(load_scene(scene_source_.reader(), classes_,
+                                                     scene_variation(randomization_, sample.seed)),
+                                          randomization_, splitmix64(sample.seed ^ 1));
   std::mt19937_64 rng(splitmix64(sample.seed ^ 2));
   const auto look_at = classes_.find(randomization_.look_at_class);
   sample.pose = sample_pose(scene, randomization_, camera_, look_at ? *look_at : -1, rng);

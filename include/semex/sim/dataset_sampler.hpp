@@ -8,6 +8,7 @@
 #include <Eigen/Geometry>
 #include <cstdint>
 #include <opencv2/core.hpp>
+#include <optional>
 #include <string>
 #include <string_view>
 
@@ -15,6 +16,7 @@
 #include "semex/core/class_set.hpp"
 #include "semex/core/config/config_document.hpp"
 #include "semex/sim/domain_randomization.hpp"
+#include "semex/sim/scene.hpp"
 
 namespace semex {
 
@@ -54,6 +56,8 @@ class DatasetSampler {
   CameraConfig camera_;
   DomainRandomizationConfig randomization_;
   bool randomize_;
+  // Without randomisation every sample sees the same scene: loaded once, not per sample.
+  std::optional<Scene> fixed_scene_;
   DatasetSplit split_;
   std::uint64_t seed_;
   int sky_class_ = 0;
