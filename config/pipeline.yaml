@@ -3,6 +3,19 @@
 pipeline:
   push_timeout_ms: 5       # block policy: a waiting producer re-checks the stop flag this often, [1, 1000]
   stop_timeout_ms: 1000    # how long a stop waits for the stage threads to finish, [1, 600000]
+  # The simulated camera of the threaded `semex run` (`semex profile` and `semex stress`
+  # always pace in real time, at their --rate):
+  #   real_time  frames at camera.rate_hz on the wall clock, as a camera (never early)
+  #   fast       as fast as the pipeline takes them; the simulator waits for the pipeline and,
+  #              at the end of a path, for the planner (its clock counts frames)
+  pacing: fast
+  # The capture stage's checks of every frame (rejected with a reason: bad_pose, wrong_size,
+  # stale_stamp for a stamp not after the last accepted one, pose_jump for motion faster than
+  # these bounds since the last accepted frame). The simulated vehicle flies at 1 m/s, 45 deg/s.
+  capture_checks:
+    max_speed_mps: 20.0        # (0, 1e6]
+    max_yaw_rate_deg_s: 720.0  # (0, 1e6]
+  replan_lead_s: 1.0       # real_time: replan this long (s of flight) before the path ends, [0, 30]
   # Per edge: capacity (frames, [1, 1024]) and policy:
   #   block        the producer waits for room (backpressure; no frame is lost)
   #   drop_newest  a full queue drops the new frame (counted, reason "full")

@@ -8,4 +8,8 @@ projection:
   # space towards the sky is never observed and stays unknown (and unflyable) forever.
   # Turn it off for a sensor that also loses returns on dark or specular surfaces.
   no_return_as_free: true
+  # A frame without a single return whose depth holds NaN, inf or negative values is a sensor
+  # dropout: rejected (no_valid_depth) rather than allowed to clear its whole frustum. A frame
+  # of zeros only (nothing within range: the sky) is kept.
+  reject_without_returns: true
   probability_tolerance: 0.001 # largest |sum of the class planes - 1| at a pixel before the frame is rejected

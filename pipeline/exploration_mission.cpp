@@ -24,6 +24,8 @@ const char* to_string(Termination t) {
       return "iterations";
     case Termination::kStopped:
       return "stopped";
+    case Termination::kTimeLimit:
+      return "time_limit";
   }
   return "running";
 }
@@ -36,7 +38,9 @@ double ms_since(Clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
 }
 
-ExplorationGrid make_grid(const MissionConfig& c) {
+}  // namespace
+
+ExplorationGrid make_exploration_grid(const MissionConfig& c) {
   const Aabb& ws = c.scene.workspace;
   return ExplorationGrid(ws.min.cast<double>(), ws.max.cast<double>(), c.mapping.resolution,
                          c.mapping.occupied_threshold,
@@ -45,15 +49,35 @@ ExplorationGrid make_grid(const MissionConfig& c) {
                          c.planner.prior_radius);
 }
 
-ViewFrustum make_frustum(const MissionConfig& c) {
+ViewFrustum make_view_frustum(const MissionConfig& c) {
   return ViewFrustum::of_camera(c.camera.intrinsics(), c.camera.T_B_C(), c.planner.gain_range);
 }
 
-Waypoint start_pose(const PlannerConfig& p) {
+Waypoint mission_start_pose(const PlannerConfig& p) {
   return {p.start_position, p.start_yaw_deg * std::numbers::pi / 180.0};
 }
 
-}  // namespace
+std::vector<Waypoint> turn_on_spot(const Waypoint& from, double degrees) {
+  std::vector<Waypoint> path;
+  const int steps = static_cast<int>(std::ceil(degrees / 90.0 - 1e-9));
+  for (int i = 1; i <= steps; ++i) {
+    const double yaw = from.yaw + degrees * std::numbers::pi / 180.0 * i / steps;
+    path.push_back({from.position, std::remainder(yaw, 2.0 * std::numbers::pi)});
+  }
+  return path;
+}
+
+void measure_map(const SemanticOcTree& tree, const MissionConfig& config,
+                 const GroundTruthSurface& ground_truth, IterationRecord& r) {
+  const MapMetrics m = compute_map_metrics(tree, config.scene.workspace, ground_truth,
+                                           config.mapping.occupied_threshold);
+  r.occupancy_entropy = m.statistics.occupancy_entropy;
+  r.semantic_entropy = m.statistics.semantic_entropy;
+  r.occupied_total = m.statistics.occupied;
+  r.occupied_per_class = m.statistics.occupied_per_class;
+  r.coverage_total = m.surface.coverage;
+  r.coverage_per_class = m.surface.coverage_per_class;
+}
 
 ExplorationMission::ExplorationMission(MissionConfig config, std::uint64_t seed)
     : config_(std::move(config)),
@@ -63,21 +87,16 @@ ExplorationMission::ExplorationMission(MissionConfig config, std::uint64_t seed)
       projector_(config_.projection, renderer_.camera(), config_.classes.size()),
       fuser_(config_.mapping, config_.classes.size()),
       tree_(make_semantic_octree(config_.mapping, config_.classes.size())),
-      grid_(make_grid(config_)),
-      planner_(config_.planner, make_frustum(config_), config_.vehicle.body_half_extents, seed),
-      vehicle_(config_.vehicle, start_pose(config_.planner)),
+      grid_(make_exploration_grid(config_)),
+      planner_(config_.planner, make_view_frustum(config_), config_.vehicle.body_half_extents,
+               seed),
+      vehicle_(config_.vehicle, mission_start_pose(config_.planner)),
       ground_truth_(compute_surface_voxels(config_.scene, config_.mapping.resolution)) {}
 
 ExplorationMission::~ExplorationMission() = default;
 
 std::vector<Waypoint> ExplorationMission::turn_on_spot(double degrees) const {
-  std::vector<Waypoint> path;
-  const int steps = static_cast<int>(std::ceil(degrees / 90.0 - 1e-9));
-  for (int i = 1; i <= steps; ++i) {
-    const double yaw = vehicle_.yaw() + degrees * std::numbers::pi / 180.0 * i / steps;
-    path.push_back({vehicle_.position(), std::remainder(yaw, 2.0 * std::numbers::pi)});
-  }
-  return path;
+  return semex::turn_on_spot({vehicle_.position(), vehicle_.yaw()}, degrees);
 }
 
 void ExplorationMission::map_frame(const StampedPose& pose, IterationRecord& record) {
@@ -156,16 +175,9 @@ bool ExplorationMission::fly(std::vector<Waypoint> path, IterationRecord& record
 }
 
 void ExplorationMission::measure(IterationRecord& r) const {
-  const MapMetrics m = compute_map_metrics(*tree_, config_.scene.workspace, ground_truth_,
-                                           config_.mapping.occupied_threshold);
   r.sim_time_s = vehicle_.time();
   r.path_length_m = vehicle_.path_length();
-  r.occupancy_entropy = m.statistics.occupancy_entropy;
-  r.semantic_entropy = m.statistics.semantic_entropy;
-  r.occupied_total = m.statistics.occupied;
-  r.occupied_per_class = m.statistics.occupied_per_class;
-  r.coverage_total = m.surface.coverage;
-  r.coverage_per_class = m.surface.coverage_per_class;
+  measure_map(*tree_, config_, ground_truth_, r);
 }
 
 IterationRecord ExplorationMission::start() {

@@ -47,7 +47,15 @@ struct MissionConfig {
   int sky_class = 0;
 };
 
-enum class Termination { kRunning, kDone, kStuck, kIterations, kStopped };
+// Shared by the sequential mission and the threaded closed loop (closed_loop/).
+[[nodiscard]] ExplorationGrid make_exploration_grid(const MissionConfig& config);
+[[nodiscard]] ViewFrustum make_view_frustum(const MissionConfig& config);
+[[nodiscard]] Waypoint mission_start_pose(const PlannerConfig& planner);
+// Turns of at most 90 degrees each, adding up to `degrees`, at `from`'s position.
+[[nodiscard]] std::vector<Waypoint> turn_on_spot(const Waypoint& from, double degrees);
+
+// kTimeLimit: a threaded run's wall-clock duration (semex profile --duration) ran out.
+enum class Termination { kRunning, kDone, kStuck, kIterations, kStopped, kTimeLimit };
 
 [[nodiscard]] const char* to_string(Termination t);
 
@@ -73,6 +81,10 @@ struct IterationRecord {
 
   [[nodiscard]] double entropy_total() const { return occupancy_entropy + semantic_entropy; }
 };
+
+// Fills the map metrics of `record` (entropies, occupied counts, coverage) from `tree`.
+void measure_map(const SemanticOcTree& tree, const MissionConfig& config,
+                 const GroundTruthSurface& ground_truth, IterationRecord& record);
 
 class ExplorationMission {
  public:

@@ -20,6 +20,16 @@ std::chrono::nanoseconds from_ms(double ms) {
 
 }  // namespace
 
+std::string_view to_string(CapturePacing pacing) {
+  return pacing == CapturePacing::kFast ? "fast" : "real_time";
+}
+
+std::optional<CapturePacing> capture_pacing_from_string(std::string_view name) {
+  if (name == "real_time") return CapturePacing::kRealTime;
+  if (name == "fast") return CapturePacing::kFast;
+  return std::nullopt;
+}
+
 std::string_view edge_name(Edge edge) { return kEdgeNames[static_cast<std::size_t>(edge)]; }
 
 bool stage_uses_tbb(Stage stage) {
@@ -73,12 +83,24 @@ void PipelineConfig::validate() const {
               "must be in [1, 1000] milliseconds");
   check_field(stop_timeout_ms >= 1 && stop_timeout_ms <= 600000, "stop_timeout_ms",
               "must be in [1, 600000] milliseconds");
+  capture_checks.validate();
+  check_field(std::isfinite(replan_lead_s) && replan_lead_s >= 0.0 && replan_lead_s <= 30.0,
+              "replan_lead_s", "must be in [0, 30] seconds");
 }
 
 PipelineConfig PipelineConfig::from_config(const ConfigReader& root) {
   PipelineConfig c;
   ConfigReader r = root.child("pipeline");
   r.get("push_timeout_ms", c.push_timeout_ms).get("stop_timeout_ms", c.stop_timeout_ms);
+  std::string pacing(to_string(c.pacing));
+  r.get("pacing", pacing).get("replan_lead_s", c.replan_lead_s);
+  const auto parsed_pacing = capture_pacing_from_string(pacing);
+  if (!parsed_pacing) r.fail("pacing", "must be real_time or fast, got '" + pacing + "'");
+  c.pacing = *parsed_pacing;
+  ConfigReader checks = r.child("capture_checks");
+  checks.get("max_speed_mps", c.capture_checks.max_speed_mps)
+      .get("max_yaw_rate_deg_s", c.capture_checks.max_yaw_rate_deg_s);
+  checks.finish();
 
   ConfigReader edges = r.child("edges");
   for (int i = 0; i < kEdgeCount; ++i) {

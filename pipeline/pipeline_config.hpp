@@ -5,6 +5,9 @@
 //   pipeline:
 //     push_timeout_ms: 5        # block policy: how often a waiting producer re-checks stop
 //     stop_timeout_ms: 1000     # how long a stop waits for the stage threads
+//     pacing: fast              # semex run's simulated camera: real_time | fast
+//     replan_lead_s: 1.0        # real_time: replan this long before the path ends
+//     capture_checks: {max_speed_mps: 20, max_yaw_rate_deg_s: 720}
 //     edges:
 //       capture_to_segmentation: {capacity: 4, policy: block}
 //       ...                     # segmentation_to_projection, projection_to_fusion,
@@ -19,9 +22,11 @@
 
 #include <array>
 #include <chrono>
+#include <optional>
 #include <string_view>
 
 #include "pipeline/frame_queue.hpp"
+#include "pipeline/frame_validator.hpp"
 #include "semex/core/frame.hpp"
 
 namespace semex {
@@ -43,6 +48,16 @@ inline constexpr int kEdgeCount = 4;
 [[nodiscard]] std::string_view edge_name(Edge edge);
 // Whether the stage runs oneTBB inside, and so has a tbb_threads key.
 [[nodiscard]] bool stage_uses_tbb(Stage stage);
+
+// How the closed loop's simulated camera releases frames.
+enum class CapturePacing {
+  kRealTime,  // at the capture rate on the wall clock, as a camera does (never early)
+  kFast,      // as fast as the pipeline takes them: the simulator waits for the pipeline and,
+              // at the end of a path, for the planner (its clock is the frame count)
+};
+
+[[nodiscard]] std::string_view to_string(CapturePacing pacing);
+[[nodiscard]] std::optional<CapturePacing> capture_pacing_from_string(std::string_view name);
 
 struct EdgeConfig {
   int capacity = 4;  // frames, >= 1 (at most 1024)
@@ -71,6 +86,16 @@ struct PipelineConfig {
   }};
   int push_timeout_ms = 5;     // [1, 1000]
   int stop_timeout_ms = 1000;  // [1, 600000]
+  // The closed loop's camera in `semex run` (profile and stress always pace in real time, at
+  // their --rate). Fast by default: the simulator need not wait for the wall clock, and a
+  // mission then takes the pipeline's time rather than its flight time.
+  CapturePacing pacing = CapturePacing::kFast;
+  // Under kRealTime the planner replans when the vehicle is this close (seconds of flight)
+  // to the end of its path, so the next plan is there before the vehicle stops; [0, 30].
+  // Under kFast the planner waits for every captured frame to be mapped instead.
+  double replan_lead_s = 1.0;
+  // The capture stage's checks of every incoming frame (pose, sizes, stamps, motion bounds).
+  FrameValidatorConfig capture_checks;
 
   [[nodiscard]] const EdgeConfig& edge(Edge e) const { return edges[static_cast<int>(e)]; }
   [[nodiscard]] const StageConfig& stage(Stage s) const { return stages[static_cast<int>(s)]; }

@@ -152,8 +152,9 @@ StagedPipeline::StagedPipeline(PipelineConfig config, MappingComponents componen
 
 StagedPipeline::~StagedPipeline() = default;
 
-void StagedPipeline::start_once() {
+void StagedPipeline::start_once(const FrameSource& source) {
   if (started_.exchange(true)) throw Error("StagedPipeline: a pipeline runs only once");
+  validator_.emplace(config_.capture_checks, source.camera());
 }
 
 void StagedPipeline::request_stop() {
@@ -252,8 +253,14 @@ FrameOutcome StagedPipeline::work(Stage stage, Frame& frame, SemanticCloud* clou
       case Stage::kFusion:
         verdict = fuse(*cloud);
         break;
+      case Stage::kCapture: {
+        // The frame itself comes from the source's next(); this is its admission check.
+        FrameVerdict v = validator_->check(frame);
+        verdict = {std::move(v.reason), std::move(v.detail)};
+        break;
+      }
       default:
-        break;  // capture's work is the source's next(); planning is not a stage here
+        break;  // planning is not a stage here
     }
   } catch (...) {
     // A component's own failure (not bad frame content, which is a verdict): this frame is
@@ -270,6 +277,15 @@ FrameOutcome StagedPipeline::work(Stage stage, Frame& frame, SemanticCloud* clou
     return FrameOutcome::kRejected;
   }
   if (stage == Stage::kFusion) {
+    if (fusion_listener_) {
+      try {
+        fusion_listener_(frame, fuser_->last_applied_updates());
+      } catch (...) {
+        accounting_.add_rejected(name, kRejectException);
+        fail(stage, std::current_exception());
+        return FrameOutcome::kRejected;
+      }
+    }
     accounting_.add_completed();
     recorder_.record_end_to_end(frame);
     return FrameOutcome::kCompleted;
@@ -418,7 +434,7 @@ void StagedPipeline::run_stage_thread(Stage stage, const std::function<void()>& 
 }
 
 PipelineResult StagedPipeline::run(FrameSource& source) {
-  start_once();
+  start_once(source);
   const auto started = std::chrono::steady_clock::now();
   constexpr std::array<Stage, 4> kStages = {Stage::kCapture, Stage::kSegmentation,
                                             Stage::kProjection, Stage::kFusion};
@@ -517,7 +533,7 @@ void StagedPipeline::run_sequential_frame(std::unique_ptr<Frame> frame) {
 }
 
 PipelineResult StagedPipeline::run_sequential(FrameSource& source) {
-  start_once();
+  start_once(source);
   const auto started = std::chrono::steady_clock::now();
   {
     const std::lock_guard lock(done_mutex_);

@@ -4,7 +4,9 @@
 // PipelineConfig, or the same component calls in order on the caller's thread
 // (run_sequential). Each stage makes exactly the calls of the sequential chain of `semex
 // map` (Segmenter::segment, CloudProjector::project, MapFuser::fuse split into prepare +
-// apply), so with `block` on every edge both modes build the same map.
+// apply), so with `block` on every edge both modes build the same map. The capture stage
+// admits each frame the source delivers through a FrameValidator (pose, image sizes, stamps,
+// motion bounds of pipeline.capture_checks) and rejects the rest with its reason.
 //
 // Frames: every frame the source offers is accounted for in FrameAccounting:
 //   captured == completed (fused) + dropped (per edge and reason) + rejected (per stage and
@@ -41,6 +43,7 @@
 #include <mutex>
 #include <nlohmann/json_fwd.hpp>
 #include <optional>
+#include <span>
 #include <string>
 #include <thread>
 #include <vector>
@@ -48,6 +51,7 @@
 #include "pipeline/frame_accounting.hpp"
 #include "pipeline/frame_queue.hpp"
 #include "pipeline/frame_source.hpp"
+#include "pipeline/frame_validator.hpp"
 #include "pipeline/pipeline_config.hpp"
 #include "pipeline/stage_shared_map.hpp"
 #include "profiling/recorder/chrome_trace.hpp"
@@ -109,6 +113,14 @@ struct PipelineHooks {
 
 // What travels on the projection -> fusion edge: the frame (with its stamps, for the
 // recorder) and the cloud the projection made of it. Frame has no slot for a cloud.
+// Told of every frame the fusion stage wrote into the map, in the fusion thread, after the
+// map's write lock was released and before the frame counts as completed: the frame (stamps
+// up to fusion finished) and the voxels it changed (MapFuser::last_applied_updates, valid
+// only during the call). The closed loop hands these to its planner; what the listener
+// throws fails the run as a fusion exception.
+using FusionListener =
+    std::function<void(const Frame& frame, std::span<const VoxelUpdate> updates)>;
+
 struct ProjectedFrame {
   std::unique_ptr<Frame> frame;
   SemanticCloud cloud;
@@ -145,6 +157,9 @@ class StagedPipeline {
   // The same stages in order on this thread, one frame at a time. Once only.
   [[nodiscard]] PipelineResult run_sequential(FrameSource& source);
 
+  // Set before run(): see FusionListener.
+  void set_fusion_listener(FusionListener listener) { fusion_listener_ = std::move(listener); }
+
   // Any thread (not from a signal handler: it notifies condition variables).
   void request_stop();
   [[nodiscard]] bool stop_requested() const { return stop_.load(std::memory_order_acquire); }
@@ -152,8 +167,13 @@ class StagedPipeline {
   // The map (readable from any thread, while running too).
   [[nodiscard]] SharedMap& map() { return map_; }
   [[nodiscard]] const SharedMap& map() const { return map_; }
+  // Thread safe both: the closed loop's planner records its stage into them too.
+  [[nodiscard]] profiling::StageRecorder& recorder() { return recorder_; }
   [[nodiscard]] const profiling::StageRecorder& recorder() const { return recorder_; }
+  [[nodiscard]] profiling::ChromeTrace& trace() { return trace_; }
   [[nodiscard]] const profiling::ChromeTrace& trace() const { return trace_; }
+  // The steady-clock time that is t = 0 of the trace and the report's series.
+  [[nodiscard]] std::int64_t origin_ns() const { return origin_ns_; }
   [[nodiscard]] const FrameAccounting& accounting() const { return accounting_; }
   [[nodiscard]] const PipelineConfig& config() const { return config_; }
   // Everything for a JSON report: the result, the recorder's report and the map lock's.
@@ -163,7 +183,8 @@ class StagedPipeline {
   struct Arenas;
   struct Verdict;
 
-  void start_once();
+  // Once only; builds the capture stage's FrameValidator for the source's camera.
+  void start_once(const FrameSource& source);
   // The work of each stage on one frame, shared by both modes. An empty verdict reason is
   // acceptance.
   [[nodiscard]] Verdict segment(Frame& frame);
@@ -210,6 +231,8 @@ class StagedPipeline {
 
   PipelineConfig config_;
   PipelineHooks hooks_;
+  FusionListener fusion_listener_;
+  std::optional<FrameValidator> validator_;  // the capture stage's; set when a run starts
   std::unique_ptr<Segmenter> segmenter_;
   std::unique_ptr<CloudProjector> projector_;
   std::unique_ptr<MapFuser> fuser_;

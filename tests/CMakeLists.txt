@@ -19,6 +19,6 @@ function(semex_add_test_area area)
 endfunction()
 
 foreach(area unit/core unit/sim unit/io unit/segmentation unit/projection unit/mapping unit/metrics
-             unit/planning unit/pipeline unit/app integration)
+             unit/planning unit/pipeline unit/app integration stress)
   semex_add_test_area(${area})
 endforeach()

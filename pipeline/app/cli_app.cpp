@@ -14,6 +14,7 @@
 #include "pipeline/app/record_command.hpp"
 #include "pipeline/app/render_command.hpp"
 #include "pipeline/app/run_command.hpp"
+#include "pipeline/app/stress_command.hpp"
 #include "semex/core/errors.hpp"
 
 namespace semex::app {
@@ -47,6 +48,7 @@ int run_cli(int argc, char** argv) {
   add_experiment_command(app, global);
   add_dataset_command(app, global);
   add_eval_seg_command(app, global);
+  add_stress_command(app, global);
 
   try {
     app.parse(argc, argv);
@@ -69,7 +71,7 @@ int run_cli(int argc, char** argv) {
   if (app.get_subcommands().empty()) {
     std::cerr << app.help()
               << "\nerror: a subcommand is required (run, map, record, render, experiment, "
-                 "dataset, eval-seg)\n";
+                 "dataset, eval-seg, stress)\n";
     return kExitUsage;
   }
   return kExitOk;

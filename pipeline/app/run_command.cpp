@@ -3,23 +3,36 @@
 #include <spdlog/spdlog.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <chrono>
+#include <condition_variable>
 #include <cstdio>
 #include <memory>
+#include <mutex>
+#include <sstream>
+#include <thread>
 
 #include "pipeline/app/app_config.hpp"
 #include "pipeline/app/run_report.hpp"
 #include "pipeline/app/stop_signal.hpp"
+#include "pipeline/closed_loop/threaded_mission.hpp"
 #include "pipeline/exploration_mission.hpp"
+#include "semex/core/atomic_file.hpp"
 
 namespace semex::app {
 namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
 
 struct RunOptions {
   std::string out_dir = "out/run";
   int iterations = -1;  // not given: planner.iterations from the config
   bool iterations_given = false;
   std::uint64_t seed = 0;
+  std::string mode = "threaded";
+  std::string pacing;        // empty: pipeline.pacing
+  double checkpoint_s = 30;  // threaded: the map is saved this often while flying
 };
 
 // SIZE_MAX when there is no such class (the progress line then leaves it out).
@@ -28,16 +41,27 @@ std::size_t class_index(const ClassSet& classes, const char* name) {
   return id ? static_cast<std::size_t>(*id) : SIZE_MAX;
 }
 
-void run_mission(const GlobalOptions& global, const RunOptions& opt) {
-  const AppConfig config = load_app_config(global.config_file, global.assignments);
-  if (opt.iterations < -1 || (opt.iterations == -1 && opt.iterations_given)) {
-    throw UsageError("--iterations must be >= 0");
-  }
-  const int iterations = opt.iterations >= 0 ? opt.iterations : config.planner.iterations;
-  const auto t0 = std::chrono::steady_clock::now();
-  spdlog::info("exploring {} with the {} gain, weights [{}], {} iterations at most, seed {}",
-               config.scene.name, to_string(config.planner.gain),
-               fmt::join(config.planner.class_weights, ", "), iterations, opt.seed);
+double seconds_since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+const char* kOutputs =
+    "metrics.csv, trajectory.txt, summary.json, map.ot, map_color.ot, map.ply, map.png, "
+    "coverage.png, entropy.png";
+
+void log_end(const char* mode, Termination termination, const IterationRecord& last, double wall_s,
+             std::size_t vessel, const std::string& out) {
+  spdlog::info(
+      "mission ({}) ended ({}) after {} iterations, {:.0f} m, {:.0f} s simulated, {:.0f} s wall: "
+      "coverage {:.3f} (vessel {:.3f}); wrote {} to {}",
+      mode, to_string(termination), last.iteration, last.path_length_m, last.sim_time_s, wall_s,
+      last.coverage_total,
+      vessel < last.coverage_per_class.size() ? last.coverage_per_class[vessel] : 0.0, kOutputs,
+      out);
+}
+
+void run_sequential(const AppConfig& config, const RunOptions& opt, int iterations) {
+  const auto t0 = Clock::now();
   ExplorationMission mission(mission_config(config), opt.seed);
   const StopSignal stop;
   std::vector<IterationRecord> records;
@@ -45,8 +69,7 @@ void run_mission(const GlobalOptions& global, const RunOptions& opt) {
   const std::size_t vessel = class_index(config.classes, "vessel");
   const bool tty = isatty(fileno(stdout)) != 0;
   auto progress = [&](const IterationRecord& r) {
-    const double wall =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const double wall = seconds_since(t0);
     const double vessel_cov =
         vessel < r.coverage_per_class.size() ? r.coverage_per_class[vessel] : 0.0;
     spdlog::info(
@@ -70,16 +93,165 @@ void run_mission(const GlobalOptions& global, const RunOptions& opt) {
   mission.finish(Termination::kIterations);
   RunInfo info;
   info.seed = opt.seed;
-  info.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  write_run_outputs(mission, records, info, opt.out_dir);
-  const IterationRecord& last = records.back();
-  spdlog::info(
-      "mission ended ({}) after {} iterations, {:.0f} m, {:.0f} s simulated, {:.0f} s wall: "
-      "coverage {:.3f} (vessel {:.3f}); wrote metrics.csv, trajectory.txt, summary.json, map.ot, "
-      "map_color.ot, map.ply, map.png, coverage.png, entropy.png to {}",
-      to_string(mission.termination()), last.iteration, last.path_length_m, last.sim_time_s,
-      info.wall_s, last.coverage_total,
-      vessel < last.coverage_per_class.size() ? last.coverage_per_class[vessel] : 0.0, opt.out_dir);
+  info.wall_s = seconds_since(t0);
+  info.mode = "sequential";
+  write_run_outputs(outcome_of(mission), records, info, opt.out_dir);
+  log_end("sequential", mission.termination(), records.back(), info.wall_s, vessel, opt.out_dir);
+}
+
+// Saves the map as it is now: serialised under the reader lock, written outside it.
+void checkpoint_map(pipeline::SharedMap& map, const fs::path& file) {
+  std::ostringstream bytes;
+  map.read([&](const SemanticOcTree& tree) { tree.write(bytes); });
+  write_file_atomically(file, bytes.str());
+}
+
+// While the mission flies: turns a stop signal into a stop request, logs progress, and
+// keeps the last good map on disk (a second signal exits at once and leaves it).
+class MissionWatcher {
+ public:
+  MissionWatcher(pipeline::ThreadedMission& mission, const StopSignal& stop, fs::path map_file,
+                 double checkpoint_s)
+      : mission_(mission),
+        stop_(stop),
+        map_file_(std::move(map_file)),
+        checkpoint_s_(checkpoint_s),
+        thread_([this] { watch(); }) {}
+  ~MissionWatcher() { finish(); }
+  MissionWatcher(const MissionWatcher&) = delete;
+  MissionWatcher& operator=(const MissionWatcher&) = delete;
+
+  void finish() {
+    {
+      const std::lock_guard lock(mutex_);
+      done_ = true;
+    }
+    cv_.notify_all();
+    if (thread_.joinable()) thread_.join();
+  }
+
+ private:
+  void watch() {
+    const auto t0 = Clock::now();
+    auto last_log = t0;
+    auto last_checkpoint = t0;
+    std::unique_lock lock(mutex_);
+    while (!cv_.wait_for(lock, std::chrono::milliseconds(20), [this] { return done_; })) {
+      if (stop_.requested()) {
+        spdlog::warn("stop requested: stopping the pipeline and writing what it has");
+        mission_.request_stop();
+        return;
+      }
+      const auto now = Clock::now();
+      if (now - last_log >= std::chrono::seconds(10)) {
+        last_log = now;
+        const pipeline::FrameCounts c = mission_.pipeline().accounting().counts();
+        spdlog::info("{:.0f} s: {} frames captured, {} mapped, {} dropped, {} rejected",
+                     seconds_since(t0), c.captured, c.completed, c.dropped_total(),
+                     c.rejected_total());
+      }
+      if (checkpoint_s_ > 0.0 &&
+          std::chrono::duration<double>(now - last_checkpoint).count() >= checkpoint_s_) {
+        last_checkpoint = now;
+        lock.unlock();
+        try {
+          fs::create_directories(map_file_.parent_path());
+          checkpoint_map(mission_.map(), map_file_);
+        } catch (const std::exception& e) {
+          spdlog::warn("map checkpoint: {}", e.what());
+        }
+        lock.lock();
+      }
+    }
+  }
+
+  pipeline::ThreadedMission& mission_;
+  const StopSignal& stop_;
+  fs::path map_file_;
+  double checkpoint_s_;
+  std::mutex mutex_;
+  std::condition_variable cv_;
+  bool done_ = false;
+  std::thread thread_;  // last: starts once the rest is set
+};
+
+void run_threaded(const AppConfig& config, const RunOptions& opt, int iterations) {
+  const auto t0 = Clock::now();
+  pipeline::PipelineConfig pc = config.pipeline;
+  if (!opt.pacing.empty()) {
+    const auto pacing = pipeline::capture_pacing_from_string(opt.pacing);
+    if (!pacing) throw UsageError("--pacing must be real_time or fast, got '" + opt.pacing + "'");
+    pc.pacing = *pacing;
+  }
+  pipeline::ThreadedMissionOptions options;
+  options.iterations = iterations;
+  pipeline::ThreadedMission mission(mission_config(config), pc, opt.seed, options);
+  spdlog::info("threaded pipeline: five stage threads, {} pacing at {:.1f} Hz",
+               to_string(pc.pacing), config.camera.rate_hz);
+  const StopSignal stop;
+  pipeline::ThreadedMissionResult result;
+  {
+    MissionWatcher watcher(mission, stop, fs::path(opt.out_dir) / "map.ot", opt.checkpoint_s);
+    try {
+      result = mission.run();
+    } catch (...) {
+      watcher.finish();
+      // Keep what was mapped before the failure.
+      try {
+        fs::create_directories(opt.out_dir);
+        checkpoint_map(mission.map(), fs::path(opt.out_dir) / "map.ot");
+        spdlog::error("the mission failed; the map so far is in {}/map.ot", opt.out_dir);
+      } catch (const std::exception& e) {
+        spdlog::error("the mission failed and its map could not be saved: {}", e.what());
+      }
+      throw;
+    }
+  }
+  if (stop.requested()) result.termination = Termination::kStopped;
+  RunInfo info;
+  info.seed = opt.seed;
+  info.wall_s = seconds_since(t0);
+  info.mode = "threaded";
+  info.pipeline = mission.report(result);
+  const std::vector<StampedPose> trajectory = mission.trajectory();
+  const std::vector<IterationRecord>& records = mission.records();
+  mission.map().read([&](const SemanticOcTree& tree) {
+    const MissionOutcome outcome{mission.config(),
+                                 tree,
+                                 trajectory,
+                                 result.termination,
+                                 static_cast<std::size_t>(result.pipeline.counts.completed),
+                                 mission.rejected(),
+                                 mission.stuck_events()};
+    write_run_outputs(outcome, records, info, opt.out_dir);
+  });
+  if (!result.pipeline.check.balanced) {
+    throw Error("frame accounting unbalanced: " + result.pipeline.check.description);
+  }
+  spdlog::info("frames: {}; capture {:.1f} Hz achieved", result.pipeline.check.description,
+               result.rate_hz_achieved);
+  log_end("threaded", result.termination, records.back(), info.wall_s,
+          class_index(config.classes, "vessel"), opt.out_dir);
+}
+
+void run_mission(const GlobalOptions& global, const RunOptions& opt) {
+  const AppConfig config = load_app_config(global.config_file, global.assignments);
+  if (opt.iterations < -1 || (opt.iterations == -1 && opt.iterations_given)) {
+    throw UsageError("--iterations must be >= 0");
+  }
+  if (opt.mode != "threaded" && opt.mode != "sequential") {
+    throw UsageError("--mode must be threaded or sequential, got '" + opt.mode + "'");
+  }
+  if (!(opt.checkpoint_s >= 0.0)) throw UsageError("--checkpoint-s must be >= 0");
+  const int iterations = opt.iterations >= 0 ? opt.iterations : config.planner.iterations;
+  spdlog::info("exploring {} with the {} gain, weights [{}], {} iterations at most, seed {}, {}",
+               config.scene.name, to_string(config.planner.gain),
+               fmt::join(config.planner.class_weights, ", "), iterations, opt.seed, opt.mode);
+  if (opt.mode == "sequential") {
+    run_sequential(config, opt, iterations);
+  } else {
+    run_threaded(config, opt, iterations);
+  }
 }
 
 }  // namespace
@@ -96,6 +268,16 @@ void add_run_command(CLI::App& app, const GlobalOptions& global) {
                   "Planning iterations at most (default: planner.iterations)")
       ->each([opt](const std::string&) { opt->iterations_given = true; });
   cmd->add_option("--seed", opt->seed, "Seed of the planner, the depth noise and the oracle")
+      ->capture_default_str();
+  cmd->add_option("--mode", opt->mode,
+                  "threaded: the five stage threads of the onboard runtime; sequential: the "
+                  "deterministic loop, one stage call after another")
+      ->capture_default_str();
+  cmd->add_option("--pacing", opt->pacing,
+                  "threaded: real_time (the camera at camera.rate_hz on the wall clock) or fast "
+                  "(as fast as the pipeline takes frames); default pipeline.pacing");
+  cmd->add_option("--checkpoint-s", opt->checkpoint_s,
+                  "threaded: save map.ot this often while flying (0: only at the end)")
       ->capture_default_str();
   cmd->callback([&global, opt] { run_mission(global, *opt); });
 }

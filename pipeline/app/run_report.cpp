@@ -30,20 +30,20 @@ double median(std::vector<double> v) {
 
 // JSON has no NaN: a ratio with nothing to measure is null.
 // The overview and the top view of the map, the flown trajectory drawn on the top view.
-cv::Mat map_picture(const ExplorationMission& mission) {
-  const MissionConfig& c = mission.config();
+cv::Mat map_picture(const MissionOutcome& mission) {
+  const MissionConfig& c = mission.config;
   const ClassColours colours = class_colours(c.classes);
   const Eigen::AlignedBox3f ws(c.scene.workspace.min, c.scene.workspace.max);
-  const cv::Mat overview = render_perspective(mission.map(), colours, overview_camera(ws));
+  const cv::Mat overview = render_perspective(mission.map, colours, overview_camera(ws));
   TopView top_view;
   top_view.width = overview.cols;
-  cv::Mat top = render_top_view(mission.map(), colours, ws, top_view);
+  cv::Mat top = render_top_view(mission.map, colours, ws, top_view);
   const double m = (ws.max().x() - ws.min().x()) / top_view.width;
   auto pixel = [&](const Eigen::Vector3d& p) {
     return cv::Point(static_cast<int>((p.x() - ws.min().x()) / m),
                      static_cast<int>((ws.max().y() - p.y()) / m));
   };
-  const auto& traj = mission.trajectory();
+  const auto& traj = mission.trajectory;
   for (std::size_t i = 1; i < traj.size(); ++i) {
     cv::line(top, pixel(traj[i - 1].T_W_B.translation()), pixel(traj[i].T_W_B.translation()),
              cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
@@ -92,11 +92,15 @@ std::string metrics_csv_row(const IterationRecord& r) {
   return s.str();
 }
 
-void write_run_outputs(const ExplorationMission& mission,
-                       const std::vector<IterationRecord>& records, const RunInfo& info,
-                       const fs::path& out) {
+MissionOutcome outcome_of(const ExplorationMission& mission) {
+  return {mission.config(),       mission.map(),      mission.trajectory(),  mission.termination(),
+          mission.frames_fused(), mission.rejected(), mission.stuck_events()};
+}
+
+void write_run_outputs(const MissionOutcome& mission, const std::vector<IterationRecord>& records,
+                       const RunInfo& info, const fs::path& out) {
   fs::create_directories(out);
-  const MissionConfig& c = mission.config();
+  const MissionConfig& c = mission.config;
   const ClassSet& classes = c.classes;
 
   std::string csv = metrics_csv_header(classes) + "\n";
@@ -106,14 +110,13 @@ void write_run_outputs(const ExplorationMission& mission,
   std::string traj =
       "# semex run: vehicle body pose T_W_B at every camera frame\n"
       "# timestamp tx ty tz qx qy qz qw\n";
-  for (const StampedPose& p : mission.trajectory())
-    traj += format_pose_line(p.stamp, p.T_W_B) + "\n";
+  for (const StampedPose& p : mission.trajectory) traj += format_pose_line(p.stamp, p.T_W_B) + "\n";
   write_file_atomically(out / "trajectory.txt", traj);
 
-  mission.map().save(out / "map.ot");
+  mission.map.save(out / "map.ot");
   const ClassColours colours = class_colours(classes);
-  export_color_octree(mission.map(), colours, out / "map_color.ot");
-  export_ply(mission.map(), colours, out / "map.ply");
+  export_color_octree(mission.map, colours, out / "map_color.ot");
+  export_ply(mission.map, colours, out / "map.ply");
   write_png_atomically(out / "map.png", map_picture(mission));
 
   // Plots.
@@ -172,7 +175,8 @@ void write_run_outputs(const ExplorationMission& mission,
   const IterationRecord& last = records.back();
   nlohmann::json s;
   s["iterations"] = last.iteration;
-  s["termination"] = to_string(mission.termination());
+  s["termination"] = to_string(mission.termination);
+  s["mode"] = info.mode;
   nlohmann::json cov = nlohmann::json::object();
   nlohmann::json occ = nlohmann::json::object();
   for (const SemanticClass& k : classes.all()) {
@@ -200,15 +204,16 @@ void write_run_outputs(const ExplorationMission& mission,
   s["planning_ms_median"] = median(planning);
   s["mapping_ms_median"] = median(mapping);
   s["mapping_ms_per_frame_median"] = median(mapping_per_frame);
-  s["frames_fused"] = mission.frames_fused();
-  s["rejected"] = mission.rejected();
-  s["stuck_events"] = mission.stuck_events();
+  s["frames_fused"] = mission.frames_fused;
+  s["rejected"] = mission.rejected;
+  s["stuck_events"] = mission.stuck_events;
   s["seed"] = info.seed;
   s["gain"] = to_string(c.planner.gain);
   s["segmentation"] = c.segmentation.backend;
   s["class_weights"] = c.planner.class_weights;
   s["yaw_mode"] = to_string(c.planner.yaw_mode);
   s["wall_s"] = info.wall_s;
+  if (!info.pipeline.empty()) s["pipeline"] = info.pipeline;
   write_file_atomically(out / "summary.json", s.dump(2) + "\n");
 }
 

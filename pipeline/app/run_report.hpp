@@ -4,6 +4,8 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <map>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -21,11 +23,27 @@ namespace semex::app {
 struct RunInfo {
   std::uint64_t seed = 0;
   double wall_s = 0.0;
+  std::string mode = "sequential";                     // "threaded" | "sequential"
+  nlohmann::json pipeline = nlohmann::json::object();  // threaded: the pipeline's report
 };
 
-// Writes every output of the mission into `out` (created if missing).
-void write_run_outputs(const ExplorationMission& mission,
-                       const std::vector<IterationRecord>& records, const RunInfo& info,
-                       const std::filesystem::path& out);
+// What a finished mission leaves, whichever mode flew it (references: valid during the
+// write_run_outputs call).
+struct MissionOutcome {
+  const MissionConfig& config;
+  const SemanticOcTree& map;
+  const std::vector<StampedPose>& trajectory;
+  Termination termination = Termination::kRunning;
+  std::size_t frames_fused = 0;
+  std::map<std::string, std::size_t> rejected;  // "<stage>: <reason>" -> frames
+  int stuck_events = 0;
+};
+
+[[nodiscard]] MissionOutcome outcome_of(const ExplorationMission& mission);
+
+// Writes every output of the mission into `out` (created if missing). summary.json gets the
+// info's mode and, when not empty, its pipeline report.
+void write_run_outputs(const MissionOutcome& mission, const std::vector<IterationRecord>& records,
+                       const RunInfo& info, const std::filesystem::path& out);
 
 }  // namespace semex::app

@@ -94,6 +94,8 @@ std::string_view to_string(RejectReason reason) {
       return "probability_negative";
     case RejectReason::kProbabilityNonFinite:
       return "probability_non_finite";
+    case RejectReason::kNoValidDepth:
+      return "no_valid_depth";
   }
   return "unknown";
 }
@@ -241,6 +243,30 @@ ProjectionResult CloudProjector::project(const Frame& frame) const {
     }
   }
 
+  ProjectionStats totals;
+  for (const RowOutput& o : out) {
+    totals.pixels += o.stats.pixels;
+    totals.valid += o.stats.valid;
+    totals.nan += o.stats.nan;
+    totals.inf += o.stats.inf;
+    totals.zero += o.stats.zero;
+    totals.negative += o.stats.negative;
+    totals.below_min_range += o.stats.below_min_range;
+    totals.beyond_max_range += o.stats.beyond_max_range;
+  }
+  // A return is any finite depth > 0, in range or not. A frame with none that holds
+  // non-finite or negative values is a dropout; one of plain zeros is the simulator's "nothing
+  // within range" (the sky, a turn towards open water) and clears free space.
+  if (config_.reject_without_returns &&
+      totals.valid + totals.below_min_range + totals.beyond_max_range == 0 &&
+      totals.nan + totals.inf + totals.negative > 0) {
+    return reject(frame, RejectReason::kNoValidDepth,
+                  "no depth return in " + std::to_string(totals.pixels) + " pixels (" +
+                      std::to_string(totals.nan) + " NaN, " + std::to_string(totals.zero) +
+                      " zero, " + std::to_string(totals.inf) + " inf, " +
+                      std::to_string(totals.negative) + " negative)");
+  }
+
   ProjectionResult result;
   SemanticCloud& cloud = result.cloud;
   cloud.frame_id = frame.id;
@@ -258,19 +284,12 @@ ProjectionResult CloudProjector::project(const Frame& frame) const {
   cloud.probs.reserve(n * k);
   cloud.free_ray_ends.reserve(n_free);
   ProjectionStats& s = cloud.stats;
+  s = totals;
   for (const RowOutput& o : out) {
     append(cloud.points, o.points);
     append(cloud.ranges, o.ranges);
     append(cloud.probs, o.probs);
     append(cloud.free_ray_ends, o.free_ray_ends);
-    s.pixels += o.stats.pixels;
-    s.valid += o.stats.valid;
-    s.nan += o.stats.nan;
-    s.inf += o.stats.inf;
-    s.zero += o.stats.zero;
-    s.negative += o.stats.negative;
-    s.below_min_range += o.stats.below_min_range;
-    s.beyond_max_range += o.stats.beyond_max_range;
   }
   if (config_.downsample_voxel > 0.0) {
     s.downsampled = downsample_voxels(cloud, config_.downsample_voxel);

@@ -24,6 +24,7 @@ ProjectionConfig ProjectionConfig::from_config(const ConfigReader& root) {
   r.get("pixel_stride", c.pixel_stride)
       .get("downsample_voxel", c.downsample_voxel)
       .get("no_return_as_free", c.no_return_as_free)
+      .get("reject_without_returns", c.reject_without_returns)
       .get("probability_tolerance", c.probability_tolerance);
   r.finish();
   r.validate(c);

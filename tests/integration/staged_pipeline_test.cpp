@@ -301,8 +301,9 @@ TEST_F(StagedPipelineTest, RejectedFramesAreCountedByReasonAndTheRunGoesOn) {
     if (f.id == 6) f.labels = cv::Mat();  // the oracle has nothing to segment
   };
   const FrameCounts::RejectMap expected = {
-      {{"projection", std::string(to_string(RejectReason::kWrongImageSize))}, 1},
-      {{"projection", std::string(to_string(RejectReason::kNonFinitePose))}, 1},
+      // The capture stage admits frames (FrameValidator): these two stop there.
+      {{"capture", std::string(kRejectWrongSize)}, 1},
+      {{"capture", std::string(kRejectBadPose)}, 1},
       {{"segmentation", std::string(to_string(SegmentationReject::kNoLabels))}, 1}};
 
   StagedPipeline threaded(all_edges(2), components());

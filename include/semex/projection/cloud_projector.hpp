@@ -23,6 +23,12 @@ enum class RejectReason {
   kProbabilityNotNormalised,  // |sum_k P_k - 1| > probability_tolerance at a valid pixel
   kProbabilityNegative,       // some P_k < 0 at a valid pixel
   kProbabilityNonFinite,      // some P_k NaN or inf at a valid pixel
+  // No pixel (of those visited with pixel_stride) holds a return at all: every depth is NaN,
+  // 0, inf or negative. A camera with a view of the dock always sees the floor, so such a
+  // frame is a sensor failure; fused, it would clear the whole frustum up to max range
+  // (no_return_as_free) and erase what the map holds there. Only with
+  // ProjectionConfig::reject_without_returns (the default).
+  kNoValidDepth,
 };
 
 // Stable snake_case name, for counters and logs ("probability_negative").

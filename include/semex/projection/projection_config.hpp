@@ -15,6 +15,12 @@ struct ProjectionConfig {
   // the space towards the sky is never observed. False suits a sensor that also loses
   // returns on dark or specular surfaces.
   bool no_return_as_free = true;
+  // Whether a frame without a single return whose depth holds NaN, inf or negative values is
+  // rejected (no_valid_depth) rather than turned into free rays only: such a frame is a sensor
+  // dropout, and with no_return_as_free it would clear the whole frustum. A frame of zeros
+  // only is kept: the simulator's camera legitimately sees nothing within range (the sky,
+  // open water), and its free rays are what maps the space towards the sky.
+  bool reject_without_returns = true;
   // Largest accepted |sum_k P_k - 1| at a pixel; beyond it the frame is rejected.
   double probability_tolerance = 1e-3;
 

@@ -95,12 +95,13 @@ TEST(ExperimentArguments, GlobalOptionsThenTheMethodsThenTheRun) {
   global.config_file = "cfg/exp.yaml";
   global.assignments = {"camera.hfov_deg=80", "planner.lambda=0.3"};
   const ExperimentMethod method = experiment_methods()[3];
-  EXPECT_EQ(run_arguments(global, method, 7, 2000, "out/runs/semantic_vessel/seed_7"),
-            (std::vector<std::string>{
-                "--config", "cfg/exp.yaml", "--set", "camera.hfov_deg=80", "--set",
-                "planner.lambda=0.3", "--set", "planner.gain=semantic", "--set",
-                "planner.class_weights=[0.1,0.1,0.6,0.1,0.1]", "run", "--seed", "7", "--iterations",
-                "2000", "--out", "out/runs/semantic_vessel/seed_7"}));
+  EXPECT_EQ(
+      run_arguments(global, method, 7, 2000, "out/runs/semantic_vessel/seed_7"),
+      (std::vector<std::string>{"--config", "cfg/exp.yaml", "--set", "camera.hfov_deg=80", "--set",
+                                "planner.lambda=0.3", "--set", "planner.gain=semantic", "--set",
+                                "planner.class_weights=[0.1,0.1,0.6,0.1,0.1]", "run", "--mode",
+                                "sequential", "--seed", "7", "--iterations", "2000", "--out",
+                                "out/runs/semantic_vessel/seed_7"}));
 }
 
 // -- the command against a stand-in for `semex run` -------------------------------------------
@@ -167,11 +168,12 @@ TEST_F(ExperimentCommandTest, RunsEachSeedAsAChildAndWritesTheReport) {
   EXPECT_FALSE(outcome.report_has_failures);
 
   const fs::path run1 = out_ / "runs/semantic_vessel/seed_1";
-  EXPECT_EQ(lines_of(run1 / "args.txt"),
-            (std::vector<std::string>{"--config", "my.yaml", "--set", "camera.hfov_deg=80", "--set",
-                                      "planner.gain=semantic", "--set",
-                                      "planner.class_weights=[0.1,0.1,0.6,0.1,0.1]", "run",
-                                      "--seed", "1", "--iterations", "3", "--out", run1.string()}));
+  EXPECT_EQ(
+      lines_of(run1 / "args.txt"),
+      (std::vector<std::string>{
+          "--config", "my.yaml", "--set", "camera.hfov_deg=80", "--set", "planner.gain=semantic",
+          "--set", "planner.class_weights=[0.1,0.1,0.6,0.1,0.1]", "run", "--mode", "sequential",
+          "--seed", "1", "--iterations", "3", "--out", run1.string()}));
   EXPECT_EQ(read(run1 / "log.txt"), "run finished\n");
 
   const std::string md = read(out_ / "experiment.md");

@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <limits>
 #include <string>
 #include <string_view>
@@ -122,11 +123,57 @@ TEST_F(CloudProjectorRejectTest, ReportsTheFirstOffendingPixelInRowMajorOrder) {
                        {"(u=3, v=1)", "class 1 = nan"}));
 }
 
+TEST_F(CloudProjectorRejectTest, RejectsAFrameWithNoDepthReturnAtAll) {
+  constexpr float kNan = std::numeric_limits<float>::quiet_NaN();
+  constexpr float kInf = std::numeric_limits<float>::infinity();
+  // 5 NaN, 4 zero, 2 +inf, 1 -inf: nothing came back anywhere.
+  frame_ = small_frame({kNan, kNan, 0.0f, 0.0f, kInf, kNan, 0.0f, -kInf, kNan, kNan, kInf, 0.0f});
+  EXPECT_TRUE(rejected(projector_.project(frame_), RejectReason::kNoValidDepth,
+                       {"frame 42", "no depth return in 12 pixels", "5 NaN", "4 zero", "3 inf"}));
+  // Probabilities are not checked where nothing returned, so they do not change the reason.
+  set_probs(frame_, 0, 0, 0.9f, 0.9f);
+  EXPECT_TRUE(rejected(projector_.project(frame_), RejectReason::kNoValidDepth, {"frame 42"}));
+  // Switched off, the blank frame is only free rays: 5 NaN + 4 zero + 2 +inf (not -inf).
+  ProjectionConfig keep;
+  keep.reject_without_returns = false;
+  const ProjectionResult r = CloudProjector(keep, small_camera(), 2).project(frame_);
+  ASSERT_TRUE(r.ok()) << r.detail;
+  EXPECT_EQ(r.cloud.size(), 0u);
+  EXPECT_EQ(r.cloud.free_ray_ends.size(), 11u);
+}
+
+TEST_F(CloudProjectorRejectTest, AFrameOfZerosOnlySeesNothingInRangeAndIsKept) {
+  // The simulator's view of the open sky: no return anywhere, but nothing invalid either.
+  frame_ = small_frame(std::array<float, 12>{});
+  const ProjectionResult r = projector_.project(frame_);
+  ASSERT_TRUE(r.ok()) << r.detail;
+  EXPECT_EQ(r.cloud.size(), 0u);
+  EXPECT_EQ(r.cloud.free_ray_ends.size(), 12u);
+}
+
+TEST_F(CloudProjectorRejectTest, OneReturnAnywhereIsEnoughEvenOutOfRange) {
+  constexpr float kNan = std::numeric_limits<float>::quiet_NaN();
+  std::array<float, 12> depth{};
+  depth.fill(kNan);
+  depth[5] = 50.0f;  // beyond max range: a return (a free ray), not a failure
+  frame_ = small_frame(depth);
+  const ProjectionResult beyond = projector_.project(frame_);
+  EXPECT_TRUE(beyond.ok()) << beyond.detail;
+  EXPECT_EQ(beyond.cloud.stats.beyond_max_range, 1u);
+  depth[5] = 0.1f;  // below min range: still a return
+  frame_ = small_frame(depth);
+  const ProjectionResult below = projector_.project(frame_);
+  EXPECT_TRUE(below.ok()) << below.detail;
+  EXPECT_EQ(below.cloud.stats.below_min_range, 1u);
+  EXPECT_EQ(below.cloud.stats.nan, 11u);
+}
+
 TEST(RejectReasonTest, NamesAreStableSnakeCase) {
   EXPECT_EQ(to_string(RejectReason::kNone), "none");
   EXPECT_EQ(to_string(RejectReason::kWrongDepthType), "wrong_depth_type");
   EXPECT_EQ(to_string(RejectReason::kProbabilityNotNormalised), "probability_not_normalised");
   EXPECT_EQ(to_string(RejectReason::kProbabilityNonFinite), "probability_non_finite");
+  EXPECT_EQ(to_string(RejectReason::kNoValidDepth), "no_valid_depth");
 }
 
 }  // namespace

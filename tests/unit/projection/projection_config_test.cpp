@@ -27,13 +27,15 @@ TEST(ProjectionConfigTest, DefaultsAreValid) {
   EXPECT_EQ(c.pixel_stride, 1);
   EXPECT_EQ(c.downsample_voxel, 0.0);
   EXPECT_TRUE(c.no_return_as_free);
+  EXPECT_TRUE(c.reject_without_returns);
   EXPECT_DOUBLE_EQ(c.probability_tolerance, 1e-3);
 }
 
 TEST(ProjectionConfigTest, ReadsEveryKey) {
   const ProjectionConfig c = load(
       "projection:\n  pixel_stride: 3\n  downsample_voxel: 0.2\n  no_return_as_free: false\n"
-      "  probability_tolerance: 0.01\n");
+      "  probability_tolerance: 0.01\n  reject_without_returns: false\n");
+  EXPECT_FALSE(c.reject_without_returns);
   EXPECT_EQ(c.pixel_stride, 3);
   EXPECT_DOUBLE_EQ(c.downsample_voxel, 0.2);
   EXPECT_FALSE(c.no_return_as_free);
@@ -47,6 +49,7 @@ TEST(ProjectionConfigTest, ShippedFileHoldsTheDefaults) {
   EXPECT_EQ(c.pixel_stride, d.pixel_stride);
   EXPECT_DOUBLE_EQ(c.downsample_voxel, d.downsample_voxel);
   EXPECT_EQ(c.no_return_as_free, d.no_return_as_free);
+  EXPECT_EQ(c.reject_without_returns, d.reject_without_returns);
   EXPECT_DOUBLE_EQ(c.probability_tolerance, d.probability_tolerance);
 }
 

@@ -1,0 +1,406 @@
+#include "pipeline/app/stress_command.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <chrono>
+#include <cmath>
+#include <condition_variable>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <mutex>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "pipeline/app/app_config.hpp"
+#include "pipeline/app/stop_signal.hpp"
+#include "pipeline/faults/bad_probs_segmenter.hpp"
+#include "pipeline/faults/fault_plan.hpp"
+#include "pipeline/faults/faulty_source.hpp"
+#include "pipeline/faults/stall_injector.hpp"
+#include "pipeline/frame_validator.hpp"
+#include "pipeline/staged_pipeline.hpp"
+#include "pipeline/stress/paced_flight_source.hpp"
+#include "pipeline/stress/stress_checks.hpp"
+#include "pipeline/stress/stress_config.hpp"
+#include "pipeline/stress/stress_monitor.hpp"
+#include "semex/core/atomic_file.hpp"
+#include "semex/core/config/config_document.hpp"
+#include "semex/core/config/config_reader.hpp"
+#include "semex/core/errors.hpp"
+#include "semex/sim/waypoint_file.hpp"
+
+namespace semex::app {
+namespace {
+
+namespace fs = std::filesystem;
+using pipeline::FaultKind;
+using Clock = std::chrono::steady_clock;
+
+struct StressOptions {
+  double duration_s = 20.0;
+  double rate_multiplier = 1.0;
+  std::string faults = "all";
+  std::string out_dir;
+  std::optional<int> stall_ms;
+  std::string waypoints;
+  std::string stress_config;
+  std::uint64_t seed = 1;
+};
+
+constexpr std::array<Stage, 4> kStages = {Stage::kCapture, Stage::kSegmentation, Stage::kProjection,
+                                          Stage::kFusion};
+constexpr std::array<pipeline::Edge, 3> kEdges = {pipeline::Edge::kCaptureToSegmentation,
+                                                  pipeline::Edge::kSegmentationToProjection,
+                                                  pipeline::Edge::kProjectionToFusion};
+
+// A file beside the root config if it is there, else the source tree's.
+fs::path beside_config(const std::string& config_file, const fs::path& relative) {
+  const fs::path local = fs::path(config_file).parent_path() / relative;
+  if (fs::exists(local)) return local;
+  return fs::path(SEMEX_SOURCE_DIR) / "config" / relative;
+}
+
+// `--set stress.*` belongs to config/stress.yaml, every other one to the root config.
+void split_assignments(const std::vector<std::string>& all, std::vector<std::string>& app,
+                       std::vector<std::string>& stress) {
+  for (const std::string& a : all) {
+    (a.rfind("stress.", 0) == 0 ? stress : app).push_back(a);
+  }
+}
+
+pipeline::StressConfig load_stress_config(const StressOptions& opt, const GlobalOptions& global,
+                                          const std::vector<std::string>& assignments) {
+  const fs::path file = opt.stress_config.empty() ? beside_config(global.config_file, "stress.yaml")
+                                                  : fs::path(opt.stress_config);
+  ConfigDocument doc = ConfigDocument::load(file);
+  doc.set_all(assignments);
+  const ConfigReader root = doc.reader();
+  pipeline::StressConfig c = pipeline::StressConfig::from_config(root);
+  root.finish();
+  return c;
+}
+
+// Reads the edge queues from the recorder (max depth over every push: exact), at most
+// every 250 ms: the report copies the latency samples, which grow with the run.
+class RecorderQueueProbe {
+ public:
+  RecorderQueueProbe(const pipeline::StagedPipeline& p) : pipeline_(p) {}
+  std::vector<pipeline::QueueSample> operator()() {
+    const auto now = Clock::now();
+    if (!cache_.empty() && now - last_ < std::chrono::milliseconds(250)) return cache_;
+    last_ = now;
+    const profiling::RecorderReport report = pipeline_.recorder().report();
+    cache_.clear();
+    for (const pipeline::Edge e : kEdges) {
+      pipeline::QueueSample s;
+      s.name = std::string(pipeline::edge_name(e));
+      s.capacity = static_cast<std::size_t>(pipeline_.config().edge(e).capacity);
+      for (const profiling::QueueDepthReport& q : report.queues) {
+        if (q.name != s.name) continue;
+        s.high_water = q.max_depth;
+        if (!q.series.empty()) s.depth = q.series.back().depth;
+      }
+      cache_.push_back(std::move(s));
+    }
+    return cache_;
+  }
+
+ private:
+  const pipeline::StagedPipeline& pipeline_;
+  Clock::time_point last_{};
+  std::vector<pipeline::QueueSample> cache_;
+};
+
+// Requests the stop at the deadline or on SIGINT/SIGTERM, from its own thread, so the stop
+// latency is that of the pipeline and not of this loop.
+class Stopper {
+ public:
+  Stopper(pipeline::StagedPipeline& p, pipeline::StressMonitor& monitor,
+          pipeline::StallInjector& stalls, Clock::duration duration)
+      : pipeline_(p), monitor_(monitor), stalls_(stalls) {
+    thread_ = std::thread([this, duration] { loop(duration); });
+  }
+  ~Stopper() { finish(); }
+  // The run returned: ends the thread (without a stop if none came).
+  void finish() {
+    {
+      const std::lock_guard lock(mutex_);
+      done_ = true;
+    }
+    cv_.notify_all();
+    if (thread_.joinable()) thread_.join();
+  }
+  [[nodiscard]] std::optional<Clock::time_point> requested_at() const { return requested_at_; }
+  [[nodiscard]] bool by_signal() const { return by_signal_; }
+
+ private:
+  void loop(Clock::duration duration) {
+    const StopSignal signal;
+    const auto deadline = Clock::now() + duration;
+    std::unique_lock lock(mutex_);
+    while (!done_) {
+      // StopSignal is a flag a handler sets: polled in slices.
+      const auto wake = std::min(deadline, Clock::now() + std::chrono::milliseconds(10));
+      cv_.wait_until(lock, wake, [this] { return done_; });
+      if (done_) return;
+      by_signal_ = signal.requested();
+      if (by_signal_ || Clock::now() >= deadline) break;
+    }
+    if (done_) return;
+    requested_at_ = Clock::now();
+    lock.unlock();
+    if (by_signal_) spdlog::warn("stop requested by a signal");
+    monitor_.on_stop_requested(*requested_at_);
+    stalls_.stop();
+    pipeline_.request_stop();
+  }
+
+  pipeline::StagedPipeline& pipeline_;
+  pipeline::StressMonitor& monitor_;
+  pipeline::StallInjector& stalls_;
+  std::mutex mutex_;
+  std::condition_variable cv_;
+  bool done_ = false;
+  bool by_signal_ = false;
+  std::optional<Clock::time_point> requested_at_;
+  std::thread thread_;
+};
+
+double seconds(Clock::duration d) { return std::chrono::duration<double>(d).count(); }
+
+void print_summary(const std::vector<pipeline::Invariant>& invariants,
+                   const pipeline::FrameCounts& counts, const pipeline::FaultCounts& injected,
+                   double achieved_hz, double requested_hz, const fs::path& out) {
+  std::cout << "semex stress: " << counts.captured << " frames captured, " << counts.completed
+            << " fused, " << counts.rejected_total() << " rejected, " << counts.dropped_total()
+            << " dropped, " << counts.in_flight_at_stop << " in flight at stop; capture "
+            << achieved_hz << " Hz of " << requested_hz << " Hz requested\n";
+  std::cout << "  faults injected:";
+  for (const FaultKind k : pipeline::kAllFaultKinds) {
+    if (injected.get(k) > 0) std::cout << " " << to_string(k) << "=" << injected.get(k);
+  }
+  std::cout << (injected.total() == 0 ? " none\n" : "\n");
+  for (const auto& [key, n] : counts.rejected) {
+    std::cout << "  rejected by " << key.first << " (" << key.second << "): " << n << "\n";
+  }
+  for (const pipeline::Invariant& i : invariants) {
+    std::cout << "  " << (i.ok ? "ok  " : "FAIL") << " " << i.name << ": " << i.value << " (bound "
+              << i.bound << ") " << i.detail << "\n";
+  }
+  std::cout << "  wrote " << (out / "stress.json").string() << " and " << (out / "map.ot").string()
+            << std::endl;
+}
+
+void run_stress(const GlobalOptions& global, const StressOptions& opt) {
+  if (!(std::isfinite(opt.duration_s) && opt.duration_s > 0.0 && opt.duration_s <= 86400.0)) {
+    throw UsageError("--duration must be in (0, 86400] seconds");
+  }
+  if (!(std::isfinite(opt.rate_multiplier) && opt.rate_multiplier > 0.0 &&
+        opt.rate_multiplier <= 100.0)) {
+    throw UsageError("--rate-multiplier must be in (0, 100]");
+  }
+  std::vector<FaultKind> kinds;
+  try {
+    kinds = pipeline::parse_fault_list(opt.faults);
+  } catch (const pipeline::FaultListError& e) {
+    throw UsageError(e.what());
+  }
+  std::vector<std::string> app_sets;
+  std::vector<std::string> stress_sets;
+  split_assignments(global.assignments, app_sets, stress_sets);
+  const AppConfig config = load_app_config(global.config_file, app_sets);
+  pipeline::StressConfig stress = load_stress_config(opt, global, stress_sets);
+  if (opt.stall_ms) {
+    stress.faults.stall_ms = *opt.stall_ms;
+    try {
+      stress.faults.validate();
+    } catch (const InvalidField& e) {
+      throw UsageError(std::string("--stall-ms: ") + e.what());
+    }
+  }
+  std::optional<pipeline::FaultPlan> plan_storage;
+  try {
+    plan_storage.emplace(kinds, stress.faults, opt.seed);
+  } catch (const InvalidField& e) {
+    throw UsageError("stress.faults." + e.field() + ": " + e.what() + " (--faults " + opt.faults +
+                     ")");
+  }
+  const pipeline::FaultPlan& plan = *plan_storage;
+
+  const fs::path waypoints = opt.waypoints.empty()
+                                 ? beside_config(global.config_file, "waypoints/vessel_loop.txt")
+                                 : fs::path(opt.waypoints);
+  const double rate_hz = config.camera.rate_hz * opt.rate_multiplier;
+  if (plan.enabled(FaultKind::kPoseJump) &&
+      stress.faults.pose_jump_m * rate_hz <= pipeline::FrameValidatorConfig{}.max_speed_mps) {
+    spdlog::warn("pose_jump: {} m at {} Hz is within the validator's default speed bound",
+                 stress.faults.pose_jump_m, rate_hz);
+  }
+  pipeline::PacedFlightSource flight(config.scene, config.camera, config.sky_class, config.vehicle,
+                                     read_waypoint_file(waypoints), rate_hz, opt.seed);
+  pipeline::FaultCounts injected;
+  pipeline::FaultySource source(flight, plan, injected);
+
+  const pipeline::MappingChainConfig chain{config.classes, config.segmentation, config.projection,
+                                           config.mapping, opt.seed};
+  pipeline::MappingComponents components =
+      pipeline::MappingComponents::make(chain, flight.camera());
+  if (plan.enabled(FaultKind::kBadProbs)) {
+    components.segmenter = std::make_unique<pipeline::BadProbsSegmenter>(
+        std::move(components.segmenter), plan, injected);
+  }
+
+  // Declared before the pipeline, whose hooks use them: they outlive it.
+  pipeline::StallInjector stalls(plan, injected);
+  std::unique_ptr<pipeline::StressMonitor> monitor;
+  pipeline::PipelineHooks hooks;
+  pipeline::StressMonitor* monitor_ptr = nullptr;
+  for (const Stage s : kStages) {
+    if (plan.enabled(FaultKind::kStall)) {
+      hooks.before_stage[static_cast<int>(s)] = [&stalls, s](const Frame& f) {
+        stalls.before(s, f);
+      };
+    }
+    hooks.after_stage[static_cast<int>(s)] = [&monitor_ptr, s](std::uint64_t,
+                                                               pipeline::FrameOutcome outcome) {
+      monitor_ptr->on_after_stage(s, outcome);
+    };
+  }
+  pipeline::StagedPipeline pipe(config.pipeline, std::move(components), hooks);
+  monitor = std::make_unique<pipeline::StressMonitor>(stress.bounds, RecorderQueueProbe(pipe));
+  monitor_ptr = monitor.get();
+
+  spdlog::info(
+      "stress: {} s at {} Hz ({}x the camera's {} Hz), faults {} (p = {} per frame "
+      "each), {} segmentation, {}x{} camera",
+      opt.duration_s, rate_hz, opt.rate_multiplier, config.camera.rate_hz, opt.faults,
+      stress.faults.probability, config.segmentation.backend, flight.camera().width,
+      flight.camera().height);
+  monitor->start();
+  const auto started = Clock::now();
+  pipeline::PipelineResult result;
+  std::optional<Clock::time_point> stop_at;
+  bool by_signal = false;
+  Clock::time_point returned;
+  {
+    Stopper stopper(
+        pipe, *monitor, stalls,
+        std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(opt.duration_s)));
+    try {
+      result = pipe.run(source);
+    } catch (...) {
+      stopper.finish();
+      monitor->stop();
+      throw;
+    }
+    returned = Clock::now();
+    stopper.finish();
+    stop_at = stopper.requested_at();
+    by_signal = stopper.by_signal();
+  }
+  monitor->stop();
+
+  const fs::path out(opt.out_dir);
+  fs::create_directories(out);
+  const fs::path map_file = out / "map.ot";
+  std::size_t nodes = 0;
+  std::vector<pipeline::Invariant> invariants = monitor->invariants();
+  pipe.map().read([&](const SemanticOcTree& tree) {
+    tree.save(map_file);  // atomic: a temporary beside it, renamed
+    nodes = tree.size();
+    invariants.push_back(pipeline::check_map_file(map_file, tree));
+  });
+  invariants.push_back(pipeline::check_accounting(result));
+  invariants.push_back(pipeline::check_queue_high_water(result.queues));
+  invariants.push_back(
+      pipeline::check_stop_latency(stop_at ? returned - *stop_at : Clock::duration::zero(), result,
+                                   stress.bounds.stop_latency_ms));
+  invariants.push_back(pipeline::check_fault_rejections(plan, injected, result.counts));
+
+  const auto first = flight.first_release();
+  const auto last = flight.last_release();
+  const double span = first && last ? seconds(*last - *first) : 0.0;
+  const double achieved_hz =
+      flight.released() > 1 && span > 0.0 ? static_cast<double>(flight.released() - 1) / span : 0.0;
+
+  bool ok = true;
+  for (const auto& i : invariants) ok = ok && i.ok;
+  nlohmann::json enabled = nlohmann::json::array();
+  for (const FaultKind k : plan.enabled_faults()) enabled.push_back(std::string(to_string(k)));
+  const nlohmann::json pipeline_report = pipe.report(result);
+  nlohmann::json report = {
+      {"ok", ok},
+      {"invariants", invariants},
+      {"faults",
+       {{"enabled", enabled},
+        {"probability", plan.options().probability},
+        {"seed", opt.seed},
+        {"stall_ms", plan.options().stall_ms},
+        {"injected", injected.to_json()},
+        {"injected_total", injected.total()}}},
+      {"accounting", result.to_json()["accounting"]},
+      {"queues", result.queues},
+      {"rate",
+       {{"requested_hz", rate_hz},
+        {"achieved_hz", achieved_hz},
+        {"rendered", flight.released()},
+        {"source_delivered", source.delivered()}}},
+      {"run",
+       {{"duration_s", opt.duration_s},
+        {"wall_s", seconds(returned - started)},
+        {"stopped_by", by_signal ? "signal" : (stop_at ? "duration" : "end of source")},
+        {"stop_latency_ms", result.to_json()["stop_latency_ms"]},
+        {"segmentation", config.segmentation.backend},
+        {"camera", {flight.camera().width, flight.camera().height}},
+        {"rate_multiplier", opt.rate_multiplier}}},
+      {"monitor", monitor->to_json()},
+      {"latency",
+       {{"stages", pipeline_report["latency"]["stages"]},
+        {"end_to_end", pipeline_report["latency"]["end_to_end"]}}},
+      {"map", {{"file", map_file.filename().string()}, {"nodes", nodes}}}};
+  write_file_atomically(out / "stress.json", report.dump(2) + "\n");
+  print_summary(invariants, result.counts, injected, achieved_hz, rate_hz, out);
+
+  if (!ok) {
+    std::string failed;
+    for (const auto& i : invariants) {
+      if (!i.ok) failed += (failed.empty() ? "" : ", ") + i.name;
+    }
+    throw Error("stress: invariant(s) failed: " + failed + " (see " +
+                (out / "stress.json").string() + ")");
+  }
+}
+
+}  // namespace
+
+void add_stress_command(CLI::App& app, const GlobalOptions& global) {
+  auto opt = std::make_shared<StressOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "stress",
+      "Run the staged mapping pipeline on a simulated flight at a multiple of the camera rate "
+      "with injected faults, under a watchdog; write stress.json (invariants, faults, "
+      "accounting, queues, rate) and map.ot; exit 1 if an invariant fails");
+  cmd->add_option("--duration", opt->duration_s, "Seconds to run")->capture_default_str();
+  cmd->add_option("--rate-multiplier", opt->rate_multiplier,
+                  "Capture rate as a multiple of camera.rate_hz")
+      ->capture_default_str();
+  cmd->add_option("--faults", opt->faults, "all, or a comma list of: " + pipeline::fault_names())
+      ->capture_default_str();
+  cmd->add_option("--out", opt->out_dir, "Output directory")->required();
+  cmd->add_option("--stall-ms", opt->stall_ms,
+                  "How long a stalled stage sleeps (default: stress.faults.stall_ms)");
+  cmd->add_option("--waypoints", opt->waypoints,
+                  "Waypoint loop to fly, repeated as needed (default: waypoints/vessel_loop.txt "
+                  "beside the config)");
+  cmd->add_option("--stress-config", opt->stress_config,
+                  "Stress bounds and fault parameters (default: stress.yaml beside the config)");
+  cmd->add_option("--seed", opt->seed, "Seed of the faults, the depth noise and the oracle")
+      ->capture_default_str();
+  cmd->callback([&global, opt] { run_stress(global, *opt); });
+}
+
+}  // namespace semex::app

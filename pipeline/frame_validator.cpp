@@ -1,0 +1,130 @@
+#include "pipeline/frame_validator.hpp"
+
+#include <cmath>
+#include <opencv2/core.hpp>
+#include <sstream>
+#include <utility>
+
+#include "semex/core/errors.hpp"
+
+namespace semex::pipeline {
+namespace {
+
+constexpr double kRigidTolerance = 1e-6;
+
+std::string prefix(const Frame& frame) { return "frame " + std::to_string(frame.id) + ": "; }
+
+FrameVerdict reject(const Frame& frame, std::string_view reason, const std::string& message) {
+  return {std::string(reason), prefix(frame) + message};
+}
+
+std::string describe(const cv::Mat& m) {
+  if (m.empty()) return "empty";
+  return std::to_string(m.cols) + "x" + std::to_string(m.rows) + " " + cv::typeToString(m.type());
+}
+
+}  // namespace
+
+void FrameValidatorConfig::validate() const {
+  check_field(std::isfinite(max_speed_mps) && max_speed_mps > 0.0 && max_speed_mps <= 1e6,
+              "max_speed_mps", "must be in (0, 1e6] m/s");
+  check_field(
+      std::isfinite(max_yaw_rate_deg_s) && max_yaw_rate_deg_s > 0.0 && max_yaw_rate_deg_s <= 1e6,
+      "max_yaw_rate_deg_s", "must be in (0, 1e6] degrees/s");
+}
+
+FrameValidator::FrameValidator(FrameValidatorConfig config, PinholeCamera camera)
+    : config_(config), camera_(camera) {
+  config_.validate();
+  if (camera_.width < 1 || camera_.height < 1) {
+    throw Error("FrameValidator: the camera needs a positive size, got " +
+                std::to_string(camera_.width) + "x" + std::to_string(camera_.height));
+  }
+}
+
+FrameVerdict FrameValidator::check_pose(const Frame& frame) const {
+  const Eigen::Matrix4d& m = frame.T_W_C.matrix();
+  if (!m.allFinite()) return reject(frame, kRejectBadPose, "T_W_C is not finite");
+  const Eigen::Matrix3d R = m.topLeftCorner<3, 3>();
+  const double orthogonality =
+      (R.transpose() * R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
+  const double det = R.determinant();
+  if (orthogonality > kRigidTolerance || std::abs(det - 1.0) > kRigidTolerance) {
+    std::ostringstream s;
+    s << "T_W_C is not a rigid motion: max |R^T R - I| = " << orthogonality << ", det R = " << det
+      << " (tolerance " << kRigidTolerance << ")";
+    return reject(frame, kRejectBadPose, s.str());
+  }
+  const Eigen::RowVector4d last_row = m.row(3);
+  if ((last_row - Eigen::RowVector4d(0.0, 0.0, 0.0, 1.0)).cwiseAbs().maxCoeff() > kRigidTolerance) {
+    std::ostringstream s;
+    s << "T_W_C's last row is (" << last_row(0) << ", " << last_row(1) << ", " << last_row(2)
+      << ", " << last_row(3) << "), not (0, 0, 0, 1)";
+    return reject(frame, kRejectBadPose, s.str());
+  }
+  return {};
+}
+
+FrameVerdict FrameValidator::check_images(const Frame& frame) const {
+  const cv::Size expected(camera_.width, camera_.height);
+  const std::string camera =
+      "camera is " + std::to_string(camera_.width) + "x" + std::to_string(camera_.height);
+  if (frame.bgr.empty() || frame.bgr.type() != CV_8UC3 || frame.bgr.size() != expected) {
+    return reject(frame, kRejectWrongSize,
+                  "colour image is " + describe(frame.bgr) + ", expected CV_8UC3; " + camera);
+  }
+  if (frame.depth.empty() || frame.depth.type() != CV_32FC1 || frame.depth.size() != expected) {
+    return reject(frame, kRejectWrongSize,
+                  "depth image is " + describe(frame.depth) + ", expected CV_32FC1; " + camera);
+  }
+  if (!frame.labels.empty() && frame.labels.size() != expected) {
+    return reject(frame, kRejectWrongSize, "labels are " + describe(frame.labels) + "; " + camera);
+  }
+  return {};
+}
+
+FrameVerdict FrameValidator::check_motion(const Frame& frame) const {
+  if (!std::isfinite(frame.stamp)) {
+    std::ostringstream s;
+    s << "stamp " << frame.stamp << " is not finite";
+    return reject(frame, kRejectStaleStamp, s.str());
+  }
+  if (!last_) return {};
+  const double dt = frame.stamp - last_->stamp;
+  if (!(dt > 0.0)) {
+    std::ostringstream s;
+    s.precision(9);
+    s << "stamp " << frame.stamp << " s is not after " << last_->stamp
+      << " s of the last accepted frame " << last_->id
+      << (dt == 0.0 ? " (a duplicate)" : " (out of order)");
+    return reject(frame, kRejectStaleStamp, s.str());
+  }
+  const double distance = (frame.T_W_C.translation() - last_->T_W_C.translation()).norm();
+  const double speed = distance / dt;
+  if (speed > config_.max_speed_mps) {
+    std::ostringstream s;
+    s << "moved " << distance << " m in " << dt << " s since frame " << last_->id << ": " << speed
+      << " m/s, above max_speed_mps " << config_.max_speed_mps;
+    return reject(frame, kRejectPoseJump, s.str());
+  }
+  const Eigen::AngleAxisd relative(last_->T_W_C.linear().transpose() * frame.T_W_C.linear());
+  const double angle_deg = std::abs(relative.angle()) * 180.0 / M_PI;
+  const double rate = angle_deg / dt;
+  if (rate > config_.max_yaw_rate_deg_s) {
+    std::ostringstream s;
+    s << "turned " << angle_deg << " degrees in " << dt << " s since frame " << last_->id << ": "
+      << rate << " degrees/s, above max_yaw_rate_deg_s " << config_.max_yaw_rate_deg_s;
+    return reject(frame, kRejectPoseJump, s.str());
+  }
+  return {};
+}
+
+FrameVerdict FrameValidator::check(const Frame& frame) {
+  if (FrameVerdict v = check_pose(frame); !v.ok()) return v;
+  if (FrameVerdict v = check_images(frame); !v.ok()) return v;
+  if (FrameVerdict v = check_motion(frame); !v.ok()) return v;
+  last_ = Accepted{frame.id, frame.stamp, frame.T_W_C};
+  return {};
+}
+
+}  // namespace semex::pipeline
