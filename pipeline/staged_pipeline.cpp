@@ -8,6 +8,7 @@
 #include <utility>
 
 #include "profiling/recorder/stage_names.hpp"
+#include "profiling/recorder/thread_cpu.hpp"
 #include "semex/core/errors.hpp"
 
 namespace semex::pipeline {
@@ -90,7 +91,8 @@ nlohmann::json PipelineResult::to_json() const {
           {"stopped", stopped},
           {"stop_timed_out", stop_timed_out},
           {"stop_latency_ms", to_ms(stop_latency)},
-          {"wall_ms", to_ms(wall)}};
+          {"wall_ms", to_ms(wall)},
+          {"thread_cpu_s", thread_cpu_s}};
 }
 
 MappingComponents MappingComponents::make(const MappingChainConfig& config,
@@ -409,9 +411,10 @@ void StagedPipeline::fusion_loop() {
   });
 }
 
-void StagedPipeline::stage_ended(Stage stage) {
+void StagedPipeline::stage_ended(Stage stage, std::int64_t cpu_ns) {
   {
     const std::lock_guard lock(done_mutex_);
+    stage_cpu_ns_[static_cast<int>(stage)] = cpu_ns;
     --running_;
     stage_running_[static_cast<int>(stage)] = false;
     last_stage_ended_ns_ = steady_now_ns();
@@ -430,7 +433,13 @@ void StagedPipeline::run_stage_thread(Stage stage, const std::function<void()>& 
   if (stage != Stage::kFusion) {
     producer_done_[static_cast<int>(stage)].store(true, std::memory_order_release);
   }
-  stage_ended(stage);
+  std::int64_t cpu_ns = 0;
+  try {
+    cpu_ns = profiling::this_thread_cpu_time().count();
+  } catch (const std::exception& e) {
+    spdlog::debug("pipeline: no CPU time for the {} thread: {}", stage_name(stage), e.what());
+  }
+  stage_ended(stage, cpu_ns);
 }
 
 PipelineResult StagedPipeline::run(FrameSource& source) {
@@ -507,6 +516,13 @@ PipelineResult StagedPipeline::run(FrameSource& source) {
 
   PipelineResult result = finish_run(true, source, started);
   result.stop_timed_out = timed_out;
+  {
+    const std::lock_guard lock(done_mutex_);
+    for (const Stage s : kStages) {
+      const std::int64_t ns = stage_cpu_ns_[static_cast<int>(s)];
+      if (ns > 0) result.thread_cpu_s[std::string(stage_name(s))] = static_cast<double>(ns) * 1e-9;
+    }
+  }
   result.queues = {to_segmentation_.stats(), to_projection_.stats(), to_fusion_.stats()};
   if (error_) std::rethrow_exception(error_);
   return result;

@@ -39,6 +39,7 @@
 #include <cstdint>
 #include <exception>
 #include <functional>
+#include <map>
 #include <memory>
 #include <mutex>
 #include <nlohmann/json_fwd.hpp>
@@ -136,6 +137,9 @@ struct PipelineResult {
   bool stop_timed_out = false;               // the threads took longer than stop_timeout to end
   std::chrono::nanoseconds stop_latency{0};  // stop request -> every stage ended
   std::chrono::nanoseconds wall{0};          // the whole run
+  // Threaded mode: CPU seconds of each stage thread, by stage name (the thread itself; the
+  // oneTBB and OpenCV workers it hands loops to are not in it).
+  std::map<std::string, double> thread_cpu_s;
 
   // {"mode", "accounting": {FrameAccounting::to_json fields}, "queues": [...],
   //  "unreadable", "stopped", "stop_timed_out", "stop_latency_ms", "wall_ms"}
@@ -209,7 +213,7 @@ class StagedPipeline {
   // component or hook that throws rejects the frame ("exception") and stops the run.
   [[nodiscard]] FrameOutcome work(Stage stage, Frame& frame, SemanticCloud* cloud);
   void fail(Stage stage, std::exception_ptr error);
-  void stage_ended(Stage stage);
+  void stage_ended(Stage stage, std::int64_t cpu_ns);
 
   // Stage threads.
   void capture_loop(FrameSource& source);
@@ -261,7 +265,8 @@ class StagedPipeline {
   int running_ = 0;
   std::array<bool, kStageCount> stage_running_{};
   std::int64_t last_stage_ended_ns_ = 0;
-  FrameSource* source_ = nullptr;  // not owned; set while a run uses it
+  std::array<std::int64_t, kStageCount> stage_cpu_ns_{};  // set as each stage thread ends
+  FrameSource* source_ = nullptr;                         // not owned; set while a run uses it
   std::exception_ptr error_;
 };
 

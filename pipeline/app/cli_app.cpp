@@ -11,6 +11,7 @@
 #include "pipeline/app/experiment_command.hpp"
 #include "pipeline/app/global_options.hpp"
 #include "pipeline/app/map_command.hpp"
+#include "pipeline/app/profile_command.hpp"
 #include "pipeline/app/record_command.hpp"
 #include "pipeline/app/render_command.hpp"
 #include "pipeline/app/run_command.hpp"
@@ -45,6 +46,7 @@ int run_cli(int argc, char** argv) {
   add_record_command(app, global);
   add_map_command(app, global);
   add_run_command(app, global);
+  add_profile_command(app, global);
   add_experiment_command(app, global);
   add_dataset_command(app, global);
   add_eval_seg_command(app, global);
@@ -69,9 +71,10 @@ int run_cli(int argc, char** argv) {
     return kExitFailure;
   }
   if (app.get_subcommands().empty()) {
-    std::cerr << app.help()
-              << "\nerror: a subcommand is required (run, map, record, render, experiment, "
-                 "dataset, eval-seg, stress)\n";
+    std::cerr
+        << app.help()
+        << "\nerror: a subcommand is required (run, profile, map, record, render, experiment, "
+           "dataset, eval-seg, stress)\n";
     return kExitUsage;
   }
   return kExitOk;

@@ -224,9 +224,8 @@ std::vector<std::string> run_arguments(const GlobalOptions& global, const Experi
   // Sequential: a seed then names one reproducible flight, so methods compare on equal terms
   // (the threaded loop's plans depend on thread timing), and --jobs runs share the cores.
   for (std::string a : {std::string("run"), std::string("--mode"), std::string("sequential"),
-                        std::string("--seed"), std::to_string(seed),
-                        std::string("--iterations"), std::to_string(iterations),
-                        std::string("--out"), run_dir.string()}) {
+                        std::string("--seed"), std::to_string(seed), std::string("--iterations"),
+                        std::to_string(iterations), std::string("--out"), run_dir.string()}) {
     args.push_back(std::move(a));
   }
   return args;

@@ -3,16 +3,12 @@
 #include <spdlog/spdlog.h>
 #include <unistd.h>
 
-#include <atomic>
 #include <chrono>
-#include <condition_variable>
 #include <cstdio>
 #include <memory>
-#include <mutex>
-#include <sstream>
-#include <thread>
 
 #include "pipeline/app/app_config.hpp"
+#include "pipeline/app/mission_watcher.hpp"
 #include "pipeline/app/run_report.hpp"
 #include "pipeline/app/stop_signal.hpp"
 #include "pipeline/closed_loop/threaded_mission.hpp"
@@ -98,82 +94,6 @@ void run_sequential(const AppConfig& config, const RunOptions& opt, int iteratio
   write_run_outputs(outcome_of(mission), records, info, opt.out_dir);
   log_end("sequential", mission.termination(), records.back(), info.wall_s, vessel, opt.out_dir);
 }
-
-// Saves the map as it is now: serialised under the reader lock, written outside it.
-void checkpoint_map(pipeline::SharedMap& map, const fs::path& file) {
-  std::ostringstream bytes;
-  map.read([&](const SemanticOcTree& tree) { tree.write(bytes); });
-  write_file_atomically(file, bytes.str());
-}
-
-// While the mission flies: turns a stop signal into a stop request, logs progress, and
-// keeps the last good map on disk (a second signal exits at once and leaves it).
-class MissionWatcher {
- public:
-  MissionWatcher(pipeline::ThreadedMission& mission, const StopSignal& stop, fs::path map_file,
-                 double checkpoint_s)
-      : mission_(mission),
-        stop_(stop),
-        map_file_(std::move(map_file)),
-        checkpoint_s_(checkpoint_s),
-        thread_([this] { watch(); }) {}
-  ~MissionWatcher() { finish(); }
-  MissionWatcher(const MissionWatcher&) = delete;
-  MissionWatcher& operator=(const MissionWatcher&) = delete;
-
-  void finish() {
-    {
-      const std::lock_guard lock(mutex_);
-      done_ = true;
-    }
-    cv_.notify_all();
-    if (thread_.joinable()) thread_.join();
-  }
-
- private:
-  void watch() {
-    const auto t0 = Clock::now();
-    auto last_log = t0;
-    auto last_checkpoint = t0;
-    std::unique_lock lock(mutex_);
-    while (!cv_.wait_for(lock, std::chrono::milliseconds(20), [this] { return done_; })) {
-      if (stop_.requested()) {
-        spdlog::warn("stop requested: stopping the pipeline and writing what it has");
-        mission_.request_stop();
-        return;
-      }
-      const auto now = Clock::now();
-      if (now - last_log >= std::chrono::seconds(10)) {
-        last_log = now;
-        const pipeline::FrameCounts c = mission_.pipeline().accounting().counts();
-        spdlog::info("{:.0f} s: {} frames captured, {} mapped, {} dropped, {} rejected",
-                     seconds_since(t0), c.captured, c.completed, c.dropped_total(),
-                     c.rejected_total());
-      }
-      if (checkpoint_s_ > 0.0 &&
-          std::chrono::duration<double>(now - last_checkpoint).count() >= checkpoint_s_) {
-        last_checkpoint = now;
-        lock.unlock();
-        try {
-          fs::create_directories(map_file_.parent_path());
-          checkpoint_map(mission_.map(), map_file_);
-        } catch (const std::exception& e) {
-          spdlog::warn("map checkpoint: {}", e.what());
-        }
-        lock.lock();
-      }
-    }
-  }
-
-  pipeline::ThreadedMission& mission_;
-  const StopSignal& stop_;
-  fs::path map_file_;
-  double checkpoint_s_;
-  std::mutex mutex_;
-  std::condition_variable cv_;
-  bool done_ = false;
-  std::thread thread_;  // last: starts once the rest is set
-};
 
 void run_threaded(const AppConfig& config, const RunOptions& opt, int iterations) {
   const auto t0 = Clock::now();

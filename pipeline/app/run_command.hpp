@@ -5,7 +5,8 @@
 
 namespace semex::app {
 
-// `semex run`: the exploration mission in the simulator (sequential closed loop).
+// `semex run`: the exploration mission in the simulator, on the five stage threads of the
+// onboard runtime (--mode threaded, the default) or the deterministic sequential loop.
 void add_run_command(CLI::App& app, const GlobalOptions& global);
 
 }  // namespace semex::app

@@ -7,6 +7,7 @@
 #include <utility>
 
 #include "profiling/recorder/stage_recorder.hpp"
+#include "profiling/recorder/thread_cpu.hpp"
 #include "semex/core/errors.hpp"
 
 namespace semex::pipeline {
@@ -105,6 +106,7 @@ void ThreadedMission::request_stop() {
 void ThreadedMission::planning_thread() {
   try {
     planning_->run();
+    planning_cpu_s_ = static_cast<double>(profiling::this_thread_cpu_time().count()) * 1e-9;
   } catch (...) {
     spdlog::error("threaded mission: the planning stage failed");
     {
@@ -161,6 +163,7 @@ ThreadedMissionResult ThreadedMission::run() {
       result.wall_s > 0.0 ? static_cast<double>(result.pipeline.counts.captured) / result.wall_s
                           : 0.0;
   result.late_frames = camera_raw_->late_frames();
+  if (planning_cpu_s_ > 0.0) result.pipeline.thread_cpu_s["planning"] = planning_cpu_s_;
   result.grid_rebuilds = planning_->grid_rebuilds();
   return result;
 }

@@ -102,6 +102,7 @@ class ThreadedMission {
   std::condition_variable finished_cv_;
   bool finished_ = false;
   std::exception_ptr planning_error_;
+  double planning_cpu_s_ = 0.0;  // the planning thread's, written by it before it ends
 };
 
 }  // namespace semex::pipeline

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -127,6 +128,61 @@ TEST_F(RunCommand, ExperimentRunsRealMissionsAndWritesThePapersTables) {
   EXPECT_NE(md.find("semantic_prior"), std::string::npos) << md;
   EXPECT_NE(md.find("170.2"), std::string::npos) << md;  // the paper's figures beside ours
   EXPECT_TRUE(fs::exists(out / "coverage_vessel.png"));
+}
+
+TEST_F(RunCommand, RunsThreadedByDefaultAndReportsBalancedAccounting) {
+  const fs::path out = dir_ / "threaded";
+  ASSERT_EQ(run(kSmall + "run --iterations 2 --seed 2 --checkpoint-s 0 --out " + out.string()), 0)
+      << log();
+  const nlohmann::json s = nlohmann::json::parse(read(out / "summary.json"));
+  EXPECT_EQ(s["mode"], "threaded");
+  ASSERT_TRUE(s.contains("pipeline")) << s.dump(2);
+  const nlohmann::json& p = s["pipeline"];
+  ASSERT_TRUE(p.is_object());
+  EXPECT_EQ(p["termination"], "iterations");
+  EXPECT_EQ(p["pacing"], "fast");
+  const nlohmann::json& a = p["result"]["accounting"];
+  EXPECT_EQ(a["balanced"], true) << a.dump(2);
+  EXPECT_EQ(a["captured"].get<std::uint64_t>(), a["completed"].get<std::uint64_t>() +
+                                                    a["dropped_total"].get<std::uint64_t>() +
+                                                    a["rejected_total"].get<std::uint64_t>() +
+                                                    a["in_flight_at_stop"].get<std::uint64_t>())
+      << a.dump(2);
+  EXPECT_GT(a["completed"].get<std::uint64_t>(), 10u);
+  EXPECT_EQ(s["frames_fused"].get<std::uint64_t>(), a["completed"].get<std::uint64_t>());
+  EXPECT_EQ(lines_of(read(out / "metrics.csv")), 1u + 3u);  // header, the turn, 2 iterations
+  EXPECT_TRUE(fs::exists(out / "map.ot"));
+}
+
+TEST_F(RunCommand, SequentialModeWritesItsMode) {
+  const fs::path out = dir_ / "sequential";
+  ASSERT_EQ(run(kSmall + "run --mode sequential --iterations 1 --out " + out.string()), 0) << log();
+  const nlohmann::json s = nlohmann::json::parse(read(out / "summary.json"));
+  EXPECT_EQ(s["mode"], "sequential");
+  EXPECT_FALSE(s.contains("pipeline"));
+  EXPECT_EQ(lines_of(read(out / "metrics.csv")), 1u + 2u);
+}
+
+TEST_F(RunCommand, ThreadedFastPacingFliesTheSequentialTrajectory) {
+  const fs::path t = dir_ / "t", q = dir_ / "q";
+  ASSERT_EQ(
+      run(kSmall + "run --mode threaded --pacing fast --iterations 2 --seed 4 --out " + t.string()),
+      0)
+      << log();
+  ASSERT_EQ(run(kSmall + "run --mode sequential --iterations 2 --seed 4 --out " + q.string()), 0)
+      << log();
+  EXPECT_EQ(read(t / "trajectory.txt"), read(q / "trajectory.txt"));
+}
+
+TEST_F(RunCommand, BadModeOrPacingIsAUsageErrorNamingTheOption) {
+  EXPECT_EQ(run(kSmall + "run --mode bogus --iterations 1 --out " + dir_.string()), 2);
+  EXPECT_NE(log().find("--mode"), std::string::npos) << log();
+  EXPECT_NE(log().find("bogus"), std::string::npos) << log();
+  EXPECT_EQ(run(kSmall + "run --pacing bogus --iterations 1 --out " + dir_.string()), 2);
+  EXPECT_NE(log().find("--pacing"), std::string::npos) << log();
+  EXPECT_NE(log().find("bogus"), std::string::npos) << log();
+  EXPECT_EQ(run(kSmall + "run --checkpoint-s -1 --iterations 1 --out " + dir_.string()), 2);
+  EXPECT_NE(log().find("--checkpoint-s"), std::string::npos) << log();
 }
 
 }  // namespace

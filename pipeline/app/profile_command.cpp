@@ -1,0 +1,166 @@
+#include "pipeline/app/profile_command.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <climits>
+#include <filesystem>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "pipeline/app/app_config.hpp"
+#include "pipeline/app/mission_watcher.hpp"
+#include "pipeline/app/stop_signal.hpp"
+#include "pipeline/closed_loop/threaded_mission.hpp"
+#include "profiling/recorder/stage_names.hpp"
+#include "profiling/recorder/thread_cpu.hpp"
+#include "profiling/report/profile_report.hpp"
+#include "semex/core/atomic_file.hpp"
+#include "semex/core/errors.hpp"
+
+namespace semex::app {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct ProfileOptions {
+  std::string out_dir = "out/profile";
+  double duration_s = 60.0;
+  double rate_hz = 0.0;  // 0: camera.rate_hz
+  int iterations = INT_MAX;
+  std::uint64_t seed = 0;
+};
+
+// The stage that reads an edge: its drops are that stage's input drops.
+std::string consumer_of(std::string_view edge) {
+  for (int i = 0; i < pipeline::kEdgeCount; ++i) {
+    const auto e = static_cast<pipeline::Edge>(i);
+    if (pipeline::edge_name(e) == edge) {
+      return std::string(profiling::stage_name(static_cast<Stage>(i + 1)));
+    }
+  }
+  throw Error("profile: unknown pipeline edge '" + std::string(edge) + "'");
+}
+
+nlohmann::json pipeline_settings(const pipeline::PipelineConfig& c) {
+  nlohmann::json edges = nlohmann::json::object();
+  for (int i = 0; i < pipeline::kEdgeCount; ++i) {
+    const auto e = static_cast<pipeline::Edge>(i);
+    edges[std::string(pipeline::edge_name(e))] = {
+        {"capacity", c.edge(e).capacity}, {"policy", std::string(to_string(c.edge(e).policy))}};
+  }
+  nlohmann::json stages = nlohmann::json::object();
+  for (int i = 0; i < kStageCount; ++i) {
+    stages[std::string(profiling::stage_name(static_cast<Stage>(i)))] = {
+        {"budget_ms", c.stages[i].budget_ms}, {"tbb_threads", c.stages[i].tbb_threads}};
+  }
+  return {{"edges", edges}, {"stages", stages}, {"pacing", "real_time"}};
+}
+
+void run_profile(const GlobalOptions& global, const ProfileOptions& opt) {
+  const AppConfig config = load_app_config(global.config_file, global.assignments);
+  if (!(opt.duration_s > 0.0) || opt.duration_s > 24 * 3600.0) {
+    throw UsageError("--duration must be in (0, 86400] seconds");
+  }
+  if (opt.rate_hz < 0.0 || opt.rate_hz > 1000.0) {
+    throw UsageError("--rate must be in (0, 1000] Hz (0 or absent: camera.rate_hz)");
+  }
+  if (opt.iterations < 1) throw UsageError("--iterations must be >= 1");
+  pipeline::PipelineConfig pc = config.pipeline;
+  pc.pacing = pipeline::CapturePacing::kRealTime;  // a profile is of the real-time loop
+  pipeline::ThreadedMissionOptions options;
+  options.iterations = opt.iterations;
+  options.duration_s = opt.duration_s;
+  options.rate_hz = opt.rate_hz > 0.0 ? opt.rate_hz : config.camera.rate_hz;
+  // Map metrics per iteration read the whole map under the reader lock: a cost of the report,
+  // not of the runtime, so a profile leaves them out.
+  options.measure_each = false;
+  pipeline::ThreadedMission mission(mission_config(config), pc, opt.seed, options);
+  spdlog::info("profiling the threaded closed loop: {:.1f} Hz for {:.0f} s, segmentation {}",
+               options.rate_hz, opt.duration_s, config.segmentation.backend);
+
+  const StopSignal stop;
+  pipeline::ThreadedMissionResult result;
+  {
+    // No checkpoints: a profile measures the loop, not the disk.
+    MissionWatcher watcher(mission, stop, fs::path(opt.out_dir) / "map.ot", 0.0);
+    result = mission.run();
+  }
+
+  const pipeline::StagedPipeline& p = mission.pipeline();
+  profiling::ProfileInputs in;
+  in.recorder = p.recorder().report();
+  in.origin_ns = p.origin_ns();
+  const pipeline::FrameCounts& c = result.pipeline.counts;
+  in.captured = c.captured;
+  in.completed = c.completed;
+  in.dropped = c.dropped_total();
+  in.rejected = c.rejected_total();
+  in.in_flight = c.in_flight_at_stop;
+  for (const auto& [key, n] : c.dropped) in.dropped_by_stage[consumer_of(key.first)] += n;
+  in.rate_hz_requested = result.rate_hz_requested;
+  in.rate_hz_achieved = result.rate_hz_achieved;
+  in.duration_s = result.wall_s;
+  in.segmentation_backend = config.segmentation.backend;
+  in.thread_cpu_s = result.pipeline.thread_cpu_s;
+  in.process_cpu_s = static_cast<double>(profiling::process_cpu_time().count()) * 1e-9;
+  const std::vector<IterationRecord>& records = mission.records();
+  in.extra = {{"map_lock", p.map().lock_report()},
+              {"pipeline", pipeline_settings(pc)},
+              {"accounting", result.pipeline.to_json()["accounting"]},
+              {"mission",
+               {{"termination", to_string(result.termination)},
+                {"iterations", records.empty() ? 0 : records.back().iteration},
+                {"path_length_m", records.empty() ? 0.0 : records.back().path_length_m},
+                {"late_frames", result.late_frames},
+                {"grid_rebuilds", result.grid_rebuilds},
+                {"seed", opt.seed}}}};
+
+  const fs::path out(opt.out_dir);
+  fs::create_directories(out);
+  write_file_atomically(out / "profile.json", profiling::profile_json(in).dump(2) + "\n");
+  write_file_atomically(out / "profile.md", profiling::profile_markdown(in));
+  p.trace().write(out / "trace.json");
+  profiling::write_profile_plots(out, in);
+  mission.map().read([&](const SemanticOcTree& tree) { tree.save(out / "map.ot"); });
+
+  const profiling::RecorderReport& r = in.recorder;
+  spdlog::info(
+      "profile: {} frames captured at {:.2f} Hz (of {:.2f}), {} mapped, {} dropped, {} rejected, "
+      "{} "
+      "in flight; capture->map p50 {:.1f} ms p99 {:.1f} ms; planning p99 {:.1f} ms",
+      c.captured, result.rate_hz_achieved, result.rate_hz_requested, c.completed, c.dropped_total(),
+      c.rejected_total(), c.in_flight_at_stop, r.capture_to_map.p50_ns * 1e-6,
+      r.capture_to_map.p99_ns * 1e-6,
+      r.stages[static_cast<int>(Stage::kPlanning)].service.p99_ns * 1e-6);
+  for (const profiling::TargetCheck& t : profiling::profile_targets(in)) {
+    spdlog::info("  target {}: {} ({}): {}", t.name, t.requirement, t.measured,
+                 t.met ? "met" : "NOT met");
+  }
+  spdlog::info("wrote profile.json, profile.md, trace.json, {} plots and map.ot to {}",
+               profiling::profile_plot_names().size(), opt.out_dir);
+  if (!result.pipeline.check.balanced) {
+    throw Error("frame accounting unbalanced: " + result.pipeline.check.description);
+  }
+}
+
+}  // namespace
+
+void add_profile_command(CLI::App& app, const GlobalOptions& global) {
+  auto opt = std::make_shared<ProfileOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "profile",
+      "Latency profile of the threaded closed loop (camera in real time): profile.json, "
+      "profile.md, trace.json (Perfetto), latency/queue plots, map.ot");
+  cmd->add_option("--out", opt->out_dir, "Output directory")->capture_default_str();
+  cmd->add_option("--duration", opt->duration_s, "Seconds of flight (wall clock)")
+      ->capture_default_str();
+  cmd->add_option("--rate", opt->rate_hz, "Capture rate in Hz (default camera.rate_hz)");
+  cmd->add_option("--iterations", opt->iterations,
+                  "Planning iterations at most (default: as many as the duration allows)");
+  cmd->add_option("--seed", opt->seed, "Seed of the planner, the depth noise and the oracle")
+      ->capture_default_str();
+  cmd->callback([&global, opt] { run_profile(global, *opt); });
+}
+
+}  // namespace semex::app
