@@ -162,6 +162,9 @@ void run_mission(const GlobalOptions& global, const RunOptions& opt) {
   if (opt.mode != "threaded" && opt.mode != "sequential") {
     throw UsageError("--mode must be threaded or sequential, got '" + opt.mode + "'");
   }
+  if (!opt.pacing.empty() && !pipeline::capture_pacing_from_string(opt.pacing)) {
+    throw UsageError("--pacing must be real_time or fast, got '" + opt.pacing + "'");
+  }
   if (!(opt.checkpoint_s >= 0.0)) throw UsageError("--checkpoint-s must be >= 0");
   const int iterations = opt.iterations >= 0 ? opt.iterations : config.planner.iterations;
   spdlog::info("exploring {} with the {} gain, weights [{}], {} iterations at most, seed {}, {}",

@@ -13,6 +13,7 @@
 #include <array>
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <condition_variable>
 #include <cstdint>
 #include <iostream>
@@ -84,7 +85,12 @@ Flown fly_sequential(const MissionConfig& c, std::uint64_t seed, int iterations)
   return f;
 }
 
-void expect_same_mission(const MissionConfig& c, std::uint64_t seed, int iterations) {
+// gain_tolerance: relative. Under the semantic prior the planner's grid is refreshed per frame
+// in the sequential mission and in batches (sorted voxels) in the threaded one; the prior's
+// sums then differ in the last bits (summation order, and kRelevanceEpsilon compares with the
+// relevance last spread, which depends on the refresh steps), so gains agree to ~1e-8 only.
+void expect_same_mission(const MissionConfig& c, std::uint64_t seed, int iterations,
+                         double gain_tolerance) {
   const Flown seq = fly_sequential(c, seed, iterations);
 
   PipelineConfig pc;  // block on every edge
@@ -99,7 +105,9 @@ void expect_same_mission(const MissionConfig& c, std::uint64_t seed, int iterati
   EXPECT_EQ(result.grid_rebuilds, 0u);
   const bool sequential_ended =
       seq.records.back().action == "done" || seq.records.back().action == "stuck";
-  if (!sequential_ended) EXPECT_EQ(result.termination, Termination::kIterations);
+  if (!sequential_ended) {
+    EXPECT_EQ(result.termination, Termination::kIterations);
+  }
 
   // The same poses, frame for frame (stamps agree up to the rounding of the clock: the
   // sequential vehicle puts them on the frame grid, the controller sums periods).
@@ -131,19 +139,24 @@ void expect_same_mission(const MissionConfig& c, std::uint64_t seed, int iterati
     EXPECT_EQ(recs[i].nodes, seq.records[i].nodes);
     EXPECT_EQ(recs[i].occupied_total, seq.records[i].occupied_total);
     EXPECT_DOUBLE_EQ(recs[i].coverage_total, seq.records[i].coverage_total);
-    EXPECT_DOUBLE_EQ(recs[i].best_gain, seq.records[i].best_gain);
+    if (gain_tolerance == 0.0) {
+      EXPECT_DOUBLE_EQ(recs[i].best_gain, seq.records[i].best_gain);
+    } else {
+      EXPECT_NEAR(recs[i].best_gain, seq.records[i].best_gain,
+                  gain_tolerance * std::abs(seq.records[i].best_gain));
+    }
     EXPECT_NEAR(recs[i].sim_time_s, seq.records[i].sim_time_s, 1e-6);
     EXPECT_NEAR(recs[i].path_length_m, seq.records[i].path_length_m, 1e-9);
   }
 }
 
 TEST(ThreadedMissionTest, FastPacingWithBlockEdgesFliesTheSequentialMission) {
-  expect_same_mission(small_mission(), 3, 4);
+  expect_same_mission(small_mission(), 3, 4, 1e-6);
 }
 
 TEST(ThreadedMissionTest, FastPacingFliesTheSequentialMissionWithTheOccupancyGain) {
   // No semantic prior in the planner's grid: nothing in it depends on refresh order.
-  expect_same_mission(small_mission({"planner.gain=occupancy"}), 5, 4);
+  expect_same_mission(small_mission({"planner.gain=occupancy"}), 5, 4, 0.0);
 }
 
 // -- (b) real-time pacing -----------------------------------------------------------------------
