@@ -7,6 +7,7 @@
 #include <condition_variable>
 #include <filesystem>
 #include <iostream>
+#include <limits>
 #include <memory>
 #include <mutex>
 #include <nlohmann/json.hpp>
@@ -17,13 +18,12 @@
 
 #include "pipeline/app/app_config.hpp"
 #include "pipeline/app/stop_signal.hpp"
+#include "pipeline/closed_loop/threaded_mission.hpp"
 #include "pipeline/faults/bad_probs_segmenter.hpp"
 #include "pipeline/faults/fault_plan.hpp"
 #include "pipeline/faults/faulty_source.hpp"
 #include "pipeline/faults/stall_injector.hpp"
 #include "pipeline/frame_validator.hpp"
-#include "pipeline/staged_pipeline.hpp"
-#include "pipeline/stress/paced_flight_source.hpp"
 #include "pipeline/stress/stress_checks.hpp"
 #include "pipeline/stress/stress_config.hpp"
 #include "pipeline/stress/stress_monitor.hpp"
@@ -31,7 +31,6 @@
 #include "semex/core/config/config_document.hpp"
 #include "semex/core/config/config_reader.hpp"
 #include "semex/core/errors.hpp"
-#include "semex/sim/waypoint_file.hpp"
 
 namespace semex::app {
 namespace {
@@ -46,16 +45,32 @@ struct StressOptions {
   std::string faults = "all";
   std::string out_dir;
   std::optional<int> stall_ms;
-  std::string waypoints;
   std::string stress_config;
   std::uint64_t seed = 1;
 };
 
 constexpr std::array<Stage, 4> kStages = {Stage::kCapture, Stage::kSegmentation, Stage::kProjection,
                                           Stage::kFusion};
-constexpr std::array<pipeline::Edge, 3> kEdges = {pipeline::Edge::kCaptureToSegmentation,
-                                                  pipeline::Edge::kSegmentationToProjection,
-                                                  pipeline::Edge::kProjectionToFusion};
+constexpr std::array<pipeline::Edge, 4> kEdges = {
+    pipeline::Edge::kCaptureToSegmentation, pipeline::Edge::kSegmentationToProjection,
+    pipeline::Edge::kProjectionToFusion, pipeline::Edge::kFusionToPlanning};
+
+// The simulated camera with the plan's frame faults, owning the camera it wraps.
+class FaultyCamera final : public pipeline::FrameSource {
+ public:
+  FaultyCamera(std::unique_ptr<pipeline::FrameSource> camera, const pipeline::FaultPlan& plan,
+               pipeline::FaultCounts& counts)
+      : camera_(std::move(camera)), faulty_(*camera_, plan, counts) {}
+  [[nodiscard]] std::unique_ptr<Frame> next() override { return faulty_.next(); }
+  [[nodiscard]] PinholeCamera camera() const override { return faulty_.camera(); }
+  [[nodiscard]] std::uint64_t unreadable() const override { return faulty_.unreadable(); }
+  void request_stop() override { faulty_.request_stop(); }
+  [[nodiscard]] const pipeline::FaultySource& faults() const { return faulty_; }
+
+ private:
+  std::unique_ptr<pipeline::FrameSource> camera_;
+  pipeline::FaultySource faulty_;
+};
 
 // A file beside the root config if it is there, else the source tree's.
 fs::path beside_config(const std::string& config_file, const fs::path& relative) {
@@ -119,9 +134,9 @@ class RecorderQueueProbe {
 // latency is that of the pipeline and not of this loop.
 class Stopper {
  public:
-  Stopper(pipeline::StagedPipeline& p, pipeline::StressMonitor& monitor,
+  Stopper(pipeline::ThreadedMission& mission, pipeline::StressMonitor& monitor,
           pipeline::StallInjector& stalls, Clock::duration duration)
-      : pipeline_(p), monitor_(monitor), stalls_(stalls) {
+      : mission_(mission), monitor_(monitor), stalls_(stalls) {
     thread_ = std::thread([this, duration] { loop(duration); });
   }
   ~Stopper() { finish(); }
@@ -156,10 +171,10 @@ class Stopper {
     if (by_signal_) spdlog::warn("stop requested by a signal");
     monitor_.on_stop_requested(*requested_at_);
     stalls_.stop();
-    pipeline_.request_stop();
+    mission_.request_stop();
   }
 
-  pipeline::StagedPipeline& pipeline_;
+  pipeline::ThreadedMission& mission_;
   pipeline::StressMonitor& monitor_;
   pipeline::StallInjector& stalls_;
   std::mutex mutex_;
@@ -231,67 +246,71 @@ void run_stress(const GlobalOptions& global, const StressOptions& opt) {
   }
   const pipeline::FaultPlan& plan = *plan_storage;
 
-  const fs::path waypoints = opt.waypoints.empty()
-                                 ? beside_config(global.config_file, "waypoints/vessel_loop.txt")
-                                 : fs::path(opt.waypoints);
   const double rate_hz = config.camera.rate_hz * opt.rate_multiplier;
   if (plan.enabled(FaultKind::kPoseJump) &&
-      stress.faults.pose_jump_m * rate_hz <= pipeline::FrameValidatorConfig{}.max_speed_mps) {
-    spdlog::warn("pose_jump: {} m at {} Hz is within the validator's default speed bound",
+      stress.faults.pose_jump_m * rate_hz <= config.pipeline.capture_checks.max_speed_mps) {
+    spdlog::warn("pose_jump: {} m at {} Hz is within the validator's speed bound",
                  stress.faults.pose_jump_m, rate_hz);
   }
-  pipeline::PacedFlightSource flight(config.scene, config.camera, config.sky_class, config.vehicle,
-                                     read_waypoint_file(waypoints), rate_hz, opt.seed);
   pipeline::FaultCounts injected;
-  pipeline::FaultySource source(flight, plan, injected);
 
-  const pipeline::MappingChainConfig chain{config.classes, config.segmentation, config.projection,
-                                           config.mapping, opt.seed};
-  pipeline::MappingComponents components =
-      pipeline::MappingComponents::make(chain, flight.camera());
-  if (plan.enabled(FaultKind::kBadProbs)) {
-    components.segmenter = std::make_unique<pipeline::BadProbsSegmenter>(
-        std::move(components.segmenter), plan, injected);
-  }
-
-  // Declared before the pipeline, whose hooks use them: they outlive it.
+  // Declared before the mission, whose hooks use them: they outlive it.
   pipeline::StallInjector stalls(plan, injected);
   std::unique_ptr<pipeline::StressMonitor> monitor;
-  pipeline::PipelineHooks hooks;
   pipeline::StressMonitor* monitor_ptr = nullptr;
+  const FaultyCamera* camera = nullptr;
+  pipeline::ThreadedMissionOptions options;
   for (const Stage s : kStages) {
     if (plan.enabled(FaultKind::kStall)) {
-      hooks.before_stage[static_cast<int>(s)] = [&stalls, s](const Frame& f) {
+      options.hooks.before_stage[static_cast<int>(s)] = [&stalls, s](const Frame& f) {
         stalls.before(s, f);
       };
     }
-    hooks.after_stage[static_cast<int>(s)] = [&monitor_ptr, s](std::uint64_t,
-                                                               pipeline::FrameOutcome outcome) {
-      monitor_ptr->on_after_stage(s, outcome);
+    options.hooks.after_stage[static_cast<int>(s)] =
+        [&monitor_ptr, s](std::uint64_t, pipeline::FrameOutcome outcome) {
+          monitor_ptr->on_after_stage(s, outcome);
+        };
+  }
+  options.wrap_source = [&](std::unique_ptr<pipeline::FrameSource> inner) {
+    auto wrapped = std::make_unique<FaultyCamera>(std::move(inner), plan, injected);
+    camera = wrapped.get();
+    return std::unique_ptr<pipeline::FrameSource>(std::move(wrapped));
+  };
+  if (plan.enabled(FaultKind::kBadProbs)) {
+    options.wrap_segmenter = [&](std::unique_ptr<Segmenter> inner) {
+      return std::unique_ptr<Segmenter>(
+          std::make_unique<pipeline::BadProbsSegmenter>(std::move(inner), plan, injected));
     };
   }
-  pipeline::StagedPipeline pipe(config.pipeline, std::move(components), hooks);
+  // The closed loop as it flies: planning as often as the mission wants, until the stop.
+  options.iterations = std::numeric_limits<int>::max();
+  options.rate_hz = rate_hz;
+  options.measure_each = false;
+  pipeline::PipelineConfig pc = config.pipeline;
+  pc.pacing = pipeline::CapturePacing::kRealTime;
+  pipeline::ThreadedMission mission(mission_config(config), pc, opt.seed, std::move(options));
+  pipeline::StagedPipeline& pipe = mission.pipeline();
   monitor = std::make_unique<pipeline::StressMonitor>(stress.bounds, RecorderQueueProbe(pipe));
   monitor_ptr = monitor.get();
+  const PinholeCamera cam = camera->camera();
 
   spdlog::info(
       "stress: {} s at {} Hz ({}x the camera's {} Hz), faults {} (p = {} per frame "
       "each), {} segmentation, {}x{} camera",
       opt.duration_s, rate_hz, opt.rate_multiplier, config.camera.rate_hz, opt.faults,
-      stress.faults.probability, config.segmentation.backend, flight.camera().width,
-      flight.camera().height);
+      stress.faults.probability, config.segmentation.backend, cam.width, cam.height);
   monitor->start();
   const auto started = Clock::now();
-  pipeline::PipelineResult result;
+  pipeline::ThreadedMissionResult mission_result;
   std::optional<Clock::time_point> stop_at;
   bool by_signal = false;
   Clock::time_point returned;
   {
     Stopper stopper(
-        pipe, *monitor, stalls,
+        mission, *monitor, stalls,
         std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(opt.duration_s)));
     try {
-      result = pipe.run(source);
+      mission_result = mission.run();
     } catch (...) {
       stopper.finish();
       monitor->stop();
@@ -303,6 +322,9 @@ void run_stress(const GlobalOptions& global, const StressOptions& opt) {
     by_signal = stopper.by_signal();
   }
   monitor->stop();
+  const pipeline::PipelineResult& result = mission_result.pipeline;
+  std::vector<pipeline::QueueStats> queues = result.queues;
+  queues.push_back(mission_result.planning_queue);
 
   const fs::path out(opt.out_dir);
   fs::create_directories(out);
@@ -315,17 +337,13 @@ void run_stress(const GlobalOptions& global, const StressOptions& opt) {
     invariants.push_back(pipeline::check_map_file(map_file, tree));
   });
   invariants.push_back(pipeline::check_accounting(result));
-  invariants.push_back(pipeline::check_queue_high_water(result.queues));
+  invariants.push_back(pipeline::check_queue_high_water(queues));
   invariants.push_back(
       pipeline::check_stop_latency(stop_at ? returned - *stop_at : Clock::duration::zero(), result,
                                    stress.bounds.stop_latency_ms));
   invariants.push_back(pipeline::check_fault_rejections(plan, injected, result.counts));
 
-  const auto first = flight.first_release();
-  const auto last = flight.last_release();
-  const double span = first && last ? seconds(*last - *first) : 0.0;
-  const double achieved_hz =
-      flight.released() > 1 && span > 0.0 ? static_cast<double>(flight.released() - 1) / span : 0.0;
+  const double achieved_hz = mission_result.rate_hz_achieved;
 
   bool ok = true;
   for (const auto& i : invariants) ok = ok && i.ok;
@@ -343,19 +361,24 @@ void run_stress(const GlobalOptions& global, const StressOptions& opt) {
         {"injected", injected.to_json()},
         {"injected_total", injected.total()}}},
       {"accounting", result.to_json()["accounting"]},
-      {"queues", result.queues},
+      {"queues", queues},
       {"rate",
        {{"requested_hz", rate_hz},
         {"achieved_hz", achieved_hz},
-        {"rendered", flight.released()},
-        {"source_delivered", source.delivered()}}},
+        {"rendered", camera->faults().pulled()},
+        {"source_delivered", camera->faults().delivered()},
+        {"late_frames", mission_result.late_frames}}},
+      {"mission",
+       {{"termination", to_string(mission_result.termination)},
+        {"plans", mission.records().empty() ? 0 : mission.records().back().iteration},
+        {"grid_rebuilds", mission_result.grid_rebuilds}}},
       {"run",
        {{"duration_s", opt.duration_s},
         {"wall_s", seconds(returned - started)},
         {"stopped_by", by_signal ? "signal" : (stop_at ? "duration" : "end of source")},
         {"stop_latency_ms", result.to_json()["stop_latency_ms"]},
         {"segmentation", config.segmentation.backend},
-        {"camera", {flight.camera().width, flight.camera().height}},
+        {"camera", {cam.width, cam.height}},
         {"rate_multiplier", opt.rate_multiplier}}},
       {"monitor", monitor->to_json()},
       {"latency",
@@ -381,9 +404,9 @@ void add_stress_command(CLI::App& app, const GlobalOptions& global) {
   auto opt = std::make_shared<StressOptions>();
   CLI::App* cmd = app.add_subcommand(
       "stress",
-      "Run the staged mapping pipeline on a simulated flight at a multiple of the camera rate "
-      "with injected faults, under a watchdog; write stress.json (invariants, faults, "
-      "accounting, queues, rate) and map.ot; exit 1 if an invariant fails");
+      "Fly the threaded closed loop (five stage threads, the planner too) with the camera at a "
+      "multiple of its rate and injected faults, under a watchdog; write stress.json "
+      "(invariants, faults, accounting, queues, rate) and map.ot; exit 1 if an invariant fails");
   cmd->add_option("--duration", opt->duration_s, "Seconds to run")->capture_default_str();
   cmd->add_option("--rate-multiplier", opt->rate_multiplier,
                   "Capture rate as a multiple of camera.rate_hz")
@@ -393,9 +416,6 @@ void add_stress_command(CLI::App& app, const GlobalOptions& global) {
   cmd->add_option("--out", opt->out_dir, "Output directory")->required();
   cmd->add_option("--stall-ms", opt->stall_ms,
                   "How long a stalled stage sleeps (default: stress.faults.stall_ms)");
-  cmd->add_option("--waypoints", opt->waypoints,
-                  "Waypoint loop to fly, repeated as needed (default: waypoints/vessel_loop.txt "
-                  "beside the config)");
   cmd->add_option("--stress-config", opt->stress_config,
                   "Stress bounds and fault parameters (default: stress.yaml beside the config)");
   cmd->add_option("--seed", opt->seed, "Seed of the faults, the depth noise and the oracle")

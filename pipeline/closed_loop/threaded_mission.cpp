@@ -53,8 +53,11 @@ ThreadedMission::ThreadedMission(MissionConfig config, PipelineConfig pipeline, 
   pipeline.validate();
   flight_ = std::make_unique<FlightController>(config_.vehicle, mission_start_pose(config_.planner),
                                                rate_hz_);
-  pipeline_ = std::make_unique<StagedPipeline>(
-      pipeline, mapping_components(config_, renderer_.camera(), seed), options_.hooks);
+  MappingComponents components = mapping_components(config_, renderer_.camera(), seed);
+  if (options_.wrap_segmenter) {
+    components.segmenter = options_.wrap_segmenter(std::move(components.segmenter));
+  }
+  pipeline_ = std::make_unique<StagedPipeline>(pipeline, std::move(components), options_.hooks);
   PlanningStageOptions planning;
   planning.iterations = options_.iterations;
   planning.measure_each = options_.measure_each;
@@ -165,6 +168,7 @@ ThreadedMissionResult ThreadedMission::run() {
   result.late_frames = camera_raw_->late_frames();
   if (planning_cpu_s_ > 0.0) result.pipeline.thread_cpu_s["planning"] = planning_cpu_s_;
   result.grid_rebuilds = planning_->grid_rebuilds();
+  result.planning_queue = planning_->updates().stats();
   return result;
 }
 

@@ -40,8 +40,9 @@ struct ThreadedMissionOptions {
   double rate_hz = 0.0;      // capture rate; 0 = the camera's rate_hz
   bool measure_each = true;  // map metrics per iteration (PlanningStageOptions::measure_each)
   PipelineHooks hooks;       // test hooks of the four mapping stages
-  // Wraps the simulated camera (fault injection); identity when empty.
+  // Wrap the simulated camera and the segmenter (fault injection); identity when empty.
   std::function<std::unique_ptr<FrameSource>(std::unique_ptr<FrameSource>)> wrap_source;
+  std::function<std::unique_ptr<Segmenter>(std::unique_ptr<Segmenter>)> wrap_segmenter;
 };
 
 struct ThreadedMissionResult {
@@ -51,6 +52,7 @@ struct ThreadedMissionResult {
   double rate_hz_achieved = 0.0;  // frames captured / wall time of the run
   std::uint64_t late_frames = 0;  // frames the camera released later than their period
   std::uint64_t grid_rebuilds = 0;
+  QueueStats planning_queue;  // the fusion_to_planning edge
   double wall_s = 0.0;
 };
 
