@@ -58,6 +58,8 @@ nlohmann::json pipeline_settings(const pipeline::PipelineConfig& c) {
 }
 
 void run_profile(const GlobalOptions& global, const ProfileOptions& opt) {
+  // First, so a signal during the setup is a clean stop too, not the default kill.
+  const StopSignal stop;
   const AppConfig config = load_app_config(global.config_file, global.assignments);
   if (!(opt.duration_s > 0.0) || opt.duration_s > 24 * 3600.0) {
     throw UsageError("--duration must be in (0, 86400] seconds");
@@ -79,7 +81,6 @@ void run_profile(const GlobalOptions& global, const ProfileOptions& opt) {
   spdlog::info("profiling the threaded closed loop: {:.1f} Hz for {:.0f} s, segmentation {}",
                options.rate_hz, opt.duration_s, config.segmentation.backend);
 
-  const StopSignal stop;
   pipeline::ThreadedMissionResult result;
   {
     // No checkpoints: a profile measures the loop, not the disk.

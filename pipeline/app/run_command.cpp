@@ -96,6 +96,8 @@ void run_sequential(const AppConfig& config, const RunOptions& opt, int iteratio
 }
 
 void run_threaded(const AppConfig& config, const RunOptions& opt, int iterations) {
+  // First, so a signal during the setup is a clean stop too, not the default kill.
+  const StopSignal stop;
   const auto t0 = Clock::now();
   pipeline::PipelineConfig pc = config.pipeline;
   if (!opt.pacing.empty()) {
@@ -108,7 +110,6 @@ void run_threaded(const AppConfig& config, const RunOptions& opt, int iterations
   pipeline::ThreadedMission mission(mission_config(config), pc, opt.seed, options);
   spdlog::info("threaded pipeline: five stage threads, {} pacing at {:.1f} Hz",
                to_string(pc.pacing), config.camera.rate_hz);
-  const StopSignal stop;
   pipeline::ThreadedMissionResult result;
   {
     MissionWatcher watcher(mission, stop, fs::path(opt.out_dir) / "map.ot", opt.checkpoint_s);

@@ -135,8 +135,8 @@ class RecorderQueueProbe {
 class Stopper {
  public:
   Stopper(pipeline::ThreadedMission& mission, pipeline::StressMonitor& monitor,
-          pipeline::StallInjector& stalls, Clock::duration duration)
-      : mission_(mission), monitor_(monitor), stalls_(stalls) {
+          pipeline::StallInjector& stalls, const StopSignal& signal, Clock::duration duration)
+      : mission_(mission), monitor_(monitor), stalls_(stalls), signal_(signal) {
     thread_ = std::thread([this, duration] { loop(duration); });
   }
   ~Stopper() { finish(); }
@@ -154,7 +154,6 @@ class Stopper {
 
  private:
   void loop(Clock::duration duration) {
-    const StopSignal signal;
     const auto deadline = Clock::now() + duration;
     std::unique_lock lock(mutex_);
     while (!done_) {
@@ -162,7 +161,7 @@ class Stopper {
       const auto wake = std::min(deadline, Clock::now() + std::chrono::milliseconds(10));
       cv_.wait_until(lock, wake, [this] { return done_; });
       if (done_) return;
-      by_signal_ = signal.requested();
+      by_signal_ = signal_.requested();
       if (by_signal_ || Clock::now() >= deadline) break;
     }
     if (done_) return;
@@ -177,6 +176,7 @@ class Stopper {
   pipeline::ThreadedMission& mission_;
   pipeline::StressMonitor& monitor_;
   pipeline::StallInjector& stalls_;
+  const StopSignal& signal_;
   std::mutex mutex_;
   std::condition_variable cv_;
   bool done_ = false;
@@ -218,6 +218,8 @@ void run_stress(const GlobalOptions& global, const StressOptions& opt) {
         opt.rate_multiplier <= 100.0)) {
     throw UsageError("--rate-multiplier must be in (0, 100]");
   }
+  // From the start, so a signal during the setup is a clean stop too, not the default kill.
+  const StopSignal signal;
   std::vector<FaultKind> kinds;
   try {
     kinds = pipeline::parse_fault_list(opt.faults);
@@ -307,7 +309,7 @@ void run_stress(const GlobalOptions& global, const StressOptions& opt) {
   Clock::time_point returned;
   {
     Stopper stopper(
-        mission, *monitor, stalls,
+        mission, *monitor, stalls, signal,
         std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(opt.duration_s)));
     try {
       mission_result = mission.run();

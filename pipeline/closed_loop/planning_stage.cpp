@@ -33,6 +33,8 @@ PlanningStage::PlanningStage(const MissionConfig& config, const PipelineConfig& 
       ground_truth_(compute_surface_voxels(config.scene, config.mapping.resolution)),
       updates_(pipeline.queue_options(Edge::kFusionToPlanning)) {
   options_.refresh_chunk = std::max<std::size_t>(options_.refresh_chunk, 1);
+  const int n = pipeline.stage(Stage::kPlanning).tbb_threads;
+  arena_ = n > 0 ? std::make_unique<tbb::task_arena>(n) : std::make_unique<tbb::task_arena>();
 }
 
 void PlanningStage::stop() {
@@ -161,7 +163,8 @@ void PlanningStage::plan() {
   open_.iteration = ++iteration_;
   const PathEnd end = flight_.path_end();
   const std::int64_t t0 = steady_now_ns();
-  const PlanResult plan = planner_.plan(grid_, end.pose.position, end.pose.yaw);
+  const PlanResult plan =
+      arena_->execute([&] { return planner_.plan(grid_, end.pose.position, end.pose.yaw); });
   open_.planning_ms = static_cast<double>(plan.total_ns) / 1e6;
   open_.nodes = plan.nodes;
   open_.best_gain = plan.best_gain;

@@ -33,6 +33,8 @@
 // the newest frame the grid held when the plan began -> plan published) into the recorder;
 // trace slices for plans and grid refreshes on the planning track.
 
+#include <tbb/task_arena.h>
+
 #include <atomic>
 #include <cstdint>
 #include <memory>
@@ -120,6 +122,8 @@ class PlanningStage {
   NbvPlanner planner_;
   GroundTruthSurface ground_truth_;
   FrameQueue<std::unique_ptr<MapUpdate>> updates_;
+  // The planner's parallel gain evaluation runs in an arena of stages.planning.tbb_threads.
+  std::unique_ptr<tbb::task_arena> arena_;
   std::atomic<bool> stop_{false};
 
   // The stage thread's own state.
