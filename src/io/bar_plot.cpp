@@ -5,34 +5,15 @@
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
 
+#include "plot_style.hpp"
 #include "semex/io/image_file.hpp"
 
 namespace semex {
 namespace {
 
-constexpr int kFont = cv::FONT_HERSHEY_SIMPLEX;
-constexpr double kTickScale = 0.45;
-constexpr double kLabelScale = 0.5;
-constexpr double kTitleScale = 0.6;
-constexpr int kGap = 8;
+using namespace plot_style;  // NOLINT: the shared plot look
+
 constexpr double kBarFill = 0.8;  // of a bar's slot; the rest is the gap between bars
-
-const cv::Scalar kWhite(255, 255, 255);
-const cv::Scalar kBlack(0, 0, 0);
-const cv::Scalar kGrid(225, 225, 225);
-const cv::Scalar kTextGrey(110, 110, 110);
-
-cv::Scalar to_bgr(const RgbColour& c) { return {double(c.b), double(c.g), double(c.r)}; }
-
-cv::Size text_size(const std::string& text, double scale) {
-  int baseline = 0;
-  return cv::getTextSize(text, kFont, scale, 1, &baseline);
-}
-
-void put_text(cv::Mat& image, const std::string& text, cv::Point bottom_left, double scale,
-              const cv::Scalar& colour = kBlack) {
-  cv::putText(image, text, bottom_left, kFont, scale, colour, 1, cv::LINE_AA);
-}
 
 void check_input(const std::vector<std::string>& labels, const std::vector<double>& values,
                  const BarPlotOptions& o) {

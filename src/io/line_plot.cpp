@@ -11,6 +11,7 @@
 #include <tuple>
 #include <utility>
 
+#include "plot_style.hpp"
 #include "semex/core/atomic_file.hpp"
 #include "semex/core/errors.hpp"
 #include "semex/io/image_file.hpp"
@@ -18,29 +19,14 @@
 namespace semex {
 namespace {
 
-constexpr int kFont = cv::FONT_HERSHEY_SIMPLEX;
-constexpr double kTickScale = 0.45;
-constexpr double kLabelScale = 0.5;
-constexpr double kTitleScale = 0.6;
+using namespace plot_style;  // NOLINT: the shared plot look
+
 constexpr int kLineThickness = 2;
 // Sub-pixel drawing: coordinates carry 3 fractional bits, so lines between nearby points of a
 // long curve do not snap to whole pixels and look jagged.
 constexpr int kShift = 3;
 constexpr double kShiftScale = 1 << kShift;
 constexpr int kLegendSwatch = 24;
-constexpr int kGap = 8;
-
-const cv::Scalar kWhite(255, 255, 255);
-const cv::Scalar kBlack(0, 0, 0);
-const cv::Scalar kGrid(225, 225, 225);
-const cv::Scalar kTextGrey(110, 110, 110);
-
-cv::Scalar to_bgr(const RgbColour& c) { return {double(c.b), double(c.g), double(c.r)}; }
-
-cv::Size text_size(const std::string& text, double scale) {
-  int baseline = 0;
-  return cv::getTextSize(text, kFont, scale, 1, &baseline);
-}
 
 void check_series(const std::vector<PlotSeries>& series) {
   for (std::size_t i = 0; i < series.size(); ++i) {
@@ -250,11 +236,6 @@ void draw_line(cv::Mat& plot, const PlotLayout& layout, const PlotSeries& s) {
     run.push_back(shifted(layout.to_pixel(s.x[i], s.y[i]), layout.area));
   }
   flush();
-}
-
-void put_text(cv::Mat& image, const std::string& text, cv::Point bottom_left, double scale,
-              const cv::Scalar& colour = kBlack) {
-  cv::putText(image, text, bottom_left, kFont, scale, colour, 1, cv::LINE_AA);
 }
 
 void draw_axes(cv::Mat& image, const PlotLayout& layout) {
