@@ -214,28 +214,28 @@ TEST_F(SimulatedCameraSourceTest, RealTimePacingIsNeverEarlyAndRendersTheHover) 
     EXPECT_EQ(f->id, static_cast<std::uint64_t>(i));
     released.push_back(released_ns(*f));
   }
-  // Frame i is due no earlier than i periods after the first call (late frames only move
-  // the schedule later).
+  // Frame i is due no earlier than i periods after the first call: a late frame only moves
+  // the schedule later, so this is both "never early" and "no burst" (by any time t at most
+  // (t - before) / period + 1 frames are out). Gaps between consecutive releases are not
+  // checked: a release the scheduler woke late shortens the gap to the next, on-time one,
+  // and that is correct pacing, not a burst.
   for (std::size_t i = 0; i < released.size(); ++i) {
     EXPECT_GE(released[i], before + static_cast<std::int64_t>(i) * period_ns) << i;
-  }
-  // Consecutive releases a period apart, less the wake-up jitter of the earlier one.
-  const std::int64_t jitter_ns = 1'500'000;
-  for (std::size_t i = 1; i < released.size(); ++i) {
-    EXPECT_GE(released[i] - released[i - 1], period_ns - jitter_ns) << i;
   }
   EXPECT_NEAR(flight.time(), 29.0 / rate, 1e-9);  // sim time is frames / rate
 }
 
 TEST_F(SimulatedCameraSourceTest, ALateConsumerGetsNoBurstAndIsCounted) {
-  const double rate = 200.0;
-  const std::int64_t period_ns = 5'000'000;
+  // 25 Hz: a 40 ms period is far longer than a 128x72 render or a scheduler hiccup, so the
+  // only late frame is the one this test makes late.
+  const double rate = 25.0;
+  const std::int64_t period_ns = 40'000'000;
   FlightController flight(config_.vehicle, start_, rate);
   SimulatedCameraSource source(renderer_, flight, CapturePacing::kRealTime, rate, 7);
-  for (int i = 0; i < 5; ++i) ASSERT_NE(source.next(), nullptr);
+  for (int i = 0; i < 3; ++i) ASSERT_NE(source.next(), nullptr);
   const std::uint64_t late_before = source.late_frames();
-  // Make the consumer late by four periods (a sleep to be late, not to synchronise).
-  std::this_thread::sleep_for(std::chrono::nanoseconds(4 * period_ns));
+  // Make the consumer late by three periods (a sleep to be late, not to synchronise).
+  std::this_thread::sleep_for(std::chrono::nanoseconds(3 * period_ns));
   const std::int64_t asked = profiling::steady_now_ns();
   std::unique_ptr<Frame> a = source.next();
   std::unique_ptr<Frame> b = source.next();
@@ -243,13 +243,14 @@ TEST_F(SimulatedCameraSourceTest, ALateConsumerGetsNoBurstAndIsCounted) {
   ASSERT_NE(a, nullptr);
   ASSERT_NE(b, nullptr);
   ASSERT_NE(c, nullptr);
-  EXPECT_EQ(source.late_frames(), late_before + 1);
-  // The late frame comes at once (within a period of being asked for)...
+  // The late frame is counted (a further hiccup longer than a period would count again).
+  EXPECT_GE(source.late_frames(), late_before + 1);
+  // The late frame comes at once, not at the next slot of the old schedule...
   EXPECT_LT(released_ns(*a) - asked, period_ns);
-  // ...and the schedule restarts there: no catching up with the missed periods.
-  const std::int64_t slack_ns = 500'000;  // between the late frame's anchor and its stamp
-  EXPECT_GE(released_ns(*b) - released_ns(*a), period_ns - slack_ns);
-  EXPECT_GE(released_ns(*c) - released_ns(*a), 2 * period_ns - slack_ns);
+  // ...and the schedule restarts when it was asked for: the old one would have released b
+  // and c at once, to catch up with the missed periods.
+  EXPECT_GE(released_ns(*b), asked + period_ns);
+  EXPECT_GE(released_ns(*c), asked + 2 * period_ns);
   // Sim time still advances one period per frame, late or not.
   EXPECT_NEAR(c->stamp - a->stamp, 2.0 / rate, 1e-9);
 }
