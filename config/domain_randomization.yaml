@@ -20,7 +20,12 @@ domain_randomization:
   exposure: true             # exposure gain in [min, max]
   exposure_min: 0.7
   exposure_max: 1.4
-  colour_swap_probability: 0.3  # per material: an entirely random base/secondary colour
+  sky: true                  # sky (horizon, zenith), haze and sun colours
+  sky_saturation_max: 0.5    # horizon: any hue, saturation in [0, max]
+  sky_value_min: 0.45        # horizon brightness in [min, max]
+  sky_value_max: 0.95
+  sun_warmth_max: 0.6        # sun from white (0) to deep orange (1)
+  colour_swap_probability: 0.6  # per material: entirely random base/secondary/band colours
   camera_pose: true          # dataset poses: height above the floor and pitch in range
   camera_height_min: 0.6     # m
   camera_height_max: 7.5
@@ -32,7 +37,7 @@ domain_randomization:
   placement_jitter_m: 1.5    # up to this much on x and y
   hull_shape: true           # hulls: length, beam, depth scaled, bow/bilge/sheer drawn anew
   hull_scale: 0.15           # up to +-15 % on length, beam and depth
-  texture_swap_probability: 0.2  # per material: another texture kind (paint, rust, ...)
+  texture_swap_probability: 0.4  # per material: another texture kind (paint, rust, ...)
   clutter: true              # extra boxes and cylinders of class unknown on the floor
   clutter_count_max: 12      # 0..max per image
   clutter_size_min: 0.3      # m, each edge

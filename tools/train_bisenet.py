@@ -1,8 +1,9 @@
 #!/usr/bin/python3
 """Trains our BiSeNet on datasets rendered by `semex dataset` and exports it to ONNX.
 
-  /usr/bin/python3 tools/train_bisenet.py --train DATA/train --val DATA/val --out RUN \
-      [--epochs 12] [--batch 8] [--lr 0.004] [--threads 2] [--seed 0] [--resume]
+  /usr/bin/python3 tools/train_bisenet.py --train DATA/train [DATA/train2 ...] --val DATA/val \
+      --out RUN [--epochs 12] [--batch 8] [--lr 0.004] [--threads 2] [--seed 0] [--resume] \
+      [--init OTHER_RUN/best.pt] [--augment]
   /usr/bin/python3 tools/train_bisenet.py --export models/bisenet_shipyard.onnx --out RUN
 
 Training is seeded and resumable: RUN/checkpoint.pt (model, optimiser, schedule, RNG state,
@@ -10,7 +11,11 @@ position in the epoch) is replaced atomically every --checkpoint-every iteration
 each epoch's end, so --resume after a kill continues where the last checkpoint stood.
 RUN/train_log.csv has one line per logged iteration, RUN/val_log.csv one per epoch
 (pixel accuracy, mean IoU on --val-count validation images); RUN/best.pt is the epoch with the
-best validation mIoU, which --export writes out.
+best validation mIoU, which --export writes out. Several --train directories are trained
+on as one set. --init starts from another run's weights (a fresh optimiser and schedule:
+fine-tuning on new data). --augment adds photometric augmentation on top of the renderer's
+domain randomisation (channel permutations, grey, haze veils, gain and contrast), drawn
+from (seed, epoch, position) so that a resumed epoch sees the same images.
 
 Export (see onnx_export.py): opset 13, input 1x3x288x512 raw BGR 0-255, normalisation and
 softmax inside the graph, fp32 weights, Identity nodes on shared weights replaced by copies,
@@ -57,6 +62,48 @@ class RenderedSplit:
                     x[i] = x[i].flip(-1)
                     y[i] = y[i].flip(-1)
         return x, y
+
+
+class ConcatenatedSplits:
+    """Several rendered splits with the same classes and image size, indexed as one."""
+
+    def __init__(self, directories):
+        self.parts = [RenderedSplit(d) for d in directories]
+        first = self.parts[0]
+        for d, part in zip(directories, self.parts):
+            if part.classes != first.classes or (part.h, part.w) != (first.h, first.w):
+                sys.exit("%s: classes or image size differ from %s" % (d, directories[0]))
+        self.classes, self.h, self.w = first.classes, first.h, first.w
+        self.count = sum(part.count for part in self.parts)
+        self.class_pixels = sum(part.class_pixels for part in self.parts)
+        self.starts = np.cumsum([0] + [part.count for part in self.parts])
+
+    def batch(self, indices, flips=None):
+        xs, ys = [], []
+        for n, i in enumerate(indices):
+            part = int(np.searchsorted(self.starts, i, side="right")) - 1
+            x, y = self.parts[part].batch([i - int(self.starts[part])],
+                                          None if flips is None else [flips[n]])
+            xs.append(x)
+            ys.append(y)
+        return torch.cat(xs), torch.cat(ys)
+
+
+def photometric(x, rng):
+    """Augments one BGR 0-255 image (3 x H x W float tensor) in place of the renderer's
+    limits: its colours, haze and contrast, never its geometry (labels stay true)."""
+    if rng.random() < 0.25:  # another channel order: colours the renderer never drew
+        x = x[torch.tensor(rng.sample(range(3), 3))]
+    if rng.random() < 0.1:  # grey
+        x = x.mean(0, keepdim=True).expand(3, -1, -1).clone()
+    if rng.random() < 0.3:  # a uniform veil of haze or glare in some light colour
+        veil = torch.tensor([rng.uniform(120.0, 255.0) for _ in range(3)]).view(3, 1, 1)
+        a = rng.uniform(0.1, 0.5)
+        x = x * (1.0 - a) + veil * a
+    gain, contrast = rng.uniform(0.75, 1.25), rng.uniform(0.7, 1.2)
+    mean = x.mean()
+    x = (x - mean) * contrast + mean * gain
+    return x.clamp(0.0, 255.0)
 
 
 def confusion(pred, target, k):
@@ -106,7 +153,7 @@ def append_csv(path, header, row):
 def train(args):
     torch.set_num_threads(args.threads)
     os.makedirs(args.out, exist_ok=True)
-    train_split, val_split = RenderedSplit(args.train), RenderedSplit(args.val)
+    train_split, val_split = ConcatenatedSplits(args.train), RenderedSplit(args.val)
     k = len(train_split.classes)
     if val_split.classes != train_split.classes:
         sys.exit("train and val have different classes: %s vs %s" % (train_split.classes, val_split.classes))
@@ -123,7 +170,15 @@ def train(args):
     total_iters = iters_per_epoch * args.epochs
     state = {"epoch": 0, "iteration": 0, "best_miou": -1.0, "seconds": 0.0}
     ckpt_path = os.path.join(args.out, "checkpoint.pt")
-    if args.resume and os.path.exists(ckpt_path):
+    resuming = args.resume and os.path.exists(ckpt_path)
+    if args.init and not resuming:
+        init = torch.load(args.init)
+        if init.get("classes", train_split.classes) != train_split.classes:
+            sys.exit("%s: classes %s differ from the training set's %s" %
+                     (args.init, init.get("classes"), train_split.classes))
+        net.load_state_dict(init["model"])
+        print("initialised from %s" % args.init, flush=True)
+    if resuming:
         ckpt = torch.load(ckpt_path)
         net.load_state_dict(ckpt["model"])
         opt.load_state_dict(ckpt["optimizer"])
@@ -153,6 +208,9 @@ def train(args):
             t0 = time.time()
             sel = sorted(range(b * args.batch, (b + 1) * args.batch), key=lambda i: order[i])
             x, y = train_split.batch([order[i] for i in sel], [flips[i] for i in sel])
+            if args.augment:
+                for n, i in enumerate(sel):
+                    x[n] = photometric(x[n], random.Random((args.seed * 1000 + state["epoch"]) * 100003 + i))
             for g in opt.param_groups:
                 g["lr"] = lr_at(state["iteration"])
             logits, aux16, aux32 = net(normalise(x))
@@ -194,7 +252,7 @@ def train(args):
 
 def main():
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("--train")
+    p.add_argument("--train", nargs="+", help="one or more `semex dataset` directories")
     p.add_argument("--val")
     p.add_argument("--out", required=True, help="run directory: checkpoints and logs")
     p.add_argument("--epochs", type=int, default=12)
@@ -205,6 +263,8 @@ def main():
     p.add_argument("--val-count", type=int, default=200)
     p.add_argument("--checkpoint-every", type=int, default=50)
     p.add_argument("--resume", action="store_true")
+    p.add_argument("--init", help="start from this checkpoint's weights (fine-tuning)")
+    p.add_argument("--augment", action="store_true", help="photometric augmentation")
     p.add_argument("--export", help="write RUN/best.pt to this ONNX file and stop")
     p.add_argument("--export-from", default="best.pt", help="checkpoint in RUN to export")
     args = p.parse_args()

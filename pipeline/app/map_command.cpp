@@ -2,33 +2,36 @@
 
 #include <spdlog/spdlog.h>
 
-#include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <condition_variable>
+#include <cstdint>
 #include <filesystem>
-#include <functional>
 #include <map>
 #include <memory>
+#include <mutex>
 #include <nlohmann/json.hpp>
 #include <optional>
-#include <vector>
+#include <string>
+#include <thread>
+#include <utility>
 
 #include "pipeline/app/app_config.hpp"
 #include "pipeline/app/global_options.hpp"
 #include "pipeline/app/json_number.hpp"
+#include "pipeline/app/mission_watcher.hpp"
+#include "pipeline/app/scoring_segmenter.hpp"
 #include "pipeline/app/stop_signal.hpp"
 #include "pipeline/app/waypoint_flight.hpp"
+#include "pipeline/frame_source.hpp"
+#include "pipeline/staged_pipeline.hpp"
 #include "semex/core/atomic_file.hpp"
 #include "semex/core/errors.hpp"
-#include "semex/io/tum_sequence_reader.hpp"
 #include "semex/mapping/class_colours.hpp"
 #include "semex/mapping/map_export.hpp"
-#include "semex/mapping/map_fuser.hpp"
 #include "semex/mapping/map_picture.hpp"
 #include "semex/metrics/map_metrics.hpp"
 #include "semex/metrics/map_statistics.hpp"
-#include "semex/projection/cloud_projector.hpp"
-#include "semex/segmentation/confusion_matrix.hpp"
 #include "semex/segmentation/segmentation_config.hpp"
 #include "semex/sim/depth_noise.hpp"
 #include "semex/sim/ground_truth.hpp"
@@ -38,6 +41,7 @@ namespace semex::app {
 namespace {
 
 namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
 
 struct MapOptions {
   std::string sequence;
@@ -46,96 +50,147 @@ struct MapOptions {
   std::uint64_t seed = 1;
   std::optional<float> confidence;  // oracle backend only
   bool no_ground_truth = false;
+  std::string mode = "threaded";      // threaded | sequential
+  std::optional<std::string> pacing;  // --sequence only: fast | stamps
+  std::optional<double> rate;         // --pacing stamps only
 };
 
-// Frames one at a time, from a recorded sequence or rendered along a flight. next() returns
-// nullptr at the end; a frame that cannot be read is logged and skipped (counted).
-class FrameSource {
- public:
-  virtual ~FrameSource() = default;
-  [[nodiscard]] virtual std::unique_ptr<Frame> next() = 0;
-  [[nodiscard]] virtual std::size_t size() const = 0;
-  [[nodiscard]] virtual PinholeCamera camera() const = 0;
-  std::size_t unreadable = 0;
-};
-
-class SequenceSource : public FrameSource {
- public:
-  SequenceSource(const std::string& dir, bool need_labels) : reader_(TumSequenceReader::open(dir)) {
-    if (need_labels && !reader_.has_labels()) {
-      throw IoError(dir,
-                    "has no labels/: the oracle segmenter (segmentation.backend=oracle) fuses "
-                    "ground-truth labels; use the network (backend onnx) for unlabelled data");
+// The replay options of --pacing / --rate; UsageError naming the option for a bad value or
+// one that does not apply.
+pipeline::ReplayOptions replay_options(const MapOptions& opt, bool require_labels) {
+  pipeline::ReplayOptions options;
+  options.require_labels = require_labels;
+  const std::string pacing = opt.pacing.value_or("fast");
+  if (pacing == "fast") {
+    options.pacing = pipeline::ReplayPacing::kAsFastAsPossible;
+  } else if (pacing == "stamps") {
+    options.pacing = pipeline::ReplayPacing::kRealTime;
+  } else {
+    throw UsageError("--pacing must be fast or stamps, got '" + pacing + "'");
+  }
+  if (opt.rate) {
+    if (!(std::isfinite(*opt.rate) && *opt.rate > 0.0)) {
+      throw UsageError(fmt::format("--rate must be finite and > 0, got {}", *opt.rate));
     }
-  }
-  std::unique_ptr<Frame> next() override {
-    while (index_ < reader_.size()) {
-      const std::size_t i = index_++;
-      try {
-        return reader_.read(i);
-      } catch (const IoError& e) {
-        spdlog::warn("skipping frame {}: {}", i, e.what());
-        ++unreadable;
-      }
+    if (options.pacing != pipeline::ReplayPacing::kRealTime) {
+      throw UsageError("--rate is the replay speed of --pacing stamps; add --pacing stamps");
     }
-    return nullptr;
+    options.rate = *opt.rate;
   }
-  std::size_t size() const override { return reader_.size(); }
-  PinholeCamera camera() const override { return reader_.camera(); }
-
- private:
-  TumSequenceReader reader_;
-  std::size_t index_ = 0;
-};
-
-class FlightSource : public FrameSource {
- public:
-  FlightSource(const AppConfig& config, const std::string& waypoints, std::uint64_t seed)
-      : renderer_(config.scene, config.camera, config.sky_class),
-        flight_(fly_waypoint_file(config, waypoints)),
-        seed_(seed) {}
-  std::unique_ptr<Frame> next() override {
-    if (index_ >= flight_.flight.poses.size()) return nullptr;
-    const StampedPose& pose = flight_.flight.poses[index_];
-    auto frame = std::make_unique<Frame>();
-    frame->id = index_;
-    frame->stamp = pose.stamp;
-    renderer_.render_frame(pose.T_W_B, frame_noise_seed(seed_, index_), *frame);
-    ++index_;
-    return frame;
-  }
-  std::size_t size() const override { return flight_.flight.poses.size(); }
-  PinholeCamera camera() const override { return renderer_.camera(); }
-
- private:
-  Renderer renderer_;
-  WaypointFlight flight_;
-  std::uint64_t seed_;
-  std::size_t index_ = 0;
-};
-
-void score_pixels(const Frame& frame, ConfusionMatrix& all, ConfusionMatrix& returned) {
-  if (frame.labels.empty() || frame.labels.type() != CV_8UC1) return;
-  const cv::Mat predicted = argmax_labels(frame.class_probs);
-  if (predicted.size() != frame.labels.size()) return;
-  all.add(frame.labels, predicted);
-  if (frame.depth.type() == CV_32FC1 && frame.depth.size() == frame.labels.size()) {
-    // NaN compares false, so it is not a return either.
-    cv::Mat mask = frame.depth > 0.0f;
-    returned.add(frame.labels, predicted, mask);
-  }
+  return options;
 }
 
-double median(std::vector<double> v) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  return v[v.size() / 2];
+// The simulated camera along a waypoint flight, as `semex record` renders it: frame i is
+// pose i of the flight, with depth noise seeded by (seed, i).
+std::unique_ptr<pipeline::GeneratorSource> flight_source(const AppConfig& config,
+                                                         const std::string& waypoints,
+                                                         std::uint64_t seed) {
+  struct Flight {
+    Renderer renderer;
+    WaypointFlight flight;
+    std::uint64_t seed;
+    std::size_t index = 0;
+  };
+  auto state =
+      std::make_shared<Flight>(Flight{Renderer(config.scene, config.camera, config.sky_class),
+                                      fly_waypoint_file(config, waypoints), seed});
+  const std::size_t size = state->flight.flight.poses.size();
+  const PinholeCamera camera = state->renderer.camera();
+  // Called by the capture stage only (one thread).
+  auto generate = [state]() -> std::unique_ptr<Frame> {
+    if (state->index >= state->flight.flight.poses.size()) return nullptr;
+    const std::size_t i = state->index++;
+    const StampedPose& pose = state->flight.flight.poses[i];
+    auto frame = std::make_unique<Frame>();
+    frame->id = i;
+    frame->stamp = pose.stamp;
+    state->renderer.render_frame(pose.T_W_B, frame_noise_seed(state->seed, i), *frame);
+    return frame;
+  };
+  return std::make_unique<pipeline::GeneratorSource>(camera, std::move(generate), size);
+}
+
+// The companion thread of the run: turns a stop signal into StagedPipeline::request_stop
+// (the signal handler may only set a flag, so this thread polls it every 20 ms) and logs
+// progress every 10 s. Works for both modes: the sequential run checks the pipeline's stop
+// flag between frames. Joined by finish() or the destructor.
+class StopWatcher {
+ public:
+  StopWatcher(pipeline::StagedPipeline& pipeline, const StopSignal& stop,
+              std::optional<std::size_t> total)
+      : pipeline_(pipeline), stop_(stop), total_(total), thread_([this] { watch(); }) {}
+  ~StopWatcher() { finish(); }
+  StopWatcher(const StopWatcher&) = delete;
+  StopWatcher& operator=(const StopWatcher&) = delete;
+
+  void finish() {
+    {
+      const std::lock_guard lock(mutex_);
+      done_ = true;
+    }
+    cv_.notify_all();
+    if (thread_.joinable()) thread_.join();
+  }
+
+ private:
+  void watch() {
+    constexpr std::chrono::milliseconds kPoll{20};
+    const auto t0 = Clock::now();
+    auto last_log = t0;
+    std::unique_lock lock(mutex_);
+    while (!cv_.wait_for(lock, kPoll, [this] { return done_; })) {
+      if (stop_.requested()) {
+        spdlog::warn("stop requested: stopping the pipeline and writing the map fused so far");
+        pipeline_.request_stop();
+        return;
+      }
+      const auto now = Clock::now();
+      if (now - last_log >= std::chrono::seconds(10)) {
+        last_log = now;
+        const pipeline::FrameCounts c = pipeline_.accounting().counts();
+        spdlog::info("{:.0f} s: {} of {} frames captured, {} fused, {} dropped, {} rejected",
+                     std::chrono::duration<double>(now - t0).count(), c.captured,
+                     total_ ? std::to_string(*total_) : std::string("?"), c.completed,
+                     c.dropped_total(), c.rejected_total());
+      }
+    }
+  }
+
+  pipeline::StagedPipeline& pipeline_;
+  const StopSignal& stop_;
+  std::optional<std::size_t> total_;
+  std::mutex mutex_;
+  std::condition_variable cv_;
+  bool done_ = false;
+  std::thread thread_;  // last: starts once the rest is set
+};
+
+// The report's "rejected": frames rejected by a stage, by reason (summed over stages), as
+// before the pipeline; the frames the source could not read are "unreadable" instead. The
+// per-stage breakdown is in "pipeline".
+std::map<std::string, std::uint64_t> rejected_by_reason(const pipeline::FrameCounts& counts) {
+  std::map<std::string, std::uint64_t> out;
+  for (const auto& [key, n] : counts.rejected) {
+    if (key.first == "capture" && key.second == "unreadable") continue;
+    out[key.second] += n;
+  }
+  return out;
 }
 
 void run_map(const GlobalOptions& global, const MapOptions& opt) {
+  // First, so a signal during the setup is a clean stop too, not the default kill.
+  const StopSignal stop;
   const AppConfig config = load_app_config(global.config_file, global.assignments);
   if (opt.sequence.empty() == opt.waypoints.empty()) {
     throw UsageError("give exactly one of --sequence DIR or --waypoints FILE");
+  }
+  if (opt.mode != "threaded" && opt.mode != "sequential") {
+    throw UsageError("--mode must be threaded or sequential, got '" + opt.mode + "'");
+  }
+  if (!opt.waypoints.empty() && (opt.pacing || opt.rate)) {
+    throw UsageError(
+        "--pacing and --rate replay a recorded --sequence; a --waypoints flight is rendered as "
+        "fast as the pipeline takes it");
   }
   SegmentationConfig seg_config = config.segmentation;
   if (opt.confidence) {
@@ -149,101 +204,111 @@ void run_map(const GlobalOptions& global, const MapOptions& opt) {
     }
     seg_config.oracle.confidence = *opt.confidence;
   }
-  const auto segmenter = make_segmenter(seg_config, config.classes, opt.seed);
-  std::unique_ptr<FrameSource> source;
+  std::unique_ptr<pipeline::FrameSource> source;
+  std::string pacing = "fast";
   if (!opt.sequence.empty()) {
-    source = std::make_unique<SequenceSource>(opt.sequence, seg_config.backend == "oracle");
+    const pipeline::ReplayOptions options = replay_options(opt, seg_config.backend == "oracle");
+    source = std::make_unique<pipeline::ReplaySource>(opt.sequence, options);
+    if (options.pacing == pipeline::ReplayPacing::kRealTime) {
+      pacing = fmt::format("stamps x{}", options.rate);
+    }
   } else {
-    source = std::make_unique<FlightSource>(config, opt.waypoints, opt.seed);
+    source = flight_source(config, opt.waypoints, opt.seed);
   }
-  const int K = config.classes.size();
-  const CloudProjector projector(config.projection, source->camera(), K);
-  MapFuser fuser(config.mapping, K);
-  auto tree = make_semantic_octree(config.mapping, K);
-  const fs::path out(opt.out_dir);
-  fs::create_directories(out);
 
-  spdlog::info("fusing {} frames ({} mode, {} m voxels, {} segmentation)", source->size(),
-               to_string(config.mapping.mode), config.mapping.resolution, segmenter->name());
+  const pipeline::MappingChainConfig chain{config.classes, seg_config, config.projection,
+                                           config.mapping, opt.seed};
+  pipeline::MappingComponents components =
+      pipeline::MappingComponents::make(chain, source->camera());
   // Per-pixel scores of the segmentation where labels exist: over all pixels, and over the
   // pixels with a depth return (the ones that reach the map), to set beside the map's own
-  // class accuracy.
-  ConfusionMatrix pixels_all(K), pixels_returned(K);
-  const StopSignal stop;
-  std::size_t fused = 0;
-  std::map<std::string, std::size_t> rejected;
-  std::vector<double> fuse_ms;
-  bool stopped = false;
-  while (auto frame = source->next()) {
-    if (stop.requested()) {
-      spdlog::warn("stop requested: writing the map of the {} frames fused so far", fused);
-      stopped = true;
-      break;
+  // class accuracy. The pipeline owns the scorer; this pointer observes it for the report.
+  auto scoring = std::make_unique<ScoringSegmenter>(std::move(components.segmenter));
+  const ScoringSegmenter* scores = scoring.get();
+  components.segmenter = std::move(scoring);
+  pipeline::StagedPipeline pipeline(config.pipeline, std::move(components));
+
+  const fs::path out(opt.out_dir);
+  fs::create_directories(out);
+  const bool threaded = opt.mode == "threaded";
+  spdlog::info("fusing {} frames ({} pipeline, {} pacing, {} mode, {} m voxels, {} segmentation)",
+               source->size() ? std::to_string(*source->size()) : std::string("?"), opt.mode,
+               pacing, to_string(config.mapping.mode), config.mapping.resolution, scores->name());
+  pipeline::PipelineResult result;
+  {
+    StopWatcher watcher(pipeline, stop, source->size());
+    try {
+      result = threaded ? pipeline.run(*source) : pipeline.run_sequential(*source);
+    } catch (...) {
+      // A stage failed: keep what was fused before the failure, then report it.
+      try {
+        checkpoint_map(pipeline.map(), out / "map.ot");
+        spdlog::error("the mapping failed; the map so far is in {}", (out / "map.ot").string());
+      } catch (const std::exception& e) {
+        spdlog::error("the mapping failed and its map could not be saved: {}", e.what());
+      }
+      throw;
     }
-    const SegmentationResult seg = segmenter->segment(*frame);
-    if (!seg.ok()) {
-      spdlog::warn("rejected {}", seg.detail);
-      ++rejected[std::string(to_string(seg.reason))];
-      continue;
-    }
-    score_pixels(*frame, pixels_all, pixels_returned);
-    const ProjectionResult projected = projector.project(*frame);
-    if (!projected.ok()) {
-      spdlog::warn("rejected {}", projected.detail);
-      ++rejected[std::string(to_string(projected.reason))];
-      continue;
-    }
-    const auto t0 = std::chrono::steady_clock::now();
-    const FusionResult fusion = fuser.fuse(projected.cloud, *tree);
-    fuse_ms.push_back(
-        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
-    if (!fusion.ok()) {
-      spdlog::warn("rejected {}", fusion.detail);
-      ++rejected[std::string(to_string(fusion.reason))];
-      continue;
-    }
-    ++fused;
-    if (fused % 50 == 0) spdlog::info("fused {} / {} frames", fused, source->size());
+  }
+  const pipeline::FrameCounts& counts = result.counts;
+  if (result.stopped) {
+    spdlog::warn("stopped: writing the map of the {} frames fused so far", counts.completed);
   }
 
-  // Everything below writes atomically (temp file + rename), so an interrupted run never
-  // leaves a half-written map.
-  tree->save(out / "map.ot");
-  const ClassColours colours = class_colours(config.classes);
-  export_color_octree(*tree, colours, out / "map_color.ot");
-  export_ply(*tree, colours, out / "map.ply");
-  const Aabb& ws = config.scene.workspace;
-  write_map_pictures(*tree, colours, Eigen::AlignedBox3f(ws.min, ws.max), out);
-
   nlohmann::json report;
-  report["frames"] = source->size();
-  report["fused"] = fused;
-  report["unreadable"] = source->unreadable;
-  report["rejected"] = rejected;
-  report["stopped"] = stopped;
+  report["frames"] = source->size().value_or(counts.captured);
+  report["mode"] = opt.mode;
+  report["fused"] = counts.completed;
+  report["unreadable"] = result.unreadable;
+  report["rejected"] = rejected_by_reason(counts);
+  report["dropped"] = counts.dropped_total();
+  report["stopped"] = result.stopped;
   report["fusion_mode"] = to_string(config.mapping.mode);
   report["resolution"] = config.mapping.resolution;
-  report["fuse_median_ms"] = median(fuse_ms);
+  // The fusion stage's service time (prepare + apply, every frame that reached it).
+  const profiling::RecorderReport latency = pipeline.recorder().report();
+  const profiling::LatencySummary& fuse = latency.stages[static_cast<int>(Stage::kFusion)].service;
+  report["fuse_median_ms"] = fuse.count > 0 ? fuse.p50_ns * 1e-6 : 0.0;
+  const ConfusionMatrix& pixels_all = scores->all_pixels();
+  const ConfusionMatrix& pixels_returned = scores->pixels_with_return();
   report["segmentation"] = {
       {"backend", seg_config.backend},
       {"pixel_accuracy", number_or_null(pixels_all.overall_accuracy())},
       {"pixel_accuracy_with_return", number_or_null(pixels_returned.overall_accuracy())},
       {"pixel_miou", number_or_null(pixels_all.mean_iou())}};
-  report["nodes"] = tree->size();
-  report["bytes"] = tree->memoryUsage();
-  const double p_occ = config.mapping.occupied_threshold;
-  if (opt.no_ground_truth) {
-    report["metrics"] = compute_map_statistics(*tree, ws, p_occ).to_json();
-  } else {
-    const GroundTruthSurface gt = compute_surface_voxels(config.scene, config.mapping.resolution);
-    report["metrics"] = compute_map_metrics(*tree, ws, gt, p_occ).to_json();
-  }
+  report["pipeline"] = result.to_json();
+
+  // Everything below writes atomically (temp file + rename), so an interrupted run never
+  // leaves a half-written map. The run has ended: the read lock is uncontended.
+  pipeline.map().read([&](const SemanticOcTree& tree) {
+    tree.save(out / "map.ot");
+    const ClassColours colours = class_colours(config.classes);
+    export_color_octree(tree, colours, out / "map_color.ot");
+    export_ply(tree, colours, out / "map.ply");
+    const Aabb& ws = config.scene.workspace;
+    write_map_pictures(tree, colours, Eigen::AlignedBox3f(ws.min, ws.max), out);
+    report["nodes"] = tree.size();
+    report["bytes"] = tree.memoryUsage();
+    const double p_occ = config.mapping.occupied_threshold;
+    if (opt.no_ground_truth) {
+      report["metrics"] = compute_map_statistics(tree, ws, p_occ).to_json();
+    } else {
+      const GroundTruthSurface gt = compute_surface_voxels(config.scene, config.mapping.resolution);
+      report["metrics"] = compute_map_metrics(tree, ws, gt, p_occ).to_json();
+    }
+  });
   write_file_atomically(out / "map_report.json", report.dump(2) + "\n");
+  if (!result.check.balanced) {
+    throw Error("frame accounting unbalanced (the outputs in " + out.string() +
+                " were written): " + result.check.description);
+  }
   const auto& m = report["metrics"];
   spdlog::info(
-      "fused {} of {} frames; {} occupied voxels; wrote map.ot, map_color.ot, map.ply, "
-      "map_perspective.png, map_top.png, map_report.json to {}",
-      fused, source->size(), m["occupied"].get<std::uint64_t>(), out.string());
+      "fused {} of {} frames in {:.2f} s ({}); {} occupied voxels; wrote map.ot, map_color.ot, "
+      "map.ply, map_perspective.png, map_top.png, map_report.json to {}",
+      counts.completed, report["frames"].get<std::uint64_t>(),
+      std::chrono::duration<double>(result.wall).count(), result.check.description,
+      m["occupied"].get<std::uint64_t>(), out.string());
   if (m.contains("coverage") && m["coverage"].is_number()) {
     spdlog::info(
         "ground-truth surface coverage {:.3f}, class accuracy of the mapped voxels {:.4f} "
@@ -260,13 +325,29 @@ void add_map_command(CLI::App& app, const GlobalOptions& global) {
   auto opt = std::make_shared<MapOptions>();
   CLI::App* cmd = app.add_subcommand(
       "map",
-      "Fuse a recorded TUM sequence (--sequence) or a simulated flight along waypoints "
-      "(--waypoints) into the semantic octree; write map.ot, map_color.ot (octovis), map.ply "
-      "(MeshLab, CloudCompare), map_perspective.png, map_top.png and map_report.json");
+      "Fuse a recorded TUM sequence (--sequence; open loop, mapping only) or a simulated flight "
+      "along waypoints (--waypoints) into the semantic octree on the staged pipeline's stage "
+      "threads; write map.ot, map_color.ot (octovis), map.ply (MeshLab, CloudCompare), "
+      "map_perspective.png, map_top.png and map_report.json (with the frame accounting). "
+      "Ctrl-C stops and writes the map fused so far");
   cmd->add_option("--sequence", opt->sequence, "Recorded sequence directory (with labels/)");
   cmd->add_option("--waypoints", opt->waypoints, "Waypoint file to fly in the simulator");
   cmd->add_option("--out", opt->out_dir, "Output directory")->required();
-  cmd->add_option("--seed", opt->seed, "Seed of the simulated depth noise")->capture_default_str();
+  cmd->add_option("--mode", opt->mode,
+                  "threaded (capture, segmentation, projection, fusion threads joined by the "
+                  "pipeline.edges queues) or sequential (the same stages in order on one "
+                  "thread); with policy block on every edge (the default) both build the same "
+                  "map")
+      ->capture_default_str();
+  cmd->add_option("--pacing", opt->pacing,
+                  "--sequence only: fast (each frame as soon as the pipeline takes it, the "
+                  "default) or stamps (each frame at its recorded stamp, in real time)");
+  cmd->add_option("--rate", opt->rate,
+                  "--pacing stamps only: replay speed, a multiplier > 0 of real time (2 = twice "
+                  "as fast as recorded; default 1)");
+  cmd->add_option("--seed", opt->seed,
+                  "Seed of the simulated depth noise and of the oracle's confusion")
+      ->capture_default_str();
   cmd->add_option("--confidence", opt->confidence,
                   "Oracle backend: probability given to the labelled class (default: "
                   "segmentation.oracle.confidence)");

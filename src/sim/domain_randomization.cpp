@@ -1,6 +1,7 @@
 #include "semex/sim/domain_randomization.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <random>
 
 #include "semex/core/config/config_reader.hpp"
@@ -16,6 +17,45 @@ void check_range(float lo, float hi, const char* field, float floor_value, float
                   " <= min <= max <= " + std::to_string(ceiling));
 }
 
+// Hue in degrees, saturation and value in [0, 1] -> RGB in [0, 1].
+Eigen::Vector3f colour_from_hsv(float hue_deg, float saturation, float value) {
+  const float h = std::fmod(std::fmod(hue_deg, 360.0f) + 360.0f, 360.0f) / 60.0f;
+  const float chroma = value * saturation;
+  const float x = chroma * (1.0f - std::abs(std::fmod(h, 2.0f) - 1.0f));
+  Eigen::Vector3f rgb;
+  switch (static_cast<int>(h)) {
+    case 0:
+      rgb = {chroma, x, 0.0f};
+      break;
+    case 1:
+      rgb = {x, chroma, 0.0f};
+      break;
+    case 2:
+      rgb = {0.0f, chroma, x};
+      break;
+    case 3:
+      rgb = {0.0f, x, chroma};
+      break;
+    case 4:
+      rgb = {x, 0.0f, chroma};
+      break;
+    default:
+      rgb = {chroma, 0.0f, x};
+      break;
+  }
+  return rgb + Eigen::Vector3f::Constant(value - chroma);
+}
+
+// A paint colour of any hue: saturation uniform (so greys are as likely as strong colours),
+// value away from pure black and white, where textures would vanish.
+Eigen::Vector3f random_paint(std::mt19937_64& rng) {
+  std::uniform_real_distribution<float> unit(0.0f, 1.0f);
+  const float hue = 360.0f * unit(rng);
+  const float saturation = unit(rng);
+  const float value = 0.1f + 0.85f * unit(rng);
+  return colour_from_hsv(hue, saturation, value);
+}
+
 }  // namespace
 
 void DomainRandomizationConfig::validate() const {
@@ -27,6 +67,11 @@ void DomainRandomizationConfig::validate() const {
   check_field(haze_density_max >= 0.0f && haze_density_max <= 1.0f, "haze_density_max",
               "must be in [0, 1]");
   check_range(exposure_min, exposure_max, "exposure_min", 0.05f, 10.0f);
+  check_field(sky_saturation_max >= 0.0f && sky_saturation_max <= 1.0f, "sky_saturation_max",
+              "must be in [0, 1]");
+  check_range(sky_value_min, sky_value_max, "sky_value_min", 0.0f, 1.0f);
+  check_field(sun_warmth_max >= 0.0f && sun_warmth_max <= 1.0f, "sun_warmth_max",
+              "must be in [0, 1]");
   check_field(colour_swap_probability >= 0.0f && colour_swap_probability <= 1.0f,
               "colour_swap_probability", "must be in [0, 1]");
   check_range(camera_height_min, camera_height_max, "camera_height_min", 0.0f, 1000.0f);
@@ -63,6 +108,11 @@ DomainRandomizationConfig DomainRandomizationConfig::from_config(const ConfigRea
       .get("exposure", c.exposure)
       .get("exposure_min", c.exposure_min)
       .get("exposure_max", c.exposure_max)
+      .get("sky", c.sky)
+      .get("sky_saturation_max", c.sky_saturation_max)
+      .get("sky_value_min", c.sky_value_min)
+      .get("sky_value_max", c.sky_value_max)
+      .get("sun_warmth_max", c.sun_warmth_max)
       .get("colour_swap_probability", c.colour_swap_probability)
       .get("camera_pose", c.camera_pose)
       .get("camera_height_min", c.camera_height_min)
@@ -114,13 +164,13 @@ Scene randomize_appearance(const Scene& base, const DomainRandomizationConfig& c
   for (Material& m : scene.materials) {
     std::uniform_real_distribution<float> unit(0.0f, 1.0f);
     const bool swap = unit(swap_rng) < c.colour_swap_probability;
-    Eigen::Vector3f base, secondary;
-    for (int k = 0; k < 3; ++k) base[k] = unit(swap_rng);
-    for (int k = 0; k < 3; ++k) secondary[k] = unit(swap_rng);
+    const Eigen::Vector3f base = random_paint(swap_rng);
+    const Eigen::Vector3f secondary = random_paint(swap_rng);
+    const Eigen::Vector3f band = random_paint(swap_rng);
     if (swap && c.texture_colours) {
       m.base_colour = base;
       m.secondary_colour = secondary;
-      m.band_colour = (secondary * 0.5f + base * 0.5f);
+      m.band_colour = band;
     }
     const bool swap_texture = unit(swap_rng) < c.texture_swap_probability;
     const int kind = std::uniform_int_distribution<int>(1, 5)(swap_rng);  // paint .. metal
@@ -141,6 +191,28 @@ Scene randomize_appearance(const Scene& base, const DomainRandomizationConfig& c
   }
   if (c.haze) l.haze_density = haze;
   if (c.exposure) l.exposure = exposure;
+
+  // Sky colours from their own stream, as the swaps above.
+  std::mt19937_64 sky_rng(seed ^ 0x94d049bb133111ebULL);
+  auto sky_uniform = [&sky_rng](float lo, float hi) {
+    return std::uniform_real_distribution<float>(lo, hi)(sky_rng);
+  };
+  const float hue = sky_uniform(0.0f, 360.0f);
+  const float saturation = sky_uniform(0.0f, c.sky_saturation_max);
+  const float value = sky_uniform(c.sky_value_min, c.sky_value_max);
+  const float zenith_hue = hue + sky_uniform(-40.0f, 40.0f);
+  const float zenith_saturation = std::min(1.0f, saturation + sky_uniform(0.0f, 0.4f));
+  const float zenith_value = value * sky_uniform(0.6f, 1.0f);
+  const float haze_gain = sky_uniform(0.9f, 1.05f);
+  const float warmth = sky_uniform(0.0f, c.sun_warmth_max);
+  if (c.sky) {
+    l.sky_horizon = colour_from_hsv(hue, saturation, value);
+    l.sky_zenith = colour_from_hsv(zenith_hue, zenith_saturation, zenith_value);
+    // Distant things fade into the horizon's colour, as they do outdoors.
+    l.haze_colour = (l.sky_horizon * haze_gain).cwiseMin(1.0f);
+    // Warm light loses blue twice as fast as green (white at 0, deep orange at 1).
+    l.sun_colour = {1.0f, 1.0f - 0.35f * warmth, 1.0f - 0.7f * warmth};
+  }
   return scene;
 }
 

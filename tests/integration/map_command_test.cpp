@@ -1,16 +1,28 @@
 // `semex map` end to end: the real binary flies a short path, fuses it and writes a map that
-// loads back with the configured classes, the exports, the pictures and the report; bad
-// arguments fail with a message naming what is wrong.
+// loads back with the configured classes, the exports, the pictures and the report; a
+// recorded sequence replayed on the staged pipeline's threads builds the same map as the
+// sequential run, replays no faster than its stamps allow when paced, accounts for every
+// frame and stops cleanly on SIGINT; bad arguments fail with a message naming what is wrong.
 
 #include <gtest/gtest.h>
+#include <signal.h>
+#include <spawn.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
+#include <cerrno>
+#include <chrono>
+#include <cstdint>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
+#include <string>
+#include <vector>
 
+#include "semex/io/tum_sequence_reader.hpp"
 #include "semex/mapping/semantic_octree.hpp"
 #include "support/cli_test.hpp"
 
@@ -27,7 +39,55 @@ class MapCommand : public test::CliTest {
     out << "# 3 m along the hull's south side\n30 4 3 90\n33 4 3 90\n";
     return file;
   }
+
+  // Records a short flight (1.5 m along the hull, then a 30 degree turn; about 2.5 s at
+  // 10 Hz) with a small camera, so that mapping it takes little time. Labels included.
+  fs::path record_sequence() {
+    const fs::path file = dir_ / "sequence_waypoints.txt";
+    {
+      std::ofstream out(file);
+      out << "30 4 3 90\n30 5.5 3 90\n30 5.5 3 120\n";
+    }
+    const fs::path seq = dir_ / "seq";
+    EXPECT_EQ(run("--set camera.width=128 --set camera.height=72 record --waypoints " +
+                  file.string() + " --out " + seq.string()),
+              0)
+        << log();
+    return seq;
+  }
+
+  // `semex map` of a sequence with the oracle (the sequence's labels), no ground truth.
+  int map_sequence(const fs::path& seq, const fs::path& out, const std::string& extra = "") {
+    return run("--set segmentation.backend=oracle map --no-ground-truth --sequence " +
+               seq.string() + " --out " + out.string() + " " + extra);
+  }
+
+  static nlohmann::json report_of(const fs::path& out) {
+    std::ifstream in(out / "map_report.json");
+    return nlohmann::json::parse(in);
+  }
+
+  static std::string bytes_of(const fs::path& file) {
+    std::ifstream in(file, std::ios::binary);
+    return {std::istreambuf_iterator<char>(in), {}};
+  }
 };
+
+// The frame accounting of a run that was not stopped: the pipeline's identity holds, and the
+// top-level keys add up to every frame of the source.
+void expect_every_frame_accounted(const nlohmann::json& report) {
+  const auto& acc = report["pipeline"]["accounting"];
+  EXPECT_TRUE(acc["balanced"].get<bool>()) << acc["check"];
+  EXPECT_EQ(acc["captured"], report["frames"]);
+  EXPECT_EQ(acc["completed"], report["fused"]);
+  EXPECT_EQ(acc["in_flight_at_stop"].get<std::uint64_t>(), 0u);
+  std::uint64_t rejected = 0;
+  for (const auto& [reason, n] : report["rejected"].items()) rejected += n.get<std::uint64_t>();
+  EXPECT_EQ(report["fused"].get<std::uint64_t>() + rejected +
+                report["unreadable"].get<std::uint64_t>() + report["dropped"].get<std::uint64_t>(),
+            report["frames"].get<std::uint64_t>())
+      << report.dump(2);
+}
 
 TEST_F(MapCommand, FusesAFlightAndWritesMapExportsPicturesAndReport) {
   const fs::path out = dir_ / "map";
@@ -53,6 +113,153 @@ TEST_F(MapCommand, FusesAFlightAndWritesMapExportsPicturesAndReport) {
   EXPECT_GT(m["class_accuracy_per_class"][2].get<double>(), 0.95);
   EXPECT_EQ(report["segmentation"]["backend"], "oracle");
   EXPECT_DOUBLE_EQ(report["segmentation"]["pixel_accuracy"].get<double>(), 1.0);
+  EXPECT_EQ(report["mode"], "threaded");
+  EXPECT_FALSE(report["stopped"].get<bool>());
+  expect_every_frame_accounted(report);
+}
+
+TEST_F(MapCommand, ThreadedAndSequentialReplaysOfASequenceBuildTheSameMap) {
+  const fs::path seq = record_sequence();
+  const std::size_t frames = TumSequenceReader::open(seq).size();
+  ASSERT_GT(frames, 10u);
+  // Threaded is the default; `block` on every edge is the default configuration.
+  const fs::path threaded = dir_ / "threaded";
+  const fs::path sequential = dir_ / "sequential";
+  ASSERT_EQ(map_sequence(seq, threaded), 0) << log();
+  ASSERT_EQ(map_sequence(seq, sequential, "--mode sequential"), 0) << log();
+
+  const nlohmann::json a = report_of(threaded);
+  const nlohmann::json b = report_of(sequential);
+  EXPECT_EQ(a["mode"], "threaded");
+  EXPECT_EQ(a["pipeline"]["mode"], "threaded");
+  EXPECT_EQ(b["mode"], "sequential");
+  EXPECT_EQ(b["pipeline"]["mode"], "sequential");
+  for (const nlohmann::json* r : {&a, &b}) {
+    EXPECT_EQ((*r)["frames"].get<std::size_t>(), frames);
+    EXPECT_EQ((*r)["fused"].get<std::size_t>(), frames);
+    EXPECT_FALSE((*r)["stopped"].get<bool>());
+    // The scoring decorator saw every frame in both modes: the oracle is exact.
+    EXPECT_DOUBLE_EQ((*r)["segmentation"]["pixel_accuracy"].get<double>(), 1.0);
+    expect_every_frame_accounted(*r);
+  }
+  EXPECT_EQ(a["fused"], b["fused"]);
+  EXPECT_EQ(a["nodes"], b["nodes"]);
+  const std::string map_a = bytes_of(threaded / "map.ot");
+  EXPECT_GT(map_a.size(), 1000u);
+  EXPECT_TRUE(map_a == bytes_of(sequential / "map.ot")) << "map.ot differs between the modes";
+}
+
+TEST_F(MapCommand, StampsPacingReplaysNoFasterThanTheStampsAtTheRate) {
+  const fs::path seq = record_sequence();
+  const auto reader = TumSequenceReader::open(seq);
+  ASSERT_GT(reader.size(), 10u);
+  const double duration_s = reader.stamp(reader.size() - 1) - reader.stamp(0);
+  ASSERT_GT(duration_s, 1.0);
+  constexpr double kRate = 4.0;
+  const fs::path out = dir_ / "paced";
+  const auto t0 = std::chrono::steady_clock::now();
+  ASSERT_EQ(map_sequence(seq, out, "--pacing stamps --rate 4"), 0) << log();
+  const double wall_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  // A lower bound only: the last frame is not released before its stamp; a slow machine may
+  // take any longer.
+  constexpr double kSlack_s = 0.02;
+  EXPECT_GE(wall_s, duration_s / kRate - kSlack_s);
+  const nlohmann::json report = report_of(out);
+  EXPECT_GE(report["pipeline"]["wall_ms"].get<double>(), 1000.0 * (duration_s / kRate - kSlack_s));
+  EXPECT_EQ(report["fused"].get<std::size_t>(), reader.size());
+  expect_every_frame_accounted(report);
+}
+
+TEST_F(MapCommand, BadPipelineOptionsAreUsageErrorsNamingTheOption) {
+  // Checked before the sequence is opened: no recording needed.
+  const std::string seq = (dir_ / "any_sequence").string();
+  const std::string out = (dir_ / "m").string();
+  const auto expect_usage_error = [&](const std::string& args, const std::string& option) {
+    EXPECT_EQ(run("map --out " + out + " " + args), 2) << args << "\n" << log();
+    EXPECT_NE(log().find(option), std::string::npos) << args << "\n" << log();
+  };
+  expect_usage_error("--sequence " + seq + " --pacing bogus", "--pacing");
+  expect_usage_error("--sequence " + seq + " --pacing stamps --rate 0", "--rate");
+  expect_usage_error("--sequence " + seq + " --pacing stamps --rate -1", "--rate");
+  expect_usage_error("--sequence " + seq + " --rate 2", "--rate");  // needs --pacing stamps
+  expect_usage_error("--sequence " + seq + " --mode x", "--mode");
+  const std::string wp = waypoints().string();
+  expect_usage_error("--waypoints " + wp + " --pacing stamps", "--pacing");
+  expect_usage_error("--waypoints " + wp + " --pacing fast", "--pacing");
+}
+
+TEST_F(MapCommand, SigintStopsTheReplayAndWritesTheMapFusedSoFar) {
+  const fs::path seq = record_sequence();
+  const fs::path out = dir_ / "stopped";
+  // At 1/20 of real time the replay would take about a minute: only the signal ends it soon.
+  const std::vector<std::string> args = {SEMEX_CLI_PATH,
+                                         "--set",
+                                         "segmentation.backend=oracle",
+                                         "map",
+                                         "--no-ground-truth",
+                                         "--sequence",
+                                         seq.string(),
+                                         "--out",
+                                         out.string(),
+                                         "--pacing",
+                                         "stamps",
+                                         "--rate",
+                                         "0.05"};
+  std::vector<char*> argv;
+  for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  // Its output comes through a pipe: the test reads it (blocking) up to the "fusing" line,
+  // which is logged once the signal handler is installed and the pipeline built, so a SIGINT
+  // from then on is a clean stop (before or during the run alike). No timed wait.
+  int fds[2];
+  ASSERT_EQ(pipe(fds), 0);
+  posix_spawn_file_actions_t actions;
+  ASSERT_EQ(posix_spawn_file_actions_init(&actions), 0);
+  ASSERT_EQ(posix_spawn_file_actions_adddup2(&actions, fds[1], STDOUT_FILENO), 0);
+  ASSERT_EQ(posix_spawn_file_actions_adddup2(&actions, fds[1], STDERR_FILENO), 0);
+  ASSERT_EQ(posix_spawn_file_actions_addclose(&actions, fds[0]), 0);
+  ASSERT_EQ(posix_spawn_file_actions_addclose(&actions, fds[1]), 0);
+  pid_t pid = 0;
+  const int spawned = posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  close(fds[1]);
+  ASSERT_EQ(spawned, 0);
+  std::string output;
+  // Reads more output; false at the end (the process closed its side: it has exited).
+  const auto read_more = [&] {
+    char buffer[4096];
+    ssize_t n = 0;
+    do {
+      n = read(fds[0], buffer, sizeof buffer);
+    } while (n < 0 && errno == EINTR);
+    if (n <= 0) return false;
+    output.append(buffer, static_cast<std::size_t>(n));
+    return true;
+  };
+  while (output.find("fusing") == std::string::npos && read_more()) {
+  }
+  const bool ready = output.find("fusing") != std::string::npos;
+  if (ready) {
+    EXPECT_EQ(kill(pid, SIGINT), 0);
+  }
+  while (read_more()) {
+  }
+  close(fds[0]);
+  int status = 0;
+  ASSERT_EQ(waitpid(pid, &status, 0), pid);
+  ASSERT_TRUE(ready) << output;
+  ASSERT_TRUE(WIFEXITED(status)) << output;
+  EXPECT_EQ(WEXITSTATUS(status), 0) << output;
+
+  const nlohmann::json report = report_of(out);
+  EXPECT_TRUE(report["stopped"].get<bool>());
+  EXPECT_TRUE(report["pipeline"]["stopped"].get<bool>());
+  EXPECT_TRUE(report["pipeline"]["accounting"]["balanced"].get<bool>());
+  EXPECT_LT(report["fused"].get<std::size_t>(), report["frames"].get<std::size_t>());
+  // What was fused is on disk and loads (an empty map is a valid map too).
+  EXPECT_NO_THROW((void)SemanticOcTree::load(out / "map.ot", 5));
+  EXPECT_TRUE(fs::exists(out / "map_report.json"));
 }
 
 TEST_F(MapCommand, FusesWithTheNetworkAndScoresItsPixelsAgainstTheLabels) {

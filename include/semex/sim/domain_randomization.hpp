@@ -33,10 +33,19 @@ struct DomainRandomizationConfig {
   bool exposure = true;
   float exposure_min = 0.7f;
   float exposure_max = 1.4f;
-  // Per material, with this probability (and texture_colours on): a random base and
-  // secondary colour, so that the network learns classes from shape and context rather than
-  // from one paint scheme.
-  float colour_swap_probability = 0.3f;
+  // Sky, haze and sun colours: a horizon of any hue up to sky_saturation_max with a value in
+  // range, a zenith near it (darker, more saturated), haze the horizon's colour, and a sun
+  // from white to warm (sun_warmth_max 1 = deep orange). Without it the network learns
+  // "sky = the training dock's blue" and calls a hazy evening sky anything else.
+  bool sky = true;
+  float sky_saturation_max = 0.5f;
+  float sky_value_min = 0.45f;
+  float sky_value_max = 0.95f;
+  float sun_warmth_max = 0.6f;
+  // Per material, with this probability (and texture_colours on): random base, secondary
+  // and band colours (any hue, saturation and value, greys included), so that the network
+  // learns classes from shape and context rather than from one paint scheme.
+  float colour_swap_probability = 0.6f;
   // Camera: height above the dock floor and pitch (positive = down) of dataset poses.
   bool camera_pose = true;
   float camera_height_min = 0.6f;
@@ -54,7 +63,7 @@ struct DomainRandomizationConfig {
   bool hull_shape = true;
   float hull_scale = 0.15f;
   // Per material, with this probability (and texture_scales on): another texture kind.
-  float texture_swap_probability = 0.2f;
+  float texture_swap_probability = 0.4f;
   // Extra boxes and cylinders of class `unknown` on the floor, in scene materials.
   bool clutter = true;
   int clutter_count_max = 12;

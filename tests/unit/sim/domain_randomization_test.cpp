@@ -35,5 +35,82 @@ TEST(DomainRandomization, SwitchesOffLeaveThatAspectAlone) {
   EXPECT_EQ(a.lighting.haze_density, all_on.lighting.haze_density);
 }
 
+
+// HSV value and saturation of an RGB colour in [0, 1].
+float value_of(const Eigen::Vector3f& c) { return c.maxCoeff(); }
+float saturation_of(const Eigen::Vector3f& c) {
+  return c.maxCoeff() > 0.0f ? (c.maxCoeff() - c.minCoeff()) / c.maxCoeff() : 0.0f;
+}
+
+TEST(DomainRandomization, SkyColoursStayInTheirHsvRangesAndHazeMatchesTheHorizon) {
+  const auto config = app::load_app_config(SEMEX_SOURCE_DIR "/config/default.yaml", {});
+  DomainRandomizationConfig c = config.randomization;
+  c.sky_saturation_max = 0.3f;
+  c.sky_value_min = 0.5f;
+  c.sky_value_max = 0.8f;
+  c.sun_warmth_max = 0.5f;
+  bool hues_differ = false;
+  Eigen::Vector3f first_horizon = Eigen::Vector3f::Zero();
+  for (std::uint64_t seed = 0; seed < 200; ++seed) {
+    const Lighting l = randomize_appearance(config.scene, c, seed).lighting;
+    EXPECT_LE(saturation_of(l.sky_horizon), 0.3f + 1e-5f) << seed;
+    EXPECT_GE(value_of(l.sky_horizon), 0.5f - 1e-5f) << seed;
+    EXPECT_LE(value_of(l.sky_horizon), 0.8f + 1e-5f) << seed;
+    // The zenith is no brighter than the horizon; haze is the horizon's colour, scaled.
+    EXPECT_LE(value_of(l.sky_zenith), value_of(l.sky_horizon) + 1e-5f) << seed;
+    EXPECT_NEAR(saturation_of(l.haze_colour), saturation_of(l.sky_horizon), 1e-4f) << seed;
+    // The sun: red full, blue falling twice as fast as green, at most warmth 0.5.
+    EXPECT_FLOAT_EQ(l.sun_colour.x(), 1.0f);
+    EXPECT_NEAR(1.0f - l.sun_colour.z(), 2.0f * (1.0f - l.sun_colour.y()), 1e-5f);
+    EXPECT_GE(l.sun_colour.z(), 1.0f - 0.7f * 0.5f - 1e-5f);
+    if (seed == 0) first_horizon = l.sky_horizon;
+    hues_differ |= !l.sky_horizon.isApprox(first_horizon, 1e-3f);
+  }
+  EXPECT_TRUE(hues_differ);
+}
+
+TEST(DomainRandomization, GreySkyAtZeroSaturationAndSkyOffKeepsTheScenes) {
+  const auto config = app::load_app_config(SEMEX_SOURCE_DIR "/config/default.yaml", {});
+  DomainRandomizationConfig grey = config.randomization;
+  grey.sky_saturation_max = 0.0f;
+  grey.sky_value_min = grey.sky_value_max = 0.6f;
+  const Lighting g = randomize_appearance(config.scene, grey, 5).lighting;
+  EXPECT_TRUE(g.sky_horizon.isApprox(Eigen::Vector3f::Constant(0.6f), 1e-5f));
+
+  DomainRandomizationConfig off = config.randomization;
+  off.sky = false;
+  const Lighting base = config.scene.lighting;
+  const Lighting l = randomize_appearance(config.scene, off, 5).lighting;
+  EXPECT_TRUE(l.sky_horizon.isApprox(base.sky_horizon));
+  EXPECT_TRUE(l.sky_zenith.isApprox(base.sky_zenith));
+  EXPECT_TRUE(l.haze_colour.isApprox(base.haze_colour));
+  EXPECT_TRUE(l.sun_colour.isApprox(base.sun_colour));
+  // The sky's own stream: the other draws are what they are with the sky on.
+  const Lighting on = randomize_appearance(config.scene, config.randomization, 5).lighting;
+  EXPECT_EQ(l.sun_azimuth_deg, on.sun_azimuth_deg);
+  EXPECT_EQ(l.haze_density, on.haze_density);
+}
+
+TEST(DomainRandomization, ColourSwapsCoverGreysAndStrongColours) {
+  const auto config = app::load_app_config(SEMEX_SOURCE_DIR "/config/default.yaml", {});
+  DomainRandomizationConfig c = config.randomization;
+  c.colour_swap_probability = 1.0f;
+  int greys = 0, strong = 0, total = 0;
+  for (std::uint64_t seed = 0; seed < 50; ++seed) {
+    for (const Material& m : randomize_appearance(config.scene, c, seed).materials) {
+      const float s = saturation_of(m.base_colour);
+      greys += s < 0.15f;
+      strong += s > 0.7f;
+      ++total;
+      EXPECT_GE(value_of(m.base_colour), 0.1f - 1e-5f);
+      EXPECT_LE(value_of(m.base_colour), 0.95f + 1e-5f);
+      EXPECT_FALSE(m.band_colour.isApprox(0.5f * (m.base_colour + m.secondary_colour), 1e-3f));
+    }
+  }
+  // Saturation is uniform: about 15 % below 0.15 and 30 % above 0.7.
+  EXPECT_GT(greys, total / 12);
+  EXPECT_GT(strong, total / 6);
+}
+
 }  // namespace
 }  // namespace semex
