@@ -1,5 +1,6 @@
 #include "pipeline/stress/stress_monitor.hpp"
 
+#include <spdlog/spdlog.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -155,6 +156,10 @@ void StressMonitor::sample(Clock::time_point now) {
   if (samples_ == 1) memory_first_ = rss;
   if (!memory_baseline_ && ms_between(start_, now) >= bounds_.warmup_s * 1000.0) {
     memory_baseline_ = rss;
+    // A mark in the log for whoever watches the run (a test that stops it only once memory
+    // growth can be measured).
+    spdlog::info("stress: warm-up over after {:.1f} s; memory baseline {:.1f} MiB resident",
+                 bounds_.warmup_s, static_cast<double>(rss) / kMiB);
   }
   if (memory_baseline_) memory_peak_ = std::max(memory_peak_, rss);
 }

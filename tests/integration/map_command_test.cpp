@@ -6,11 +6,8 @@
 
 #include <gtest/gtest.h>
 #include <signal.h>
-#include <spawn.h>
 #include <sys/wait.h>
-#include <unistd.h>
 
-#include <cerrno>
 #include <chrono>
 #include <cstdint>
 #include <cstdlib>
@@ -25,6 +22,7 @@
 #include "semex/io/tum_sequence_reader.hpp"
 #include "semex/mapping/semantic_octree.hpp"
 #include "support/cli_test.hpp"
+#include "support/spawned_cli.hpp"
 
 namespace semex {
 namespace {
@@ -206,48 +204,17 @@ TEST_F(MapCommand, SigintStopsTheReplayAndWritesTheMapFusedSoFar) {
                                          "stamps",
                                          "--rate",
                                          "0.05"};
-  std::vector<char*> argv;
-  for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-  argv.push_back(nullptr);
   // Its output comes through a pipe: the test reads it (blocking) up to the "fusing" line,
   // which is logged once the signal handler is installed and the pipeline built, so a SIGINT
   // from then on is a clean stop (before or during the run alike). No timed wait.
-  int fds[2];
-  ASSERT_EQ(pipe(fds), 0);
-  posix_spawn_file_actions_t actions;
-  ASSERT_EQ(posix_spawn_file_actions_init(&actions), 0);
-  ASSERT_EQ(posix_spawn_file_actions_adddup2(&actions, fds[1], STDOUT_FILENO), 0);
-  ASSERT_EQ(posix_spawn_file_actions_adddup2(&actions, fds[1], STDERR_FILENO), 0);
-  ASSERT_EQ(posix_spawn_file_actions_addclose(&actions, fds[0]), 0);
-  ASSERT_EQ(posix_spawn_file_actions_addclose(&actions, fds[1]), 0);
-  pid_t pid = 0;
-  const int spawned = posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&actions);
-  close(fds[1]);
-  ASSERT_EQ(spawned, 0);
-  std::string output;
-  // Reads more output; false at the end (the process closed its side: it has exited).
-  const auto read_more = [&] {
-    char buffer[4096];
-    ssize_t n = 0;
-    do {
-      n = read(fds[0], buffer, sizeof buffer);
-    } while (n < 0 && errno == EINTR);
-    if (n <= 0) return false;
-    output.append(buffer, static_cast<std::size_t>(n));
-    return true;
-  };
-  while (output.find("fusing") == std::string::npos && read_more()) {
-  }
-  const bool ready = output.find("fusing") != std::string::npos;
+  test::SpawnedCli cli(args);
+  ASSERT_TRUE(cli.started());
+  const bool ready = cli.wait_for_output("fusing");
   if (ready) {
-    EXPECT_EQ(kill(pid, SIGINT), 0);
+    EXPECT_TRUE(cli.signal(SIGINT));
   }
-  while (read_more()) {
-  }
-  close(fds[0]);
-  int status = 0;
-  ASSERT_EQ(waitpid(pid, &status, 0), pid);
+  const int status = cli.wait();
+  const std::string& output = cli.output();
   ASSERT_TRUE(ready) << output;
   ASSERT_TRUE(WIFEXITED(status)) << output;
   EXPECT_EQ(WEXITSTATUS(status), 0) << output;

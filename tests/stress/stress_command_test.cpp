@@ -5,6 +5,7 @@
 // stall longer than the watchdog) makes it exit 1 with that invariant false. Seeds are fixed.
 
 #include <gtest/gtest.h>
+#include <signal.h>
 #include <sys/wait.h>
 
 #include <cstdlib>
@@ -12,11 +13,14 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <sstream>
 #include <string>
+#include <vector>
 
 #include "pipeline/faults/fault_kind.hpp"
 #include "semex/mapping/semantic_octree.hpp"
 #include "support/cli_test.hpp"
+#include "support/spawned_cli.hpp"
 
 namespace semex {
 namespace {
@@ -162,14 +166,25 @@ TEST_F(StressCommand, AStallLongerThanTheWatchdogFailsTheRunWithThatInvariant) {
 }
 
 TEST_F(StressCommand, SigintStopsTheRunCleanlyAndWritesEverything) {
-  // A 60 s run interrupted after 4 s (the handler is in place well before).
-  const std::string cmd = "timeout --foreground --preserve-status -s INT 4 " +
-                          std::string(SEMEX_CLI_PATH) + " " + kSmall +
-                          "stress --duration 60 --faults nan_depth --out " + out().string() +
-                          " > " + (dir_ / "log.txt").string() + " 2>&1";
-  const int status = std::system(cmd.c_str());
-  ASSERT_TRUE(WIFEXITED(status)) << log();
-  EXPECT_EQ(WEXITSTATUS(status), 0) << log();
+  // A 60 s run, interrupted once its warm-up is over (so that memory growth is measured):
+  // the test reads the log (blocking) up to that mark, however slow the build or machine.
+  std::vector<std::string> args = {SEMEX_CLI_PATH};
+  std::istringstream small(kSmall);
+  for (std::string word; small >> word;) args.push_back(word);
+  for (const char* word : {"stress", "--duration", "60", "--faults", "nan_depth", "--out"}) {
+    args.emplace_back(word);
+  }
+  args.push_back(out().string());
+  test::SpawnedCli cli(args);
+  ASSERT_TRUE(cli.started());
+  const bool warmed_up = cli.wait_for_output("warm-up over");
+  if (warmed_up) {
+    EXPECT_TRUE(cli.signal(SIGINT));
+  }
+  const int status = cli.wait();
+  ASSERT_TRUE(warmed_up) << cli.output();
+  ASSERT_TRUE(WIFEXITED(status)) << cli.output();
+  EXPECT_EQ(WEXITSTATUS(status), 0) << cli.output();
   const nlohmann::json r = report();
   EXPECT_EQ(r["run"]["stopped_by"], "signal");
   EXPECT_LT(r["run"]["wall_s"].get<double>(), 30.0);
