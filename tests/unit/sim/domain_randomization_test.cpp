@@ -35,7 +35,6 @@ TEST(DomainRandomization, SwitchesOffLeaveThatAspectAlone) {
   EXPECT_EQ(a.lighting.haze_density, all_on.lighting.haze_density);
 }
 
-
 // HSV value and saturation of an RGB colour in [0, 1].
 float value_of(const Eigen::Vector3f& c) { return c.maxCoeff(); }
 float saturation_of(const Eigen::Vector3f& c) {
