@@ -3,7 +3,8 @@
 
   /usr/bin/python3 tools/train_bisenet.py --train DATA/train [DATA/train2 ...] --val DATA/val \
       --out RUN [--epochs 12] [--batch 8] [--lr 0.004] [--threads 2] [--seed 0] [--resume] \
-      [--init OTHER_RUN/best.pt] [--augment]
+      [--init OTHER_RUN/best.pt | --init models/bisenet_shipyard.onnx] [--augment] \
+      [--crop-width 256]
   /usr/bin/python3 tools/train_bisenet.py --export models/bisenet_shipyard.onnx --out RUN
 
 Training is seeded and resumable: RUN/checkpoint.pt (model, optimiser, schedule, RNG state,
@@ -13,9 +14,11 @@ RUN/train_log.csv has one line per logged iteration, RUN/val_log.csv one per epo
 (pixel accuracy, mean IoU on --val-count validation images); RUN/best.pt is the epoch with the
 best validation mIoU, which --export writes out. Several --train directories are trained
 on as one set. --init starts from another run's weights (a fresh optimiser and schedule:
-fine-tuning on new data). --augment adds photometric augmentation on top of the renderer's
+fine-tuning on new data), or from an exported model's weights (MODEL.onnx, see
+onnx_import.py: the checkpoint of a shipped model need not be kept). --augment adds photometric augmentation on top of the renderer's
 domain randomisation (channel permutations, grey, haze veils, gain and contrast), drawn
-from (seed, epoch, position) so that a resumed epoch sees the same images.
+from (seed, epoch, position) so that a resumed epoch sees the same images; --crop-width
+trains on a random window of each image (drawn the same way), at full scale.
 
 Export (see onnx_export.py): opset 13, input 1x3x288x512 raw BGR 0-255, normalisation and
 softmax inside the graph, fp32 weights, Identity nodes on shared weights replaced by copies,
@@ -171,7 +174,18 @@ def train(args):
     state = {"epoch": 0, "iteration": 0, "best_miou": -1.0, "seconds": 0.0}
     ckpt_path = os.path.join(args.out, "checkpoint.pt")
     resuming = args.resume and os.path.exists(ckpt_path)
-    if args.init and not resuming:
+    if args.init and not resuming and args.init.endswith(".onnx"):
+        # A shipped model without its checkpoint: its weights, BatchNorms recalibrated on the
+        # first training images (onnx_import.py).
+        from onnx_import import import_onnx
+        calibration, _ = train_split.batch(list(range(min(64, train_split.count))))
+        imported, report = import_onnx(args.init, k, calibration)
+        net.load_state_dict(imported.state_dict())
+        print("initialised from %s (%d BatchNorms recalibrated on %d images; output against "
+              "its reference: %.1e folded, %.1e recalibrated)" %
+              (args.init, report["batchnorms"], calibration.shape[0], report["max_diff_folded"],
+               report["max_diff_recalibrated"]), flush=True)
+    elif args.init and not resuming:
         init = torch.load(args.init)
         if init.get("classes", train_split.classes) != train_split.classes:
             sys.exit("%s: classes %s differ from the training set's %s" %
@@ -211,6 +225,16 @@ def train(args):
             if args.augment:
                 for n, i in enumerate(sel):
                     x[n] = photometric(x[n], random.Random((args.seed * 1000 + state["epoch"]) * 100003 + i))
+            if 0 < args.crop_width < x.shape[3]:
+                # One random window per image, at full scale: the network sees more images per
+                # second, at the size of objects it will see at 512 x 288.
+                xs, ys = [], []
+                for n, i in enumerate(sel):
+                    r = random.Random((args.seed * 1000 + state["epoch"]) * 100019 + i)
+                    x0 = r.randrange(0, x.shape[3] - args.crop_width + 1)
+                    xs.append(x[n:n + 1, :, :, x0:x0 + args.crop_width])
+                    ys.append(y[n:n + 1, :, x0:x0 + args.crop_width])
+                x, y = torch.cat(xs), torch.cat(ys)
             for g in opt.param_groups:
                 g["lr"] = lr_at(state["iteration"])
             logits, aux16, aux32 = net(normalise(x))
@@ -263,8 +287,10 @@ def main():
     p.add_argument("--val-count", type=int, default=200)
     p.add_argument("--checkpoint-every", type=int, default=50)
     p.add_argument("--resume", action="store_true")
-    p.add_argument("--init", help="start from this checkpoint's weights (fine-tuning)")
+    p.add_argument("--init", help="start from this checkpoint's (or exported .onnx model's) weights (fine-tuning)")
     p.add_argument("--augment", action="store_true", help="photometric augmentation")
+    p.add_argument("--crop-width", type=int, default=0,
+                   help="train on a random window of this width of each image (0: whole image)")
     p.add_argument("--export", help="write RUN/best.pt to this ONNX file and stop")
     p.add_argument("--export-from", default="best.pt", help="checkpoint in RUN to export")
     args = p.parse_args()

@@ -18,7 +18,7 @@ struct DatasetOptions {
   int count = 0;
   std::string split = "train";
   std::uint64_t seed = 0;
-  std::string test_scene;
+  std::string scene_file;
   int png = 0;  // also write the first N samples as PNG files for people
 };
 
@@ -32,10 +32,10 @@ void run_dataset(const GlobalOptions& global, const DatasetOptions& opt) {
   }
   const AppConfig config = load_app_config(global.config_file, global.assignments);
   const DatasetSampler sampler =
-      make_dataset_sampler(config, global.config_file, split, opt.seed, opt.test_scene);
+      make_dataset_sampler(config, global.config_file, split, opt.seed, opt.scene_file);
   SegmentationDatasetInfo info;
   info.split = opt.split;
-  info.scene = dataset_scene_file(global.config_file, split, opt.test_scene).string();
+  info.scene = dataset_scene_file(global.config_file, split, opt.scene_file).string();
   info.seed = opt.seed;
   info.width = config.camera.width;
   info.height = config.camera.height;
@@ -75,20 +75,21 @@ void run_dataset(const GlobalOptions& global, const DatasetOptions& opt) {
 
 std::filesystem::path dataset_scene_file(const std::filesystem::path& config_file,
                                          DatasetSplit split,
-                                         const std::filesystem::path& test_scene) {
+                                         const std::filesystem::path& scene_file) {
+  if (!scene_file.empty()) return scene_file;
   if (split != DatasetSplit::kTest) return config_file;
-  if (!test_scene.empty()) return test_scene;
   return config_file.parent_path() / "scenes" / "shipyard_test.yaml";
 }
 
 DatasetSampler make_dataset_sampler(const AppConfig& config,
                                     const std::filesystem::path& config_file, DatasetSplit split,
-                                    std::uint64_t seed, const std::filesystem::path& test_scene) {
-  if (split != DatasetSplit::kTest) {
+                                    std::uint64_t seed, const std::filesystem::path& scene_file) {
+  const bool randomize = split != DatasetSplit::kTest;
+  if (randomize && scene_file.empty()) {
     return DatasetSampler(config.document, config.classes, config.camera, config.randomization,
                           true, split, seed);
   }
-  const auto file = dataset_scene_file(config_file, split, test_scene);
+  const auto file = dataset_scene_file(config_file, split, scene_file);
   ConfigDocument doc = ConfigDocument::load(file);
   {
     // Keys beside `scene` fail here; the sampler loads (and checks) the scene itself, once,
@@ -97,8 +98,8 @@ DatasetSampler make_dataset_sampler(const AppConfig& config,
     root.skip("scene");
     root.finish();
   }
-  return DatasetSampler(std::move(doc), config.classes, config.camera, config.randomization, false,
-                        split, seed);
+  return DatasetSampler(std::move(doc), config.classes, config.camera, config.randomization,
+                        randomize, split, seed);
 }
 
 void add_dataset_command(CLI::App& app, const GlobalOptions& global) {
@@ -106,16 +107,17 @@ void add_dataset_command(CLI::App& app, const GlobalOptions& global) {
   CLI::App* cmd = app.add_subcommand(
       "dataset",
       "Render a segmentation dataset split (BGR + labels from random poses, domain-randomised "
-      "for train and val; the separate test scene for test) into DIR: dataset.json, rgb.u8, "
-      "labels.u8");
+      "for train and val; the separate test scene, as written, for test) into DIR: dataset.json, "
+      "rgb.u8, labels.u8");
   cmd->add_option("--out", opt->out_dir, "Output directory")->required();
   cmd->add_option("--count", opt->count, "Number of samples")->required();
   cmd->add_option("--split", opt->split, "train, val or test")->capture_default_str();
   cmd->add_option("--seed", opt->seed, "Base seed (with the split, decides every sample)")
       ->capture_default_str();
-  cmd->add_option("--scene", opt->test_scene,
-                  "Scene file of the test split (default: scenes/shipyard_test.yaml beside "
-                  "the root config)");
+  cmd->add_option("--scene", opt->scene_file,
+                  "Scene file to render (a `scene` map, as config/scenes/*.yaml; default: the "
+                  "configured scene for train and val, scenes/shipyard_test.yaml beside the root "
+                  "config for test). Train and val randomise it; test renders it as written");
   cmd->add_option("--png", opt->png, "Also write the first N samples as PNG files under png/")
       ->capture_default_str();
   cmd->callback([&global, opt] { run_dataset(global, *opt); });

@@ -28,7 +28,7 @@ struct EvalOptions {
   std::string out_dir = "out/eval_seg";
   std::string data_dir;  // read this dataset instead of rendering
   std::uint64_t seed = 0;
-  std::string test_scene;
+  std::string scene_file;
   int examples = 6;
 };
 
@@ -95,8 +95,8 @@ void run_eval(const GlobalOptions& global, const EvalOptions& opt) {
       throw UsageError(std::string("--split: ") + e.what());
     }
     sampler.emplace(
-        make_dataset_sampler(config, global.config_file, split, opt.seed, opt.test_scene));
-    source = dataset_scene_file(global.config_file, split, opt.test_scene).string();
+        make_dataset_sampler(config, global.config_file, split, opt.seed, opt.scene_file));
+    source = dataset_scene_file(global.config_file, split, opt.scene_file).string();
   }
   const std::filesystem::path out(opt.out_dir);
   std::filesystem::create_directories(out);
@@ -199,7 +199,9 @@ void add_eval_seg_command(CLI::App& app, const GlobalOptions& global) {
   cmd->add_option("--data", opt->data_dir,
                   "Read a dataset written by `semex dataset` instead of rendering");
   cmd->add_option("--seed", opt->seed, "Base seed of the rendered split")->capture_default_str();
-  cmd->add_option("--scene", opt->test_scene, "Scene file of the test split");
+  cmd->add_option("--scene", opt->scene_file,
+                  "Scene file to render (default: the configured scene for train and val, "
+                  "scenes/shipyard_test.yaml for test)");
   cmd->add_option("--examples", opt->examples,
                   "Write the first N images as rgb | truth | prediction pictures")
       ->capture_default_str();

@@ -46,6 +46,32 @@ TEST_F(SegmentationCommands, TestSplitRendersTheSeparateTestScene) {
   EXPECT_NE(j["scene"].get<std::string>().find("shipyard_test.yaml"), std::string::npos);
 }
 
+// The extra training docks (config/scenes/training/): --scene on a train split renders that
+// scene, randomised, with every class in view over a few samples, and other pictures than the
+// default dock for the same seed.
+TEST_F(SegmentationCommands, TrainSplitRendersAnotherSceneWhenNamed) {
+  const fs::path base = dir_ / "default";
+  ASSERT_EQ(run(kSmall + "dataset --out " + base.string() + " --count 6 --split train --seed 3"), 0)
+      << log();
+  const SegmentationDataset default_dock(base);
+  for (const std::string name : {"dock_supply_vessel", "dock_bulk_carrier"}) {
+    const fs::path data = dir_ / name;
+    const std::string scene = SEMEX_SOURCE_DIR "/config/scenes/training/" + name + ".yaml";
+    ASSERT_EQ(run(kSmall + "dataset --out " + data.string() +
+                  " --count 6 --split train --seed 3 --scene " + scene),
+              0)
+        << log();
+    const SegmentationDataset d(data);
+    EXPECT_EQ(d.info().scene, scene);
+    EXPECT_EQ(d.info().split, "train");
+    for (std::size_t k = 0; k < d.info().class_pixels.size(); ++k) {
+      EXPECT_GT(d.info().class_pixels[k], 0u) << name << ": no pixel of class " << k;
+    }
+    EXPECT_NE(test::read_text(data / "rgb.u8"), test::read_text(base / "rgb.u8")) << name;
+  }
+  EXPECT_EQ(default_dock.info().count, 6);
+}
+
 TEST_F(SegmentationCommands, EvalSegScoresTheOracleAsPerfect) {
   const fs::path data = dir_ / "val", out = dir_ / "eval";
   ASSERT_EQ(run(kSmall + "dataset --out " + data.string() + " --count 2 --split val"), 0) << log();
