@@ -146,6 +146,7 @@ class BiSeNet(nn.Module):
         self.head = Head(fused, 32, num_classes)
         self.aux16 = Head(fused, 32, num_classes)
         self.aux32 = Head(fused, 32, num_classes)
+        self.detach_aux = False
 
     def forward(self, x):
         """Normalised input -> logits at input size (and the two auxiliary logits in training)."""
@@ -156,6 +157,8 @@ class BiSeNet(nn.Module):
                                align_corners=False)
         if not self.training:
             return logits
+        if self.detach_aux:  # auxiliary heads learn without moving the features they read
+            c8, c16 = c8.detach(), c16.detach()
         a16 = F.interpolate(self.aux16(c8), size=(h, w), mode="bilinear", align_corners=False)
         a32 = F.interpolate(self.aux32(c16), size=(h, w), mode="bilinear", align_corners=False)
         return logits, a16, a32

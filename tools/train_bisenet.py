@@ -4,7 +4,7 @@
   /usr/bin/python3 tools/train_bisenet.py --train DATA/train [DATA/train2 ...] --val DATA/val \
       --out RUN [--epochs 12] [--batch 8] [--lr 0.004] [--threads 2] [--seed 0] [--resume] \
       [--init OTHER_RUN/best.pt | --init models/bisenet_shipyard.onnx] [--augment] \
-      [--crop-width 256]
+      [--crop-width 256] [--aux-warmup 300]
   /usr/bin/python3 tools/train_bisenet.py --export models/bisenet_shipyard.onnx --out RUN
 
 Training is seeded and resumable: RUN/checkpoint.pt (model, optimiser, schedule, RNG state,
@@ -18,7 +18,8 @@ fine-tuning on new data), or from an exported model's weights (MODEL.onnx, see
 onnx_import.py: the checkpoint of a shipped model need not be kept). --augment adds photometric augmentation on top of the renderer's
 domain randomisation (channel permutations, grey, haze veils, gain and contrast), drawn
 from (seed, epoch, position) so that a resumed epoch sees the same images; --crop-width
-trains on a random window of each image (drawn the same way), at full scale.
+trains on a random window of each image (drawn the same way), at full scale; --aux-warmup N
+trains only the auxiliary heads for the first N iterations (for an --init without them).
 
 Export (see onnx_export.py): opset 13, input 1x3x288x512 raw BGR 0-255, normalisation and
 softmax inside the graph, fp32 weights, Identity nodes on shared weights replaced by copies,
@@ -202,8 +203,11 @@ def train(args):
     net.train()
 
     def lr_at(it):  # linear warm-up, then poly decay (BiSeNet's schedule)
+        if it < args.aux_warmup:
+            return args.lr
+        it -= args.aux_warmup
         warm = min(1.0, (it + 1) / 200.0)
-        return args.lr * warm * (1.0 - it / max(total_iters, 1)) ** 0.9
+        return args.lr * warm * (1.0 - it / max(total_iters - args.aux_warmup, 1)) ** 0.9
 
     def checkpoint():
         save_atomically({"model": net.state_dict(), "optimizer": opt.state_dict(), "state": state,
@@ -237,12 +241,18 @@ def train(args):
                 x, y = torch.cat(xs), torch.cat(ys)
             for g in opt.param_groups:
                 g["lr"] = lr_at(state["iteration"])
+            # Auxiliary warm-up (--aux-warmup): heads that start from scratch beside trained
+            # features (an --init from an exported model, which has none) first learn alone,
+            # so that their large early gradients do not scramble the features.
+            warming = state["iteration"] < args.aux_warmup
+            net.detach_aux = warming
             logits, aux16, aux32 = net(normalise(x))
             loss_main = F.cross_entropy(logits, y, weight=weights)
-            loss = loss_main + F.cross_entropy(aux16, y, weight=weights) + F.cross_entropy(aux32, y, weight=weights)
+            loss_aux = F.cross_entropy(aux16, y, weight=weights) + F.cross_entropy(aux32, y, weight=weights)
+            loss = loss_aux if warming else loss_main + loss_aux
             opt.zero_grad(set_to_none=True)
             loss.backward()
-            opt.step()
+            opt.step()  # parameters without a gradient (the warm-up's frozen ones) stay put
             state["iteration"] += 1
             state["seconds"] += time.time() - t0
             if state["iteration"] % 10 == 0:
@@ -289,6 +299,8 @@ def main():
     p.add_argument("--resume", action="store_true")
     p.add_argument("--init", help="start from this checkpoint's (or exported .onnx model's) weights (fine-tuning)")
     p.add_argument("--augment", action="store_true", help="photometric augmentation")
+    p.add_argument("--aux-warmup", type=int, default=0,
+                   help="first train only the auxiliary heads for this many iterations")
     p.add_argument("--crop-width", type=int, default=0,
                    help="train on a random window of this width of each image (0: whole image)")
     p.add_argument("--export", help="write RUN/best.pt to this ONNX file and stop")
