@@ -15,9 +15,9 @@ RUN/train_log.csv has one line per logged iteration, RUN/val_log.csv one per epo
 best validation mIoU, which --export writes out. Several --train directories are trained
 on as one set. --init starts from another run's weights (a fresh optimiser and schedule:
 fine-tuning on new data), or from an exported model's weights (MODEL.onnx, see
-onnx_import.py: the checkpoint of a shipped model need not be kept). --augment adds photometric augmentation on top of the renderer's
-domain randomisation (channel permutations, grey, haze veils, gain and contrast), drawn
-from (seed, epoch, position) so that a resumed epoch sees the same images; --crop-width
+onnx_import.py: the checkpoint of a shipped model need not be kept). --augment adds
+photometric augmentation on top of the renderer's domain randomisation (channel
+permutations, grey, haze veils, gain and contrast), drawn from (seed, epoch, position) so that a resumed epoch sees the same images; --crop-width
 trains on a random window of each image (drawn the same way), at full scale; --aux-warmup N
 trains only the auxiliary heads for the first N iterations (for an --init without them).
 
