@@ -35,18 +35,15 @@ def _conv_module_path(node_name):
     parts = [p for p in node_name.split("/") if p]
     if len(parts) < 3 or parts[0] != "net" or not parts[-1].startswith("Conv"):
         raise ValueError("Conv node '%s' does not name a module of the network" % node_name)
-    # Each level names the module by its full dotted path relative to its parent's child
-    # list; the last level before the op is the conv module's own dotted name, and the levels
-    # above it that are not prefixes of it are the parents' attribute names.
+    # The levels are the attribute names down to a Sequential, then that Sequential's
+    # children named by their dotted path from it (['context', 'backbone', 'stem', 'stem.0',
+    # 'stem.0.0']): keep the attribute names above the first level the leaf extends.
     leaf = parts[-2]
     prefix = []
     for p in parts[1:-2]:
-        if not leaf.startswith(p + "."):
-            prefix.append(p)
-        else:
+        if leaf.startswith(p + "."):
             break
-    # Levels are e.g. ['context', 'backbone', 'stem', 'stem.0', 'stem.0.0']: the attribute
-    # names down to the first dotted level, then the dotted leaf holds the rest.
+        prefix.append(p)
     return ".".join(prefix + [leaf])
 
 
