@@ -63,19 +63,24 @@ class SpatialPath(nn.Sequential):
 
 
 class Backbone(nn.Module):
-    """Stride-4 stem, then one basic block per stage; returns the 1/16 and 1/32 features."""
+    """Stride-4 stem, then blocks[i] basic blocks per stage (1/8, 1/16, 1/32); returns the 1/16
+    and 1/32 features. A stage's blocks after its first sit in `stageN_more`, an empty (and
+    weightless) Sequential for one block, so models of one block per stage keep their names."""
 
-    def __init__(self, width=(16, 32, 48, 96, 192)):
+    def __init__(self, width=(16, 32, 48, 96, 192), blocks=(1, 1, 1)):
         super().__init__()
         self.stem = nn.Sequential(ConvBNReLU(3, width[0], 3, 2), ConvBNReLU(width[0], width[1], 3, 2))
         self.stage8 = BasicBlock(width[1], width[2], 2)
         self.stage16 = BasicBlock(width[2], width[3], 2)
         self.stage32 = BasicBlock(width[3], width[4], 2)
+        for name, c, n in (("stage8_more", width[2], blocks[0]), ("stage16_more", width[3], blocks[1]),
+                           ("stage32_more", width[4], blocks[2])):
+            setattr(self, name, nn.Sequential(*[BasicBlock(c, c, 1) for _ in range(n - 1)]))
 
     def forward(self, x):
-        x = self.stage8(self.stem(x))
-        f16 = self.stage16(x)
-        f32 = self.stage32(f16)
+        x = self.stage8_more(self.stage8(self.stem(x)))
+        f16 = self.stage16_more(self.stage16(x))
+        f32 = self.stage32_more(self.stage32(f16))
         return f16, f32
 
 
@@ -92,9 +97,9 @@ class AttentionRefinement(nn.Module):
 
 
 class ContextPath(nn.Module):
-    def __init__(self, width=(16, 32, 48, 96, 192), out=64):
+    def __init__(self, width=(16, 32, 48, 96, 192), out=64, blocks=(1, 1, 1)):
         super().__init__()
-        self.backbone = Backbone(width)
+        self.backbone = Backbone(width, blocks)
         self.arm16 = AttentionRefinement(width[3], out)
         self.arm32 = AttentionRefinement(width[4], out)
         self.global_context = ConvBNReLU(width[4], out, 1, 1)
@@ -137,11 +142,30 @@ class Head(nn.Sequential):
         super().__init__(ConvBNReLU(cin, mid, 3, 1), nn.Conv2d(mid, classes, 1))
 
 
+# Named sizes. "v1" is the shipped model's (1.04 M parameters). The others add capacity where
+# it costs little time: at 1/16 and 1/32 of 512 x 288 a block works on 32 x 18 and 16 x 9
+# pixels, while the full-resolution layers stay as they are. Parameters are bounded by the
+# 8 MB model file (2 M in fp32); latencies are measured with semex_bench_seg (MODEL_CARD.md).
+ARCHITECTURES = {
+    "v1": dict(spatial=(16, 32, 64), context=(16, 32, 48, 96, 192), fused=64, blocks=(1, 1, 1)),
+    "deep": dict(spatial=(16, 32, 64), context=(16, 32, 48, 128, 192), fused=64, blocks=(1, 2, 1)),
+    "deeper": dict(spatial=(16, 32, 64), context=(16, 32, 48, 128, 160), fused=64, blocks=(1, 2, 2)),
+}
+
+
+def build(arch, num_classes):
+    """The network of a named size (ARCHITECTURES)."""
+    if arch not in ARCHITECTURES:
+        raise ValueError("unknown architecture %r (known: %s)" % (arch, ", ".join(ARCHITECTURES)))
+    return BiSeNet(num_classes, **ARCHITECTURES[arch])
+
+
 class BiSeNet(nn.Module):
-    def __init__(self, num_classes, spatial=(16, 32, 64), context=(16, 32, 48, 96, 192), fused=64):
+    def __init__(self, num_classes, spatial=(16, 32, 64), context=(16, 32, 48, 96, 192), fused=64,
+                 blocks=(1, 1, 1)):
         super().__init__()
         self.spatial = SpatialPath(spatial, fused)
-        self.context = ContextPath(context, fused)
+        self.context = ContextPath(context, fused, blocks)
         self.ffm = FeatureFusion(2 * fused, fused)
         self.head = Head(fused, 32, num_classes)
         self.aux16 = Head(fused, 32, num_classes)

@@ -23,7 +23,7 @@ import onnx
 import torch
 from onnx import numpy_helper
 
-from bisenet import BGR_MEAN, BGR_STD, BiSeNet, DeployedBiSeNet
+from bisenet import BGR_MEAN, BGR_STD, DeployedBiSeNet, build
 
 INPUT_SHAPE = (1, 3, 288, 512)
 
@@ -73,10 +73,14 @@ def replace_identities(model):
     return before - len(keep)
 
 
+MAX_MODEL_BYTES = 8_000_000  # the bound on a shipped model
+
+
 def export(checkpoint_path, onnx_path):
     ckpt = torch.load(checkpoint_path, map_location="cpu")
     classes = ckpt["classes"]
-    net = BiSeNet(len(classes))
+    arch = ckpt.get("arch", "v1")
+    net = build(arch, len(classes))
     net.load_state_dict(ckpt["model"])
     deployed = DeployedBiSeNet(net).eval()
     dummy = torch.zeros(INPUT_SHAPE)
@@ -94,6 +98,11 @@ def export(checkpoint_path, onnx_path):
             raise RuntimeError("node %s (%s) would not import into OpenCV 4.6" % (node.name, node.op_type))
     onnx.checker.check_model(model)
     onnx.save(model, tmp)
+    if os.path.getsize(tmp) > MAX_MODEL_BYTES:
+        size = os.path.getsize(tmp)
+        os.remove(tmp)
+        raise RuntimeError("%s would be %.1f MB: models/ holds at most %.0f MB" %
+                           (onnx_path, size / 1e6, MAX_MODEL_BYTES / 1e6))
     os.replace(tmp, onnx_path)
 
     base = os.path.splitext(onnx_path)[0]
@@ -116,6 +125,7 @@ def export(checkpoint_path, onnx_path):
         "source_checkpoint": os.path.basename(checkpoint_path),
         "epoch": ckpt.get("epoch", ckpt.get("state", {}).get("epoch")),
         "validation": ckpt.get("val"),
+        "architecture": arch,
         "parameters": int(sum(p.numel() for p in net.parameters())),
     }
     for path, obj in ((base + ".json", sidecar), (base + ".reference.json", reference)):

@@ -27,7 +27,7 @@ import torch
 import torch.nn as nn
 from onnx import numpy_helper
 
-from bisenet import BiSeNet, DeployedBiSeNet, normalise
+from bisenet import DeployedBiSeNet, build, normalise
 
 
 def _conv_module_path(node_name):
@@ -35,16 +35,17 @@ def _conv_module_path(node_name):
     parts = [p for p in node_name.split("/") if p]
     if len(parts) < 3 or parts[0] != "net" or not parts[-1].startswith("Conv"):
         raise ValueError("Conv node '%s' does not name a module of the network" % node_name)
-    # The levels are the attribute names down to a Sequential, then that Sequential's
-    # children named by their dotted path from it (['context', 'backbone', 'stem', 'stem.0',
-    # 'stem.0.0']): keep the attribute names above the first level the leaf extends.
-    leaf = parts[-2]
-    prefix = []
-    for p in parts[1:-2]:
-        if leaf.startswith(p + "."):
-            break
-        prefix.append(p)
-    return ".".join(prefix + [leaf])
+    # Each level is an attribute name, except that a Sequential's children are named by their
+    # dotted path from it: ['context', 'backbone', 'stem', 'stem.0', 'stem.0.0'], or
+    # ['stage16_more', 'stage16_more.0', 'conv1', 'conv1.0'] for a block inside a Sequential.
+    # A level that extends the one before replaces it.
+    path = []
+    for p in parts[1:-1]:
+        if path and p.startswith(path[-1] + "."):
+            path[-1] = p
+        else:
+            path.append(p)
+    return ".".join(path)
 
 
 def _conv_batchnorm_pairs(net):
@@ -166,10 +167,17 @@ def check_against_reference(net, onnx_path, tolerance=1e-4):
     return worst
 
 
-def import_onnx(onnx_path, num_classes, calibration_images):
-    """A BiSeNet with the exported weights, BatchNorms recalibrated; checked against the
-    reference output written beside the model."""
-    net = BiSeNet(num_classes)
+def import_onnx(onnx_path, num_classes, calibration_images, arch="v1"):
+    """A BiSeNet of size `arch` with the exported weights, BatchNorms recalibrated; checked
+    against the reference output written beside the model. The sidecar (MODEL.json) names the
+    model's architecture (v1 when it does not); another `arch` is an error."""
+    sidecar_path = os.path.splitext(onnx_path)[0] + ".json"
+    if os.path.exists(sidecar_path):
+        with open(sidecar_path) as f:
+            exported = json.load(f).get("architecture", "v1")
+        if exported != arch:
+            raise ValueError("%s: architecture %s, not %s" % (onnx_path, exported, arch))
+    net = build(arch, num_classes)
     batchnorms = load_onnx_weights(net, onnx_path)
     exact = check_against_reference(net, onnx_path)
     recalibrate_batchnorms(net, batchnorms, calibration_images)

@@ -4,7 +4,7 @@
   /usr/bin/python3 tools/train_bisenet.py --train DATA/train [DATA/train2 ...] --val DATA/val \
       --out RUN [--epochs 12] [--batch 8] [--lr 0.004] [--threads 2] [--seed 0] [--resume] \
       [--init OTHER_RUN/best.pt | --init models/bisenet_shipyard.onnx] [--augment] \
-      [--crop-width 256] [--aux-warmup 300]
+      [--crop-width 256] [--aux-warmup 300] [--arch v1|deep|deeper]
   /usr/bin/python3 tools/train_bisenet.py --export models/bisenet_shipyard.onnx --out RUN
 
 Training is seeded and resumable: RUN/checkpoint.pt (model, optimiser, schedule, RNG state,
@@ -20,6 +20,8 @@ photometric augmentation on top of the renderer's domain randomisation (channel
 permutations, grey, haze veils, gain and contrast), drawn from (seed, epoch, position) so that a resumed epoch sees the same images; --crop-width
 trains on a random window of each image (drawn the same way), at full scale; --aux-warmup N
 trains only the auxiliary heads for the first N iterations (for an --init without them).
+--arch picks the network's size (bisenet.ARCHITECTURES; v1 is the shipped model's); it is kept
+in the checkpoints, and --resume, --init and --export use the checkpoint's.
 
 Export (see onnx_export.py): opset 13, input 1x3x288x512 raw BGR 0-255, normalisation and
 softmax inside the graph, fp32 weights, Identity nodes on shared weights replaced by copies,
@@ -40,7 +42,7 @@ import torch
 import torch.nn.functional as F
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from bisenet import BiSeNet, normalise  # noqa: E402
+from bisenet import ARCHITECTURES, build, normalise  # noqa: E402
 
 
 class RenderedSplit:
@@ -168,7 +170,7 @@ def train(args):
     weights = torch.tensor(np.clip(weights, 0.2, 5.0), dtype=torch.float32)
 
     torch.manual_seed(args.seed)
-    net = BiSeNet(k)
+    net = build(args.arch, k)
     opt = torch.optim.AdamW(net.parameters(), lr=args.lr, weight_decay=1e-4)
     iters_per_epoch = train_split.count // args.batch
     total_iters = iters_per_epoch * args.epochs
@@ -180,7 +182,7 @@ def train(args):
         # first training images (onnx_import.py).
         from onnx_import import import_onnx
         calibration, _ = train_split.batch(list(range(min(64, train_split.count))))
-        imported, report = import_onnx(args.init, k, calibration)
+        imported, report = import_onnx(args.init, k, calibration, args.arch)
         net.load_state_dict(imported.state_dict())
         print("initialised from %s (%d BatchNorms recalibrated on %d images; output against "
               "its reference: %.1e folded, %.1e recalibrated)" %
@@ -191,10 +193,14 @@ def train(args):
         if init.get("classes", train_split.classes) != train_split.classes:
             sys.exit("%s: classes %s differ from the training set's %s" %
                      (args.init, init.get("classes"), train_split.classes))
+        if init.get("arch", "v1") != args.arch:
+            sys.exit("%s: architecture %s, not --arch %s" % (args.init, init.get("arch", "v1"), args.arch))
         net.load_state_dict(init["model"])
         print("initialised from %s" % args.init, flush=True)
     if resuming:
         ckpt = torch.load(ckpt_path)
+        if ckpt.get("arch", "v1") != args.arch:
+            sys.exit("%s: architecture %s, not --arch %s" % (ckpt_path, ckpt.get("arch", "v1"), args.arch))
         net.load_state_dict(ckpt["model"])
         opt.load_state_dict(ckpt["optimizer"])
         state = ckpt["state"]
@@ -212,7 +218,7 @@ def train(args):
     def checkpoint():
         save_atomically({"model": net.state_dict(), "optimizer": opt.state_dict(), "state": state,
                          "torch_rng": torch.get_rng_state(), "classes": train_split.classes,
-                         "args": vars(args)}, ckpt_path)
+                         "arch": args.arch, "args": vars(args)}, ckpt_path)
 
     while state["epoch"] < args.epochs:
         # The epoch's order depends only on (seed, epoch), so a resumed epoch sees the same
@@ -276,6 +282,7 @@ def train(args):
         if m["miou"] > state["best_miou"]:
             state["best_miou"] = m["miou"]
             save_atomically({"model": net.state_dict(), "classes": train_split.classes, "val": m,
+                             "arch": args.arch,
                              "epoch": state["epoch"], "iteration": state["iteration"],
                              "train_seconds": state["seconds"], "args": vars(args)},
                             os.path.join(args.out, "best.pt"))
@@ -303,6 +310,7 @@ def main():
                    help="first train only the auxiliary heads for this many iterations")
     p.add_argument("--crop-width", type=int, default=0,
                    help="train on a random window of this width of each image (0: whole image)")
+    p.add_argument("--arch", default="v1", help="network size: %s" % ", ".join(ARCHITECTURES))
     p.add_argument("--export", help="write RUN/best.pt to this ONNX file and stop")
     p.add_argument("--export-from", default="best.pt", help="checkpoint in RUN to export")
     args = p.parse_args()
