@@ -21,7 +21,8 @@ permutations, grey, haze veils, gain and contrast), drawn from (seed, epoch, pos
 trains on a random window of each image (drawn the same way), at full scale; --aux-warmup N
 trains only the auxiliary heads for the first N iterations (for an --init without them).
 --arch picks the network's size (bisenet.ARCHITECTURES; v1 is the shipped model's); it is kept
-in the checkpoints, and --resume, --init and --export use the checkpoint's.
+in the checkpoints and the exported sidecar: --resume and --init refuse one of another size,
+--export builds the checkpoint's.
 
 Export (see onnx_export.py): opset 13, input 1x3x288x512 raw BGR 0-255, normalisation and
 softmax inside the graph, fp32 weights, Identity nodes on shared weights replaced by copies,
