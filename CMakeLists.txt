@@ -14,9 +14,9 @@ option(SEMEX_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(SEMEX_BUILD_BENCHMARKS "Build the profiling/ benchmarks" ON)
 set(SEMEX_SANITIZE "" CACHE STRING "Sanitizers to build with: '', 'address,undefined' or 'thread'")
 
-# Sanitizer builds: configure with -DCMAKE_BUILD_TYPE=Sanitize. -O1 compiles in about half the
-# time of -O2 under ASan+UBSan (their checks multiply what the optimiser has to chew on) and the
-# tests run nearly as fast; -g1 keeps the line tables the reports' stack traces need.
+# Sanitizer builds: configure with -DCMAKE_BUILD_TYPE=Sanitize. Under ASan+UBSan a file at
+# -O1 -g1 compiles in about half the time of -O2 -g (three files measured); -g1 keeps the line
+# tables the reports' stack traces need.
 set(CMAKE_CXX_FLAGS_SANITIZE "-O1 -g1 -DNDEBUG")
 if(SEMEX_SANITIZE)
   add_compile_options(-fsanitize=${SEMEX_SANITIZE} -fno-sanitize-recover=all -fno-omit-frame-pointer)
