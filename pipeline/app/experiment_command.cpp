@@ -20,6 +20,7 @@
 #include "pipeline/app/stop_signal.hpp"
 #include "semex/core/errors.hpp"
 #include "semex/core/number_text.hpp"
+#include "semex/core/text_trim.hpp"
 
 namespace semex::app {
 namespace {
@@ -27,18 +28,12 @@ namespace {
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 
-std::string_view trim(std::string_view s) {
-  while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
-  while (!s.empty() && (s.back() == ' ' || s.back() == '\t')) s.remove_suffix(1);
-  return s;
-}
-
 std::vector<std::string_view> split_commas(std::string_view list) {
   std::vector<std::string_view> items;
   std::size_t start = 0;
   while (true) {
     const std::size_t comma = list.find(',', start);
-    items.push_back(trim(list.substr(start, comma - start)));
+    items.push_back(trim_whitespace(list.substr(start, comma - start)));
     if (comma == std::string_view::npos) break;
     start = comma + 1;
   }
@@ -186,8 +181,8 @@ std::vector<std::uint64_t> parse_seed_spec(std::string_view spec) {
     if (dash == std::string_view::npos) {
       first = last = parse_seed(item, spec);
     } else {
-      first = parse_seed(trim(item.substr(0, dash)), spec);
-      last = parse_seed(trim(item.substr(dash + 1)), spec);
+      first = parse_seed(trim_whitespace(item.substr(0, dash)), spec);
+      last = parse_seed(trim_whitespace(item.substr(dash + 1)), spec);
       if (first > last) {
         throw UsageError("--seeds '" + std::string(spec) + "': range " + std::string(item) +
                          " runs backwards");

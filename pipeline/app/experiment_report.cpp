@@ -17,6 +17,7 @@
 #include "semex/core/atomic_file.hpp"
 #include "semex/core/errors.hpp"
 #include "semex/core/number_text.hpp"
+#include "semex/core/text_trim.hpp"
 #include "semex/io/line_plot.hpp"
 
 namespace semex::app {
@@ -28,20 +29,12 @@ using nlohmann::json;
 constexpr double kNan = std::numeric_limits<double>::quiet_NaN();
 constexpr std::string_view kSeedPrefix = "seed_";
 
-std::string_view trim(std::string_view s) {
-  while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
-  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r')) {
-    s.remove_suffix(1);
-  }
-  return s;
-}
-
 std::vector<std::string_view> split_fields(std::string_view line) {
   std::vector<std::string_view> fields;
   std::size_t start = 0;
   while (true) {
     const std::size_t comma = line.find(',', start);
-    fields.push_back(trim(line.substr(start, comma - start)));
+    fields.push_back(trim_whitespace(line.substr(start, comma - start)));
     if (comma == std::string_view::npos) break;
     start = comma + 1;
   }
@@ -225,7 +218,7 @@ MetricsTable read_metrics_csv(const fs::path& file) {
   std::vector<bool> numeric;
   while (std::getline(in, line)) {
     ++line_no;
-    const std::string_view content = trim(line);
+    const std::string_view content = trim_whitespace(line);
     if (line_no == 1) {
       for (std::string_view field : split_fields(content)) {
         const std::string name(field);

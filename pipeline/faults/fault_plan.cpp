@@ -5,17 +5,11 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "semex/core/text_trim.hpp"
 #include "semex/sim/depth_noise.hpp"
 
 namespace semex::pipeline {
 namespace {
-
-std::string_view trimmed(std::string_view s) {
-  const auto blank = [](char c) { return c == ' ' || c == '\t'; };
-  while (!s.empty() && blank(s.front())) s.remove_prefix(1);
-  while (!s.empty() && blank(s.back())) s.remove_suffix(1);
-  return s;
-}
 
 // Distinct streams for the schedule and for the faults' own draws on one frame.
 constexpr std::uint64_t kScheduleStream = 0x5C4ED01Eull;
@@ -34,7 +28,7 @@ void FaultOptions::validate() const {
 }
 
 std::vector<FaultKind> parse_fault_list(std::string_view list) {
-  const std::string_view all = trimmed(list);
+  const std::string_view all = trim_whitespace(list);
   if (all == "all") return {kAllFaultKinds.begin(), kAllFaultKinds.end()};
   if (all.empty()) {
     throw FaultListError("--faults: empty list (give 'all' or a comma list of " + fault_names() +
@@ -44,7 +38,7 @@ std::vector<FaultKind> parse_fault_list(std::string_view list) {
   std::size_t begin = 0;
   while (begin <= list.size()) {
     const std::size_t comma = std::min(list.find(',', begin), list.size());
-    const std::string_view word = trimmed(list.substr(begin, comma - begin));
+    const std::string_view word = trim_whitespace(list.substr(begin, comma - begin));
     if (word.empty()) {
       throw FaultListError("--faults '" + std::string(list) + "': empty item");
     }

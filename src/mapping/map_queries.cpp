@@ -8,8 +8,7 @@
 namespace semex {
 namespace {
 
-// OctoMap's key space: 16-bit keys, the map's centre at key 32768.
-constexpr int kTreeDepth = 16;
+// OctoMap's key space: 16-bit keys (kTreeDepth, voxel_key.hpp), the map's centre at key 32768.
 constexpr int kKeyCentre = 32768;
 constexpr int kKeyCount = 65536;
 

@@ -90,11 +90,11 @@ bool Bvh::intersect(int tri, const Eigen::Vector3f& o, const Eigen::Vector3f& d,
   return true;
 }
 
-std::optional<RayHit> Bvh::raycast(const Eigen::Vector3f& origin, const Eigen::Vector3f& dir,
-                                   float t_min, float t_max) const {
+std::optional<TriangleHit> Bvh::raycast(const Eigen::Vector3f& origin, const Eigen::Vector3f& dir,
+                                        float t_min, float t_max) const {
   if (nodes_.empty()) return std::nullopt;
   const Eigen::Vector3f inv_d = dir.cwiseInverse();
-  std::optional<RayHit> best;
+  std::optional<TriangleHit> best;
   int stack[2 * kMaxDepth + 4];
   int top = 0;
   stack[top++] = 0;
@@ -106,7 +106,7 @@ std::optional<RayHit> Bvh::raycast(const Eigen::Vector3f& origin, const Eigen::V
         float t = 0.0f;
         if (intersect(order_[i], origin, dir, t) && t > t_min && t <= t_max) {
           t_max = t;
-          best = RayHit{t, order_[i]};
+          best = TriangleHit{t, order_[i]};
         }
       }
     } else {
@@ -119,7 +119,7 @@ std::optional<RayHit> Bvh::raycast(const Eigen::Vector3f& origin, const Eigen::V
 }
 
 void Bvh::for_each_hit(const Eigen::Vector3f& origin, const Eigen::Vector3f& dir, float t_max,
-                       const std::function<void(const RayHit&)>& fn) const {
+                       const std::function<void(const TriangleHit&)>& fn) const {
   if (nodes_.empty()) return;
   const Eigen::Vector3f inv_d = dir.cwiseInverse();
   int stack[2 * kMaxDepth + 4];

@@ -27,7 +27,7 @@ constexpr auto kIgnoredStatements = std::to_array<std::string_view>(
 
 // A unit vector stays bit-identical through load_mesh(write_ply(...)): only normals that are
 // clearly not unit length get normalised.
-constexpr float kUnitTolerance = 1e-6F;
+constexpr float kObjUnitTolerance = 1e-6F;
 
 struct Corner {
   int vertex = 0;
@@ -214,7 +214,7 @@ class ObjParser {
       Eigen::Vector3f n = normals_[static_cast<std::size_t>(vertex_normal_[v])];
       const float squared = n.squaredNorm();
       if (!std::isfinite(squared) || squared == 0.0F) return;  // unusable: flat shading
-      if (std::abs(squared - 1.0F) > kUnitTolerance) n /= std::sqrt(squared);
+      if (std::abs(squared - 1.0F) > kObjUnitTolerance) n /= std::sqrt(squared);
       normals[v] = n;
     }
     mesh_.normals = std::move(normals);

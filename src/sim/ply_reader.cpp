@@ -646,7 +646,7 @@ class BodyReader {
 
 // A unit vector stays bit-identical through load_mesh(write_ply(...)): only normals that are
 // clearly not unit length get normalised.
-constexpr float kUnitTolerance = 1e-6F;
+constexpr float kPlyUnitTolerance = 1e-6F;
 
 // Normals are all-or-nothing: one unusable (zero, non-finite) normal on a vertex a triangle
 // uses means flat shading; on a vertex no triangle uses it is harmless and becomes zero.
@@ -665,7 +665,7 @@ void normalise_or_drop(TriangleMesh& mesh) {
         return;
       }
       n.setZero();
-    } else if (std::abs(squared - 1.0F) > kUnitTolerance) {
+    } else if (std::abs(squared - 1.0F) > kPlyUnitTolerance) {
       n /= std::sqrt(squared);
     }
   }

@@ -64,7 +64,7 @@ bool Scene::inside_object(const SceneObject& o, int index, const Eigen::Vector3f
       const Eigen::Vector3f dir = Eigen::Vector3f(0.0123f, 0.0071f, 1.0f).normalized();
       const float t_max = (o.bounds.max - o.bounds.min).norm() + 1.0f;
       int crossings = 0;
-      geometry_->bvh.for_each_hit(p, dir, t_max, [&](const RayHit& h) {
+      geometry_->bvh.for_each_hit(p, dir, t_max, [&](const TriangleHit& h) {
         if (geometry_->triangle_object[h.triangle] == index) ++crossings;
       });
       return (crossings % 2) == 1;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <numbers>
 #include <string>
 #include <utility>
 
@@ -12,13 +13,12 @@
 namespace semex {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kDegToRad = kPi / 180.0;
+constexpr double kDegToRad = std::numbers::pi / 180.0;
 
 // (-pi, pi]; std::remainder is exact, so wrapping never drifts an angle.
 double wrap_angle(double radians) {
-  double r = std::remainder(radians, 2.0 * kPi);
-  if (r <= -kPi) r += 2.0 * kPi;
+  double r = std::remainder(radians, 2.0 * std::numbers::pi);
+  if (r <= -std::numbers::pi) r += 2.0 * std::numbers::pi;
   return r;
 }
 

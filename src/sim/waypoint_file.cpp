@@ -4,6 +4,7 @@
 #include <charconv>
 #include <cmath>
 #include <fstream>
+#include <numbers>
 #include <optional>
 #include <sstream>
 #include <string>
@@ -12,22 +13,12 @@
 #include "semex/core/atomic_file.hpp"
 #include "semex/core/errors.hpp"
 #include "semex/core/number_text.hpp"
+#include "semex/core/text_trim.hpp"
 
 namespace semex {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 constexpr std::array<const char*, 4> kFieldNames = {"x", "y", "z", "yaw_deg"};
-
-bool is_space(char c) {
-  return c == ' ' || c == '\t' || c == '\r' || c == '\n' || c == '\v' || c == '\f';
-}
-
-std::string_view trim(std::string_view s) {
-  while (!s.empty() && is_space(s.front())) s.remove_prefix(1);
-  while (!s.empty() && is_space(s.back())) s.remove_suffix(1);
-  return s;
-}
 
 // Splits on commas when there is one (so an empty field between two commas is caught as
 // an error rather than silently skipped), else on runs of whitespace.
@@ -37,16 +28,16 @@ std::vector<std::string_view> split_fields(std::string_view text) {
     std::size_t start = 0;
     while (true) {
       const std::size_t comma = text.find(',', start);
-      fields.push_back(trim(text.substr(start, comma - start)));
+      fields.push_back(trim_whitespace(text.substr(start, comma - start)));
       if (comma == std::string_view::npos) break;
       start = comma + 1;
     }
   } else {
     std::size_t i = 0;
     while (i < text.size()) {
-      while (i < text.size() && is_space(text[i])) ++i;
+      while (i < text.size() && is_ascii_space(text[i])) ++i;
       const std::size_t start = i;
-      while (i < text.size() && !is_space(text[i])) ++i;
+      while (i < text.size() && !is_ascii_space(text[i])) ++i;
       if (i > start) fields.push_back(text.substr(start, i - start));
     }
   }
@@ -80,7 +71,7 @@ std::optional<std::string> parse_waypoint(std::string_view text, Waypoint& out) 
     }
   }
   out.position = Eigen::Vector3d(values[0], values[1], values[2]);
-  out.yaw = values[3] * kPi / 180.0;
+  out.yaw = values[3] * std::numbers::pi / 180.0;
   return std::nullopt;
 }
 
@@ -105,7 +96,7 @@ std::vector<Waypoint> read_waypoint_file(const std::filesystem::path& file) {
     if (const auto hash = text.find('#'); hash != std::string_view::npos) {
       text = text.substr(0, hash);
     }
-    text = trim(text);
+    text = trim_whitespace(text);
     if (text.empty()) continue;
     Waypoint w;
     if (auto error = parse_waypoint(text, w)) throw IoError(file, line_number, *error);
@@ -129,14 +120,15 @@ void write_waypoint_file(const std::filesystem::path& file,
   out << "# x y z yaw_deg (metres in the world frame, yaw about z in degrees)\n";
   for (const Waypoint& w : waypoints) {
     out << format_double(w.position.x()) << ' ' << format_double(w.position.y()) << ' '
-        << format_double(w.position.z()) << ' ' << format_double(w.yaw * 180.0 / kPi) << '\n';
+        << format_double(w.position.z()) << ' ' << format_double(w.yaw * 180.0 / std::numbers::pi)
+        << '\n';
   }
   write_file_atomically(file, out.str());
 }
 
 Waypoint parse_pose_argument(std::string_view text) {
   Waypoint w;
-  if (auto error = parse_waypoint(trim(text), w)) {
+  if (auto error = parse_waypoint(trim_whitespace(text), w)) {
     throw Error("pose '" + std::string(text) + "': " + *error + "; expected x,y,z,yaw_deg");
   }
   return w;

@@ -17,13 +17,14 @@ namespace {
 
 namespace fs = std::filesystem;
 
-const std::string kSmall = "--set camera.width=64 --set camera.height=36 ";
+const std::string kSmallSegFrame = "--set camera.width=64 --set camera.height=36 ";
 
 class SegmentationCommands : public test::CliTest {};
 
 TEST_F(SegmentationCommands, DatasetWritesACompleteReadableSplit) {
   const fs::path data = dir_ / "val";
-  ASSERT_EQ(run(kSmall + "dataset --out " + data.string() + " --count 3 --split val --png 1"), 0)
+  ASSERT_EQ(
+      run(kSmallSegFrame + "dataset --out " + data.string() + " --count 3 --split val --png 1"), 0)
       << log();
   const SegmentationDataset d(data);
   EXPECT_EQ(d.info().count, 3);
@@ -41,7 +42,8 @@ TEST_F(SegmentationCommands, DatasetWritesACompleteReadableSplit) {
 
 TEST_F(SegmentationCommands, TestSplitRendersTheSeparateTestScene) {
   const fs::path data = dir_ / "test";
-  ASSERT_EQ(run(kSmall + "dataset --out " + data.string() + " --count 1 --split test"), 0) << log();
+  ASSERT_EQ(run(kSmallSegFrame + "dataset --out " + data.string() + " --count 1 --split test"), 0)
+      << log();
   const auto j = nlohmann::json::parse(test::read_text(data / "dataset.json"));
   EXPECT_NE(j["scene"].get<std::string>().find("shipyard_test.yaml"), std::string::npos);
 }
@@ -51,13 +53,15 @@ TEST_F(SegmentationCommands, TestSplitRendersTheSeparateTestScene) {
 // default dock for the same seed.
 TEST_F(SegmentationCommands, TrainSplitRendersAnotherSceneWhenNamed) {
   const fs::path base = dir_ / "default";
-  ASSERT_EQ(run(kSmall + "dataset --out " + base.string() + " --count 6 --split train --seed 3"), 0)
+  ASSERT_EQ(
+      run(kSmallSegFrame + "dataset --out " + base.string() + " --count 6 --split train --seed 3"),
+      0)
       << log();
   const SegmentationDataset default_dock(base);
   for (const std::string name : {"dock_supply_vessel", "dock_bulk_carrier"}) {
     const fs::path data = dir_ / name;
     const std::string scene = SEMEX_SOURCE_DIR "/config/scenes/training/" + name + ".yaml";
-    ASSERT_EQ(run(kSmall + "dataset --out " + data.string() +
+    ASSERT_EQ(run(kSmallSegFrame + "dataset --out " + data.string() +
                   " --count 6 --split train --seed 3 --scene " + scene),
               0)
         << log();
@@ -74,9 +78,10 @@ TEST_F(SegmentationCommands, TrainSplitRendersAnotherSceneWhenNamed) {
 
 TEST_F(SegmentationCommands, EvalSegScoresTheOracleAsPerfect) {
   const fs::path data = dir_ / "val", out = dir_ / "eval";
-  ASSERT_EQ(run(kSmall + "dataset --out " + data.string() + " --count 2 --split val"), 0) << log();
-  ASSERT_EQ(run(kSmall + "--set segmentation.backend=oracle eval-seg --data " + data.string() +
-                " --out " + out.string() + " --examples 1"),
+  ASSERT_EQ(run(kSmallSegFrame + "dataset --out " + data.string() + " --count 2 --split val"), 0)
+      << log();
+  ASSERT_EQ(run(kSmallSegFrame + "--set segmentation.backend=oracle eval-seg --data " +
+                data.string() + " --out " + out.string() + " --examples 1"),
             0)
       << log();
   const auto j = nlohmann::json::parse(test::read_text(out / "seg_eval.json"));
@@ -96,7 +101,8 @@ TEST_F(SegmentationCommands, EvalSegScoresTheOracleAsPerfect) {
 
 TEST_F(SegmentationCommands, EvalSegRunsTheNetworkOnRenderedFramesOfAnotherSize) {
   const fs::path out = dir_ / "eval";
-  ASSERT_EQ(run(kSmall + "eval-seg --split test --count 2 --out " + out.string()), 0) << log();
+  ASSERT_EQ(run(kSmallSegFrame + "eval-seg --split test --count 2 --out " + out.string()), 0)
+      << log();
   const auto j = nlohmann::json::parse(test::read_text(out / "seg_eval.json"));
   EXPECT_EQ(j["backend"], "onnx");
   EXPECT_GE(j["overall_acc"].get<double>(), 0.0);

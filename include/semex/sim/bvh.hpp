@@ -31,7 +31,7 @@ struct Aabb {
   [[nodiscard]] bool valid() const { return (min.array() <= max.array()).all(); }
 };
 
-struct RayHit {
+struct TriangleHit {
   float t = 0.0f;     // distance along the (unit) direction
   int triangle = -1;  // index into the mesh's triangles
 };
@@ -47,12 +47,12 @@ class Bvh {
 
   // Closest hit along origin + t * dir, t in (t_min, t_max]; `dir` need not be unit, t is in
   // units of |dir|. Both faces of a triangle count.
-  [[nodiscard]] std::optional<RayHit> raycast(const Eigen::Vector3f& origin,
-                                              const Eigen::Vector3f& dir, float t_min,
-                                              float t_max) const;
+  [[nodiscard]] std::optional<TriangleHit> raycast(const Eigen::Vector3f& origin,
+                                                   const Eigen::Vector3f& dir, float t_min,
+                                                   float t_max) const;
   // Calls fn(hit) for every hit along the ray, in no particular order.
   void for_each_hit(const Eigen::Vector3f& origin, const Eigen::Vector3f& dir, float t_max,
-                    const std::function<void(const RayHit&)>& fn) const;
+                    const std::function<void(const TriangleHit&)>& fn) const;
   // Appends the triangles of every leaf whose box is not fully outside one of `planes`.
   void collect_in_frustum(const std::vector<Plane>& planes, std::vector<int>& out) const;
 

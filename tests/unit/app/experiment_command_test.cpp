@@ -22,8 +22,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string read(const fs::path& file) { return test::read_text(file); }
-
 std::vector<std::string> lines_of(const fs::path& file) {
   std::ifstream in(file);
   std::vector<std::string> lines;
@@ -174,9 +172,9 @@ TEST_F(ExperimentCommandTest, RunsEachSeedAsAChildAndWritesTheReport) {
           "--config", "my.yaml", "--set", "camera.hfov_deg=80", "--set", "planner.gain=semantic",
           "--set", "planner.class_weights=[0.1,0.1,0.6,0.1,0.1]", "run", "--mode", "sequential",
           "--seed", "1", "--iterations", "3", "--out", run1.string()}));
-  EXPECT_EQ(read(run1 / "log.txt"), "run finished\n");
+  EXPECT_EQ(test::read_text(run1 / "log.txt"), "run finished\n");
 
-  const std::string md = read(out_ / "experiment.md");
+  const std::string md = test::read_text(out_ / "experiment.md");
   // planning (it >= 1) is 100 + seed: 100 and 101 -> 100.5; mapping 150 + seed -> 150.5.
   EXPECT_NE(md.find("| semantic_vessel | 2 | 100.5 ± 0.7 | 150.5 ± 0.7 |"), std::string::npos)
       << md;
@@ -215,9 +213,10 @@ TEST_F(ExperimentCommandTest, FailuresAreReportedAndTheOtherRunsGoOn) {
   EXPECT_EQ(outcome.not_run, 1u);    // bircher seed 1: same configuration error
   EXPECT_TRUE(outcome.report_has_failures);
   EXPECT_FALSE(fs::exists(out_ / "runs/bircher/seed_1"));
-  EXPECT_NE(read(out_ / "runs/occupancy/seed_0/log.txt").find("exploded"), std::string::npos);
+  EXPECT_NE(test::read_text(out_ / "runs/occupancy/seed_0/log.txt").find("exploded"),
+            std::string::npos);
 
-  const std::string md = read(out_ / "experiment.md");
+  const std::string md = test::read_text(out_ / "experiment.md");
   const fs::path log = out_ / "runs/occupancy/seed_1/log.txt";
   EXPECT_NE(md.find("occupancy seed 1"), std::string::npos) << md;
   EXPECT_NE(md.find("failed: exit status 1; log: " + log.string()), std::string::npos) << md;
@@ -242,7 +241,7 @@ TEST_F(ExperimentCommandTest, AStopWritesTheReportOfWhatIsComplete) {
   EXPECT_EQ(outcome.not_run, 3u);
   EXPECT_FALSE(outcome.report_has_failures);
   EXPECT_FALSE(fs::exists(out_ / "runs/semantic_prior/seed_0"));
-  const std::string md = read(out_ / "experiment.md");
+  const std::string md = test::read_text(out_ / "experiment.md");
   EXPECT_NE(md.find("| semantic_prior | 1 | 20.0 | 30.0 |"), std::string::npos) << md;
 }
 
@@ -288,14 +287,14 @@ TEST_F(ExperimentCliTest, MergeCombinesRunsFromSeveralDirectories) {
                 " --input " + (dir_ / "c").string()),
             0)
       << log();
-  const std::string md = read(out / "experiment.md");
+  const std::string md = test::read_text(out / "experiment.md");
   EXPECT_NE(md.find("| bircher | 2 | 20.0 ± 0.0 | 30.0 ± 0.0 |"), std::string::npos) << md;
   EXPECT_NE(md.find("| occupancy | 1 |"), std::string::npos) << md;
   EXPECT_TRUE(fs::is_regular_file(out / "timing.csv"));
 
   test::write_run(temp_, "c", "occupancy", 1, "iteration\n0\n", test::summary_json(0.9, 0.5));
   EXPECT_EQ(run("experiment merge --out " + out.string() + " --input " + (dir_ / "c").string()), 1);
-  EXPECT_NE(read(out / "experiment.md").find("unreadable"), std::string::npos);
+  EXPECT_NE(test::read_text(out / "experiment.md").find("unreadable"), std::string::npos);
   EXPECT_EQ(run("experiment merge --out " + out.string() + " --input " + (dir_ / "nope").string()),
             2);
 }

@@ -31,8 +31,6 @@ using test::write_run;
 
 constexpr double kNan = std::numeric_limits<double>::quiet_NaN();
 
-std::string read(const fs::path& file) { return test::read_text(file); }
-
 // Method "A", seed 0: 4 rows, reaches 95 % of the vessel at iteration 2.
 //   planning (it >= 1) 100, 110, 120 -> 110; mapping 150, 160, 170 -> 160; gain 4, 2, 0 -> 2;
 //   occupied_total (all rows) 10, 20, 30, 40 -> 25; occupied_vessel 1, 2, 3, 4 -> 2.5.
@@ -291,27 +289,27 @@ TEST_F(ExperimentReportTest, WritesMarkdownTablesAndPlots) {
         "coverage_vessel.png", "coverage_total.png", "entropy.png"}) {
     EXPECT_TRUE(fs::is_regular_file(out / name)) << name;
   }
-  const std::string md = read(out / "experiment.md");
+  const std::string md = test::read_text(out / "experiment.md");
   EXPECT_NE(md.find("| A | 2 | 125.0 ± 21.2 | 175.0 ± 21.2 |"), std::string::npos) << md;
   EXPECT_NE(md.find("| B | 1 | 10.0 | 20.0 |"), std::string::npos) << md;
   EXPECT_NE(md.find("170.2 ms"), std::string::npos);
   EXPECT_NE(md.find("101.5 ms"), std::string::npos);
   EXPECT_NE(md.find("| A | 2 | 1 / 2 | 2.0 | 0.970 |"), std::string::npos) << md;
-  const std::string timing = read(out / "timing.csv");
+  const std::string timing = test::read_text(out / "timing.csv");
   EXPECT_EQ(timing.substr(0, timing.find('\n')),
             "method,runs,planning_ms_mean,planning_ms_std,mapping_ms_mean,mapping_ms_std");
   EXPECT_NE(timing.find("\nA,2,125,21.21320343559"), std::string::npos) << timing;
   EXPECT_NE(timing.find("\nB,1,10,nan,20,nan"), std::string::npos) << timing;
-  const std::string curves = read(out / "curves.csv");
+  const std::string curves = test::read_text(out / "curves.csv");
   EXPECT_NE(curves.find("\nA,coverage_vessel,1,2,0.45,0.4,0.5\n"), std::string::npos) << curves;
-  const std::string runs = read(out / "runs.csv");
+  const std::string runs = test::read_text(out / "runs.csv");
   EXPECT_NE(runs.find("\nA,1,stuck,2,12.5,140,190,6,10,"), std::string::npos) << runs;
 }
 
 TEST_F(ExperimentReportTest, EmptyExperimentStillWritesAReport) {
   const fs::path out = temp_.path() / "empty";
   write_experiment_report(out, collect_experiment({out}, {}));
-  EXPECT_NE(read(out / "experiment.md").find("No complete runs"), std::string::npos);
+  EXPECT_NE(test::read_text(out / "experiment.md").find("No complete runs"), std::string::npos);
   EXPECT_TRUE(fs::is_regular_file(out / "coverage_total.png"));
   EXPECT_TRUE(fs::is_regular_file(out / "entropy.png"));
 }

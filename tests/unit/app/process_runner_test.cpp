@@ -24,8 +24,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string read(const fs::path& file) { return test::read_text(file); }
-
 class ProcessRunnerTest : public ::testing::Test {
  protected:
   [[nodiscard]] ChildSpec shell(const std::string& script,
@@ -41,7 +39,7 @@ TEST_F(ProcessRunnerTest, ReportsTheExitStatusAndLogsStdoutAndStderr) {
   EXPECT_EQ(status.exit_code, 3);
   EXPECT_FALSE(status.success());
   EXPECT_EQ(status.describe(), "exit status 3");
-  const std::string log = read(temp_.path() / "log.txt");
+  const std::string log = test::read_text(temp_.path() / "log.txt");
   EXPECT_NE(log.find("to-stdout"), std::string::npos) << log;
   EXPECT_NE(log.find("to-stderr"), std::string::npos) << log;
   EXPECT_EQ(child.poll()->exit_code, 3);  // reaped once, remembered
@@ -57,7 +55,7 @@ TEST_F(ProcessRunnerTest, ReportsDeathBySignal) {
 TEST_F(ProcessRunnerTest, ChildReadsEndOfFileFromStdin) {
   ChildProcess child = ChildProcess::spawn(shell("if read line; then echo got; else echo eof; fi"));
   EXPECT_TRUE(child.wait().success());
-  EXPECT_EQ(read(temp_.path() / "log.txt"), "eof\n");
+  EXPECT_EQ(test::read_text(temp_.path() / "log.txt"), "eof\n");
 }
 
 TEST_F(ProcessRunnerTest, AProgramThatDoesNotExistIsAStartError) {
@@ -116,7 +114,7 @@ TEST_F(ProcessRunnerTest, PoolRunsChildrenConcurrently) {
   ASSERT_TRUE(results[0] && results[1]);
   EXPECT_TRUE(results[0]->success());
   EXPECT_TRUE(results[1]->success());
-  EXPECT_EQ(read(temp_.path() / "reader.txt"), "hello\n");
+  EXPECT_EQ(test::read_text(temp_.path() / "reader.txt"), "hello\n");
 }
 
 TEST_F(ProcessRunnerTest, StopForwardsTheSignalAndStartsNothingMore) {

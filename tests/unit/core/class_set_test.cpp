@@ -17,12 +17,12 @@ namespace {
 
 using test::throws_config_error;
 
-ClassSet load(const std::string& yaml) {
+ClassSet load_classes(const std::string& yaml) {
   return ClassSet::from_config(ConfigDocument::from_string(yaml, "classes.yaml").reader());
 }
 
 TEST(ClassSetTest, FromConfigReadsIdsNamesAndColours) {
-  const ClassSet set = load(
+  const ClassSet set = load_classes(
       "classes:\n"
       "  - {id: 0, name: sky, colour: [135, 206, 235]}\n"
       "  - {id: 1, name: floor, colour: [128, 128, 128]}\n"
@@ -37,78 +37,91 @@ TEST(ClassSetTest, FromConfigReadsIdsNamesAndColours) {
 }
 
 TEST(ClassSetTest, MissingColourIsGrey) {
-  const ClassSet set = load("classes: [{id: 0, name: a}, {id: 1, name: b}]\n");
+  const ClassSet set = load_classes("classes: [{id: 0, name: a}, {id: 1, name: b}]\n");
   EXPECT_EQ(set.at(1).colour_bgr, cv::Vec3b(128, 128, 128));
 }
 
 TEST(ClassSetTest, IdsOutOfOrderAreRejected) {
   EXPECT_TRUE(throws_config_error(
-      [] { (void)load("classes: [{id: 0, name: a}, {id: 2, name: b}, {id: 1, name: c}]\n"); },
+      [] {
+        (void)load_classes("classes: [{id: 0, name: a}, {id: 2, name: b}, {id: 1, name: c}]\n");
+      },
       {"classes.yaml: classes: ", "ids must be 0, 1, 2, ... in order", "entry 1 has id 2"}));
 }
 
 TEST(ClassSetTest, IdsNotStartingAtZeroAreRejected) {
-  EXPECT_TRUE(
-      throws_config_error([] { (void)load("classes: [{id: 1, name: a}, {id: 2, name: b}]\n"); },
-                          {"classes.yaml: classes: ", "entry 0 has id 1"}));
+  EXPECT_TRUE(throws_config_error(
+      [] { (void)load_classes("classes: [{id: 1, name: a}, {id: 2, name: b}]\n"); },
+      {"classes.yaml: classes: ", "entry 0 has id 1"}));
 }
 
 TEST(ClassSetTest, DuplicateNamesAreRejected) {
   EXPECT_TRUE(throws_config_error(
       [] {
-        (void)load("classes: [{id: 0, name: sky}, {id: 1, name: vessel}, {id: 2, name: sky}]\n");
+        (void)load_classes(
+            "classes: [{id: 0, name: sky}, {id: 1, name: vessel}, {id: 2, name: sky}]\n");
       },
       {"classes.yaml: classes: ", "duplicate class name 'sky'"}));
 }
 
 TEST(ClassSetTest, EmptyNameIsRejected) {
-  EXPECT_TRUE(
-      throws_config_error([] { (void)load("classes: [{id: 0, name: a}, {id: 1, name: ''}]\n"); },
-                          {"classes.yaml: classes: ", "needs a name"}));
+  EXPECT_TRUE(throws_config_error(
+      [] { (void)load_classes("classes: [{id: 0, name: a}, {id: 1, name: ''}]\n"); },
+      {"classes.yaml: classes: ", "needs a name"}));
 }
 
 TEST(ClassSetTest, ColourComponentAbove255NamesItemKeyPath) {
   EXPECT_TRUE(throws_config_error(
-      [] { (void)load("classes: [{id: 0, name: a}, {id: 1, name: b, colour: [10, 256, 0]}]\n"); },
+      [] {
+        (void)load_classes("classes: [{id: 0, name: a}, {id: 1, name: b, colour: [10, 256, 0]}]\n");
+      },
       {"classes.yaml: classes.1.colour: ", "[0, 255]"}));
 }
 
 TEST(ClassSetTest, NegativeColourComponentNamesItemKeyPath) {
   EXPECT_TRUE(throws_config_error(
-      [] { (void)load("classes: [{id: 0, name: a, colour: [-1, 0, 0]}, {id: 1, name: b}]\n"); },
+      [] {
+        (void)load_classes("classes: [{id: 0, name: a, colour: [-1, 0, 0]}, {id: 1, name: b}]\n");
+      },
       {"classes.yaml: classes.0.colour: ", "[0, 255]"}));
 }
 
 TEST(ClassSetTest, ColourWithTwoComponentsNamesItemKeyPath) {
   EXPECT_TRUE(throws_config_error(
-      [] { (void)load("classes: [{id: 0, name: a, colour: [1, 2]}, {id: 1, name: b}]\n"); },
+      [] { (void)load_classes("classes: [{id: 0, name: a, colour: [1, 2]}, {id: 1, name: b}]\n"); },
       {"classes.yaml: classes.0.colour: ", "[r, g, b]"}));
 }
 
 TEST(ClassSetTest, FractionalColourComponentNamesItsIndex) {
   EXPECT_TRUE(throws_config_error(
-      [] { (void)load("classes: [{id: 0, name: a, colour: [1, 2.5, 3]}, {id: 1, name: b}]\n"); },
+      [] {
+        (void)load_classes("classes: [{id: 0, name: a, colour: [1, 2.5, 3]}, {id: 1, name: b}]\n");
+      },
       {"classes.yaml: classes.0.colour.1: expected an integer"}));
 }
 
 TEST(ClassSetTest, MissingIdNamesItemKeyPath) {
-  EXPECT_TRUE(throws_config_error([] { (void)load("classes: [{name: a}, {id: 1, name: b}]\n"); },
-                                  {"classes.yaml: classes.0.id: required key is missing"}));
+  EXPECT_TRUE(
+      throws_config_error([] { (void)load_classes("classes: [{name: a}, {id: 1, name: b}]\n"); },
+                          {"classes.yaml: classes.0.id: required key is missing"}));
 }
 
 TEST(ClassSetTest, MissingNameNamesItemKeyPath) {
-  EXPECT_TRUE(throws_config_error([] { (void)load("classes: [{id: 0, name: a}, {id: 1}]\n"); },
-                                  {"classes.yaml: classes.1.name: required key is missing"}));
+  EXPECT_TRUE(
+      throws_config_error([] { (void)load_classes("classes: [{id: 0, name: a}, {id: 1}]\n"); },
+                          {"classes.yaml: classes.1.name: required key is missing"}));
 }
 
 TEST(ClassSetTest, UnknownKeyInAClassNamesItemKeyPath) {
   EXPECT_TRUE(throws_config_error(
-      [] { (void)load("classes: [{id: 0, name: a}, {id: 1, name: b, color: [1, 2, 3]}]\n"); },
+      [] {
+        (void)load_classes("classes: [{id: 0, name: a}, {id: 1, name: b, color: [1, 2, 3]}]\n");
+      },
       {"classes.yaml: classes.1.color: unknown key"}));
 }
 
 TEST(ClassSetTest, TooFewClassesAreRejected) {
-  EXPECT_TRUE(throws_config_error([] { (void)load("classes: [{id: 0, name: sky}]\n"); },
+  EXPECT_TRUE(throws_config_error([] { (void)load_classes("classes: [{id: 0, name: sky}]\n"); },
                                   {"classes.yaml: classes: ", "between 2 and 16", "got 1"}));
 }
 
@@ -117,12 +130,12 @@ TEST(ClassSetTest, TooManyClassesAreRejected) {
   for (int i = 0; i < 17; ++i) {
     yaml += "  - {id: " + std::to_string(i) + ", name: c" + std::to_string(i) + "}\n";
   }
-  EXPECT_TRUE(throws_config_error([&] { (void)load(yaml); },
+  EXPECT_TRUE(throws_config_error([&] { (void)load_classes(yaml); },
                                   {"classes.yaml: classes: ", "between 2 and 16", "got 17"}));
 }
 
 TEST(ClassSetTest, ClassesThatAreNotAListNameTheKey) {
-  EXPECT_TRUE(throws_config_error([] { (void)load("classes: {sky: 0}\n"); },
+  EXPECT_TRUE(throws_config_error([] { (void)load_classes("classes: {sky: 0}\n"); },
                                   {"classes.yaml: classes: expected a list"}));
 }
 
@@ -144,7 +157,7 @@ TEST(ClassSetTest, FindReturnsTheIdOfAName) {
 }
 
 TEST(ClassSetTest, ColouriseMapsIdsToClassColours) {
-  const ClassSet set = load(
+  const ClassSet set = load_classes(
       "classes:\n"
       "  - {id: 0, name: a, colour: [255, 0, 0]}\n"
       "  - {id: 1, name: b, colour: [0, 255, 0]}\n"

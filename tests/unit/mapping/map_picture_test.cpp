@@ -23,7 +23,7 @@ using test::log_of;
 namespace fs = std::filesystem;
 
 // RGB; in the BGR images: class 1 = (50, 100, 200), class 2 = (128, 255, 0).
-const ClassColours kColours = {{10, 20, 30}, {200, 100, 50}, {0, 255, 128}};
+const ClassColours kPictureColours = {{10, 20, 30}, {200, 100, 50}, {0, 255, 128}};
 const cv::Vec3b kBackground{224, 224, 224};  // the views' default
 
 // An occupied voxel at (x, y, z) of class `cls` (K = 3), or free when !occupied.
@@ -60,7 +60,8 @@ class MapTopViewTest : public ::testing::Test {
 };
 
 TEST_F(MapTopViewTest, ShowsHighestOccupiedVoxelPerColumnDarkenedByHeight) {
-  const cv::Mat top = render_top_view(tree_, kColours, workspace_, {.metres_per_pixel = 0.1});
+  const cv::Mat top =
+      render_top_view(tree_, kPictureColours, workspace_, {.metres_per_pixel = 0.1});
   ASSERT_EQ(top.type(), CV_8UC3);
   ASSERT_EQ(top.size(), cv::Size(10, 10));
   // (0.05, 0.05): column 0, row 9 (image up = +y). Shade 0.4 + 0.6 * 0.1 = 0.46 of class 1.
@@ -75,7 +76,7 @@ TEST_F(MapTopViewTest, ShowsHighestOccupiedVoxelPerColumnDarkenedByHeight) {
 
 TEST_F(MapTopViewTest, WidthSetsTheGroundSampling) {
   // 20 pixels over 1 m: 0.05 m per pixel, a voxel covers 2 x 2 pixels.
-  const cv::Mat top = render_top_view(tree_, kColours, workspace_, {.width = 20});
+  const cv::Mat top = render_top_view(tree_, kPictureColours, workspace_, {.width = 20});
   ASSERT_EQ(top.size(), cv::Size(20, 20));
   for (const cv::Point p :
        {cv::Point(0, 18), cv::Point(1, 18), cv::Point(0, 19), cv::Point(1, 19)}) {
@@ -88,7 +89,8 @@ TEST_F(MapTopViewTest, WidthSetsTheGroundSampling) {
 
 TEST_F(MapTopViewTest, VoxelSmallerThanAPixelMarksThePixelOfItsCentre) {
   // 0.25 m pixels: no pixel centre lies inside a 0.1 m voxel.
-  const cv::Mat top = render_top_view(tree_, kColours, workspace_, {.metres_per_pixel = 0.25});
+  const cv::Mat top =
+      render_top_view(tree_, kPictureColours, workspace_, {.metres_per_pixel = 0.25});
   ASSERT_EQ(top.size(), cv::Size(4, 4));
   EXPECT_EQ(top.at<cv::Vec3b>(3, 0), cv::Vec3b(23, 46, 92));   // (0.05, 0.05)
   EXPECT_EQ(top.at<cv::Vec3b>(1, 2), cv::Vec3b(120, 240, 0));  // (0.55, 0.55)
@@ -96,13 +98,16 @@ TEST_F(MapTopViewTest, VoxelSmallerThanAPixelMarksThePixelOfItsCentre) {
 }
 
 TEST_F(MapTopViewTest, RejectsBadViews) {
-  EXPECT_THROW((void)render_top_view(tree_, kColours, workspace_, {.metres_per_pixel = -1.0}),
+  EXPECT_THROW(
+      (void)render_top_view(tree_, kPictureColours, workspace_, {.metres_per_pixel = -1.0}),
+      InvalidField);
+  EXPECT_THROW((void)render_top_view(tree_, kPictureColours, workspace_, {.width = 0}),
                InvalidField);
-  EXPECT_THROW((void)render_top_view(tree_, kColours, workspace_, {.width = 0}), InvalidField);
   const Eigen::AlignedBox3f inverted(Eigen::Vector3f(1, 0, 0), Eigen::Vector3f(0, 1, 1));
-  EXPECT_THROW((void)render_top_view(tree_, kColours, inverted), std::invalid_argument);
-  EXPECT_THROW((void)render_top_view(tree_, kColours, workspace_, {.metres_per_pixel = 1e-6}),
-               std::invalid_argument);  // a million pixels a side
+  EXPECT_THROW((void)render_top_view(tree_, kPictureColours, inverted), std::invalid_argument);
+  EXPECT_THROW(
+      (void)render_top_view(tree_, kPictureColours, workspace_, {.metres_per_pixel = 1e-6}),
+      std::invalid_argument);  // a million pixels a side
 }
 
 // -- perspective ------------------------------------------------------------------------------
@@ -132,8 +137,8 @@ TEST(MapPerspectiveTest, CubeFacingTheCameraLandsAtTheImageCentre) {
   // away. focal = 24 / tan(20 deg) = 65.94 px; the face's half width 0.05 m spans
   // 65.94 * 0.05 / 0.45 = 7.33 px around the centre (32, 24): pixel centres 25.5 .. 38.5
   // (columns 25..38) and rows 17..30.
-  const cv::Mat img =
-      render_perspective(tree, kColours, small_view({0.05f, -0.45f, 0.05f}, {0.05f, 0.05f, 0.05f}));
+  const cv::Mat img = render_perspective(tree, kPictureColours,
+                                         small_view({0.05f, -0.45f, 0.05f}, {0.05f, 0.05f, 0.05f}));
   ASSERT_EQ(img.type(), CV_8UC3);
   ASSERT_EQ(img.size(), cv::Size(64, 48));
   const cv::Vec3b face = shade(kClass2, kFaceShade[3]);  // -y face: (79, 158, 0)
@@ -157,8 +162,8 @@ TEST(MapPerspectiveTest, ObliqueViewShowsThreeFacesInDistinctShades) {
   const Eigen::Vector3f c(0.05f, 0.05f, 0.05f);
   // From (+x, -y, +z): the +x, -y and +z faces face the eye. The line of sight to the centre
   // has its largest component along z, so it enters through the top face.
-  const cv::Mat img =
-      render_perspective(tree, kColours, small_view(c + Eigen::Vector3f(0.3f, -0.36f, 0.45f), c));
+  const cv::Mat img = render_perspective(tree, kPictureColours,
+                                         small_view(c + Eigen::Vector3f(0.3f, -0.36f, 0.45f), c));
   EXPECT_EQ(img.at<cv::Vec3b>(24, 32), shade(kClass2, kFaceShade[4]));
   EXPECT_GT(count_colour(img, shade(kClass2, kFaceShade[0])), 0);  // +x
   EXPECT_GT(count_colour(img, shade(kClass2, kFaceShade[3])), 0);  // -y
@@ -175,11 +180,11 @@ TEST(MapPerspectiveTest, NearerCubeHidesTheFartherOneWhateverTheDrawOrder) {
   add_voxel(tree, 0.05, 0.55, 0.05, 2);
   const Eigen::Vector3f a(0.05f, 0.05f, 0.05f), b(0.05f, 0.55f, 0.05f);
   const cv::Mat from_a_side =
-      render_perspective(tree, kColours, small_view({0.05f, -0.45f, 0.05f}, b));
+      render_perspective(tree, kPictureColours, small_view({0.05f, -0.45f, 0.05f}, b));
   EXPECT_EQ(from_a_side.at<cv::Vec3b>(24, 32), shade(kClass1, kFaceShade[3]));
   EXPECT_EQ(count_colour(from_a_side, shade(kClass2, kFaceShade[3])), 0);
   const cv::Mat from_b_side =
-      render_perspective(tree, kColours, small_view({0.05f, 1.05f, 0.05f}, a));
+      render_perspective(tree, kPictureColours, small_view({0.05f, 1.05f, 0.05f}, a));
   EXPECT_EQ(from_b_side.at<cv::Vec3b>(24, 32), shade(kClass2, kFaceShade[2]));
   EXPECT_EQ(count_colour(from_b_side, shade(kClass1, kFaceShade[2])), 0);
 }
@@ -188,7 +193,8 @@ TEST(MapPerspectiveTest, ClipsGeometryBehindTheCamera) {
   SemanticOcTree tree(0.1, 3);
   // A row of voxels at x in [0.2, 0.3) from y = -1 to 1, passing beside and behind the eye.
   for (int i = 0; i < 20; ++i) add_voxel(tree, 0.25, -0.95 + 0.1 * i, 0.05, i % 2 + 1);
-  const cv::Mat img = render_perspective(tree, kColours, small_view({0, 0, 0.05f}, {0, 1, 0.05f}));
+  const cv::Mat img =
+      render_perspective(tree, kPictureColours, small_view({0, 0, 0.05f}, {0, 1, 0.05f}));
   // Everything ahead lies right of the optical axis; geometry behind the camera, if it were
   // projected without clipping, would land mirrored on the left.
   EXPECT_EQ(count_colour(img(cv::Rect(0, 0, 32, 48)), kBackground), 32 * 48);
@@ -197,8 +203,8 @@ TEST(MapPerspectiveTest, ClipsGeometryBehindTheCamera) {
   // Looking away from a cube: nothing drawn.
   SemanticOcTree behind(0.1, 3);
   add_voxel(behind, 0.05, 0.05, 0.05, 2);
-  const cv::Mat away =
-      render_perspective(behind, kColours, small_view({0.05f, 0.5f, 0.05f}, {0.05f, 1.5f, 0.05f}));
+  const cv::Mat away = render_perspective(behind, kPictureColours,
+                                          small_view({0.05f, 0.5f, 0.05f}, {0.05f, 1.5f, 0.05f}));
   EXPECT_EQ(count_colour(away, kBackground), 64 * 48);
 }
 
@@ -207,18 +213,18 @@ TEST(MapPerspectiveTest, BoundsLimitTheDrawnVoxels) {
   add_voxel(tree, 0.05, 0.05, 0.05, 2);
   PerspectiveView v = small_view({0.05f, -0.45f, 0.05f}, {0.05f, 0.05f, 0.05f});
   v.bounds = Eigen::AlignedBox3f(Eigen::Vector3f(1, 1, 1), Eigen::Vector3f(2, 2, 2));
-  EXPECT_EQ(count_colour(render_perspective(tree, kColours, v), kBackground), 64 * 48);
+  EXPECT_EQ(count_colour(render_perspective(tree, kPictureColours, v), kBackground), 64 * 48);
 }
 
 TEST(MapPerspectiveTest, RejectsDegenerateCameras) {
   const SemanticOcTree tree(0.1, 3);
-  EXPECT_THROW((void)render_perspective(tree, kColours, small_view({1, 1, 1}, {1, 1, 1})),
+  EXPECT_THROW((void)render_perspective(tree, kPictureColours, small_view({1, 1, 1}, {1, 1, 1})),
                InvalidField);
-  EXPECT_THROW((void)render_perspective(tree, kColours, small_view({0, 0, 5}, {0, 0, 0})),
+  EXPECT_THROW((void)render_perspective(tree, kPictureColours, small_view({0, 0, 5}, {0, 0, 0})),
                InvalidField);  // looking straight down with up = +z
   PerspectiveView v = small_view({0, -1, 0}, {0, 0, 0});
   v.width = 0;
-  EXPECT_THROW((void)render_perspective(tree, kColours, v), InvalidField);
+  EXPECT_THROW((void)render_perspective(tree, kPictureColours, v), InvalidField);
 }
 
 // -- files ------------------------------------------------------------------------------------
@@ -229,7 +235,7 @@ TEST(MapPicturesTest, WritesBothPicturesAtomically) {
   add_voxel(tree, 0.55, 0.55, 0.25, 2);
   const Eigen::AlignedBox3f workspace(Eigen::Vector3f(0, 0, 0), Eigen::Vector3f(1, 2, 1));
   const fs::path dir = temp.path() / "pictures";
-  write_map_pictures(tree, kColours, workspace, dir);
+  write_map_pictures(tree, kPictureColours, workspace, dir);
   const cv::Mat perspective = cv::imread((dir / "map_perspective.png").string());
   const cv::Mat top = cv::imread((dir / "map_top.png").string());
   EXPECT_EQ(perspective.size(), cv::Size(1024, 768));
@@ -242,7 +248,7 @@ TEST(MapPicturesTest, WritesBothPicturesAtomically) {
   // A directory that cannot be created: IoError naming it.
   const fs::path blocked = temp.write("a_file", "x") / "pictures";
   try {
-    write_map_pictures(tree, kColours, workspace, blocked);
+    write_map_pictures(tree, kPictureColours, workspace, blocked);
     ADD_FAILURE() << "no IoError";
   } catch (const IoError& e) {
     EXPECT_NE(std::string(e.what()).find(blocked.string()), std::string::npos) << e.what();
@@ -261,8 +267,9 @@ TEST(MapPicturesTest, RendersFiftyThousandVoxelsQuickly) {
   ASSERT_EQ(tree.getNumLeafNodes(), 50000u);
   const Eigen::AlignedBox3f workspace(Eigen::Vector3f(0, 0, 0), Eigen::Vector3f(25, 20, 1));
   const auto start = std::chrono::steady_clock::now();
-  const cv::Mat perspective = render_perspective(tree, kColours, overview_camera(workspace));
-  const cv::Mat top = render_top_view(tree, kColours, workspace, {.metres_per_pixel = 0.025});
+  const cv::Mat perspective = render_perspective(tree, kPictureColours, overview_camera(workspace));
+  const cv::Mat top =
+      render_top_view(tree, kPictureColours, workspace, {.metres_per_pixel = 0.025});
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   RecordProperty("render_seconds", std::to_string(seconds));

@@ -9,16 +9,12 @@
 #include <limits>
 
 #include "semex/core/errors.hpp"
+#include "unit/metrics/tiny_map.hpp"
 
 namespace semex {
 namespace {
 
-Aabb box(float x0, float y0, float z0, float x1, float y1, float z1) {
-  Aabb b;
-  b.min = {x0, y0, z0};
-  b.max = {x1, y1, z1};
-  return b;
-}
+using test::box;
 
 TEST(VoxelBoxTest, HoldsVoxelsWhoseCentresAreInside) {
   const VoxelBox b = voxel_box_in_bounds(box(0, 0, 0, 4, 4, 4), 1.0);

@@ -17,7 +17,7 @@ namespace {
 
 constexpr double kNan = std::numeric_limits<double>::quiet_NaN();
 
-PinholeCamera camera() {
+PinholeCamera validator_camera() {
   PinholeCamera c;
   c.width = 8;
   c.height = 6;
@@ -57,7 +57,7 @@ Frame frame(std::uint64_t id, double stamp, double x = 0.0, double yaw_deg = 0.0
 
 class FrameValidatorTest : public ::testing::Test {
  protected:
-  FrameValidator validator_{{}, camera()};
+  FrameValidator validator_{{}, validator_camera()};
 };
 
 TEST_F(FrameValidatorTest, AcceptsASteadyFlight) {
@@ -157,13 +157,13 @@ TEST_F(FrameValidatorTest, TurnRateAtTheBoundPassesAndAboveItIsAJump) {
                        {"frame 2", "turned 73 degrees in 0.1 s since frame 1", "730 degrees/s",
                         "max_yaw_rate_deg_s 720"}));
   // Across +-180 degrees the shorter way round counts: 170 -> -170 is a 20 degree turn.
-  FrameValidator v({}, camera());
+  FrameValidator v({}, validator_camera());
   ASSERT_TRUE(v.check(frame(0, 0.0, 0.0, 170.0)).ok());
   EXPECT_TRUE(v.check(frame(1, 0.1, 0.0, -170.0)).ok());
 }
 
 TEST_F(FrameValidatorTest, BoundsComeFromTheConfig) {
-  FrameValidator slow({1.0, 10.0}, camera());
+  FrameValidator slow({1.0, 10.0}, validator_camera());
   ASSERT_TRUE(slow.check(frame(0, 0.0, 0.0)).ok());
   EXPECT_TRUE(rejected(slow.check(frame(1, 1.0, 1.5)), kRejectPoseJump, {"1.5 m/s"}));
   EXPECT_TRUE(rejected(slow.check(frame(2, 1.0 + 1.0, 0.0, 20.0 + 1.0)), kRejectPoseJump,
@@ -186,8 +186,8 @@ TEST_F(FrameValidatorTest, ChecksComeInOrderPoseSizeStampMotion) {
 
 TEST(FrameValidatorConfigTest, RejectsBoundsThatAreNotPositiveAndFinite) {
   for (const double bad : {0.0, -1.0, kNan, std::numeric_limits<double>::infinity()}) {
-    EXPECT_THROW(FrameValidator({bad, 720.0}, camera()), InvalidField);
-    EXPECT_THROW(FrameValidator({20.0, bad}, camera()), InvalidField);
+    EXPECT_THROW(FrameValidator({bad, 720.0}, validator_camera()), InvalidField);
+    EXPECT_THROW(FrameValidator({20.0, bad}, validator_camera()), InvalidField);
   }
   try {
     FrameValidatorConfig{20.0, 0.0}.validate();
@@ -195,7 +195,7 @@ TEST(FrameValidatorConfigTest, RejectsBoundsThatAreNotPositiveAndFinite) {
   } catch (const InvalidField& e) {
     EXPECT_EQ(e.field(), "max_yaw_rate_deg_s");
   }
-  PinholeCamera empty = camera();
+  PinholeCamera empty = validator_camera();
   empty.width = 0;
   EXPECT_THROW(FrameValidator({}, empty), Error);
 }

@@ -13,24 +13,23 @@
 
 #include "profiling/recorder/stage_names.hpp"
 #include "semex/io/line_plot.hpp"
+#include "support/nanoseconds.hpp"
 #include "support/temp_dir.hpp"
 
 namespace semex::profiling {
 namespace {
-
-constexpr std::int64_t kMs = 1'000'000;
 
 LatencySummary summary(std::uint64_t count, double p50_ms, double p95_ms, double p99_ms,
                        double max_ms) {
   LatencySummary s;
   s.count = count;
   s.kept = count;
-  s.p50_ns = p50_ms * kMs;
-  s.p95_ns = p95_ms * kMs;
-  s.p99_ns = p99_ms * kMs;
-  s.max_ns = static_cast<std::int64_t>(max_ms * kMs);
-  s.min_ns = s.p50_ns > 0 ? kMs : 0;
-  s.mean_ns = p50_ms * kMs;
+  s.p50_ns = p50_ms * test::kNsPerMs;
+  s.p95_ns = p95_ms * test::kNsPerMs;
+  s.p99_ns = p99_ms * test::kNsPerMs;
+  s.max_ns = static_cast<std::int64_t>(max_ms * test::kNsPerMs);
+  s.min_ns = s.p50_ns > 0 ? test::kNsPerMs : 0;
+  s.mean_ns = p50_ms * test::kNsPerMs;
   return s;
 }
 
@@ -42,11 +41,11 @@ StageReport& stage(ProfileInputs& in, Stage s) {
 // no samples for capture's queue wait (capture has no input queue).
 ProfileInputs oracle_run() {
   ProfileInputs in;
-  in.origin_ns = 1000 * kMs;
+  in.origin_ns = 1000 * test::kNsPerMs;
   const std::array<double, kStageCount> budgets = {33, 30, 10, 10, 30};
   for (std::size_t i = 0; i < kStageCount; ++i) {
     in.recorder.stages[i].name = std::string(kStageNames[i]);
-    in.recorder.stages[i].budget_ns = static_cast<std::int64_t>(budgets[i] * kMs);
+    in.recorder.stages[i].budget_ns = static_cast<std::int64_t>(budgets[i] * test::kNsPerMs);
   }
   stage(in, Stage::kCapture).service = summary(1800, 1, 2, 3, 4);
   stage(in, Stage::kSegmentation).service = summary(1800, 20, 24, 28, 31);
@@ -56,19 +55,20 @@ ProfileInputs oracle_run() {
   stage(in, Stage::kFusion).service = summary(1800, 4, 6, 8, 9);
   stage(in, Stage::kFusion).queue_wait = summary(1800, 0.25, 0.5, 1.5, 2);
   stage(in, Stage::kPlanning).service = summary(40, 12, 20, 25, 26);
-  for (int i = 0; i < 5; ++i) stage(in, Stage::kFusion).service_bins.add(4 * kMs);
-  stage(in, Stage::kFusion).service_bins.add(9 * kMs);
+  for (int i = 0; i < 5; ++i) stage(in, Stage::kFusion).service_bins.add(4 * test::kNsPerMs);
+  stage(in, Stage::kFusion).service_bins.add(9 * test::kNsPerMs);
   in.recorder.capture_to_map = summary(1800, 30, 40, 45, 48);
   in.recorder.capture_to_map_series.recorded = 3;
-  in.recorder.capture_to_map_series.series = {
-      {1000 * kMs, 30 * kMs}, {1033 * kMs, 45 * kMs}, {1066 * kMs, 31 * kMs}};
+  in.recorder.capture_to_map_series.series = {{1000 * test::kNsPerMs, 30 * test::kNsPerMs},
+                                              {1033 * test::kNsPerMs, 45 * test::kNsPerMs},
+                                              {1066 * test::kNsPerMs, 31 * test::kNsPerMs}};
   in.recorder.latencies["map_lock_wait"] = summary(40, 0.1, 0.2, 0.3, 0.4);
   QueueDepthReport q;
   q.name = "capture_to_segmentation";
   q.recorded = 3;
   q.max_depth = 2;
   q.mean_depth = 1.0;
-  q.series = {{1000 * kMs, 0}, {1500 * kMs, 2}, {2000 * kMs, 1}};
+  q.series = {{1000 * test::kNsPerMs, 0}, {1500 * test::kNsPerMs, 2}, {2000 * test::kNsPerMs, 1}};
   in.recorder.queues.push_back(q);
   in.captured = 1800;
   in.completed = 1790;

@@ -11,13 +11,12 @@
 
 #include "profiling/recorder/stage_recorder.hpp"
 #include "semex/core/errors.hpp"
+#include "support/nanoseconds.hpp"
 
 namespace semex::profiling {
 namespace {
 
 using namespace std::chrono_literals;
-
-constexpr std::int64_t kMs = 1'000'000;
 
 std::array<std::chrono::nanoseconds, kStageCount> budgets() {
   return {33ms, 30ms, 10ms, 10ms, 30ms};
@@ -26,12 +25,12 @@ std::array<std::chrono::nanoseconds, kStageCount> budgets() {
 TEST(StageRecorderSeriesTest, EndToEndSeriesHoldsCaptureTimeAndLatencyPerFrame) {
   StageRecorder r(budgets());
   Frame a;
-  a.at(Stage::kCapture).started_ns = 100 * kMs;
-  a.at(Stage::kFusion).finished_ns = 130 * kMs;
-  a.at(Stage::kPlanning).finished_ns = 170 * kMs;
+  a.at(Stage::kCapture).started_ns = 100 * test::kNsPerMs;
+  a.at(Stage::kFusion).finished_ns = 130 * test::kNsPerMs;
+  a.at(Stage::kPlanning).finished_ns = 170 * test::kNsPerMs;
   Frame b;  // mapped, never planned
-  b.at(Stage::kCapture).started_ns = 133 * kMs;
-  b.at(Stage::kFusion).finished_ns = 158 * kMs;
+  b.at(Stage::kCapture).started_ns = 133 * test::kNsPerMs;
+  b.at(Stage::kFusion).finished_ns = 158 * test::kNsPerMs;
   r.record_end_to_end(a);
   r.record_end_to_end(b);
   r.record_end_to_end(Frame{});  // no capture stamp: no point
@@ -39,13 +38,13 @@ TEST(StageRecorderSeriesTest, EndToEndSeriesHoldsCaptureTimeAndLatencyPerFrame) 
   ASSERT_EQ(rep.capture_to_map_series.series.size(), 2u);
   EXPECT_EQ(rep.capture_to_map_series.recorded, 2u);
   EXPECT_EQ(rep.capture_to_map_series.stride, 1u);
-  EXPECT_EQ(rep.capture_to_map_series.series[0].t_ns, 100 * kMs);
-  EXPECT_EQ(rep.capture_to_map_series.series[0].latency_ns, 30 * kMs);
-  EXPECT_EQ(rep.capture_to_map_series.series[1].t_ns, 133 * kMs);
-  EXPECT_EQ(rep.capture_to_map_series.series[1].latency_ns, 25 * kMs);
+  EXPECT_EQ(rep.capture_to_map_series.series[0].t_ns, 100 * test::kNsPerMs);
+  EXPECT_EQ(rep.capture_to_map_series.series[0].latency_ns, 30 * test::kNsPerMs);
+  EXPECT_EQ(rep.capture_to_map_series.series[1].t_ns, 133 * test::kNsPerMs);
+  EXPECT_EQ(rep.capture_to_map_series.series[1].latency_ns, 25 * test::kNsPerMs);
   ASSERT_EQ(rep.capture_to_plan_series.series.size(), 1u);
-  EXPECT_EQ(rep.capture_to_plan_series.series[0].t_ns, 100 * kMs);
-  EXPECT_EQ(rep.capture_to_plan_series.series[0].latency_ns, 70 * kMs);
+  EXPECT_EQ(rep.capture_to_plan_series.series[0].t_ns, 100 * test::kNsPerMs);
+  EXPECT_EQ(rep.capture_to_plan_series.series[0].latency_ns, 70 * test::kNsPerMs);
   // The histograms and the series count the same frames.
   EXPECT_EQ(rep.capture_to_map.count, 2u);
   EXPECT_EQ(rep.capture_to_plan.count, 1u);
@@ -54,7 +53,7 @@ TEST(StageRecorderSeriesTest, EndToEndSeriesHoldsCaptureTimeAndLatencyPerFrame) 
 TEST(StageRecorderSeriesTest, EndToEndSeriesHalvesPastTheCapAndKeepsExactHistograms) {
   StageRecorder r(budgets(), RecorderLimits{1024, 4});
   for (std::int64_t i = 0; i < 10; ++i) {
-    r.record_capture_to_map(i * kMs, std::chrono::nanoseconds((i + 1) * kMs));
+    r.record_capture_to_map(i * test::kNsPerMs, std::chrono::nanoseconds((i + 1) * test::kNsPerMs));
   }
   const RecorderReport rep = r.report();
   const LatencySeriesReport& s = rep.capture_to_map_series;
@@ -63,12 +62,12 @@ TEST(StageRecorderSeriesTest, EndToEndSeriesHalvesPastTheCapAndKeepsExactHistogr
   EXPECT_EQ(s.stride, 4u);
   ASSERT_EQ(s.series.size(), 3u);
   EXPECT_EQ(s.series[0].t_ns, 0);
-  EXPECT_EQ(s.series[1].t_ns, 4 * kMs);
-  EXPECT_EQ(s.series[1].latency_ns, 5 * kMs);
-  EXPECT_EQ(s.series[2].t_ns, 8 * kMs);
-  EXPECT_EQ(s.series[2].latency_ns, 9 * kMs);
+  EXPECT_EQ(s.series[1].t_ns, 4 * test::kNsPerMs);
+  EXPECT_EQ(s.series[1].latency_ns, 5 * test::kNsPerMs);
+  EXPECT_EQ(s.series[2].t_ns, 8 * test::kNsPerMs);
+  EXPECT_EQ(s.series[2].latency_ns, 9 * test::kNsPerMs);
   EXPECT_EQ(rep.capture_to_map.count, 10u);  // the histogram is not thinned
-  EXPECT_EQ(rep.capture_to_map.max_ns, 10 * kMs);
+  EXPECT_EQ(rep.capture_to_map.max_ns, 10 * test::kNsPerMs);
   EXPECT_EQ(rep.capture_to_plan_series.recorded, 0u);
   EXPECT_TRUE(rep.capture_to_plan_series.series.empty());
 }
@@ -81,9 +80,9 @@ TEST(StageRecorderSeriesTest, LatencyWithoutCaptureTimeIsPlacedAtNowMinusLatency
   const RecorderReport rep = r.report();
   ASSERT_EQ(rep.capture_to_plan_series.series.size(), 1u);
   const LatencySample& p = rep.capture_to_plan_series.series[0];
-  EXPECT_EQ(p.latency_ns, 40 * kMs);
-  EXPECT_GE(p.t_ns, before - 40 * kMs);
-  EXPECT_LE(p.t_ns, after - 40 * kMs);
+  EXPECT_EQ(p.latency_ns, 40 * test::kNsPerMs);
+  EXPECT_GE(p.t_ns, before - 40 * test::kNsPerMs);
+  EXPECT_LE(p.t_ns, after - 40 * test::kNsPerMs);
 }
 
 TEST(StageRecorderSeriesTest, NamedLatenciesAreSummarisedByName) {
@@ -95,9 +94,9 @@ TEST(StageRecorderSeriesTest, NamedLatenciesAreSummarisedByName) {
   ASSERT_EQ(rep.latencies.size(), 2u);
   const LatencySummary& wait = rep.latencies.at("map_lock_wait");
   EXPECT_EQ(wait.count, 2u);
-  EXPECT_EQ(wait.min_ns, 1 * kMs);
-  EXPECT_EQ(wait.max_ns, 3 * kMs);
-  EXPECT_DOUBLE_EQ(wait.p50_ns, 2.0 * kMs);
+  EXPECT_EQ(wait.min_ns, 1 * test::kNsPerMs);
+  EXPECT_EQ(wait.max_ns, 3 * test::kNsPerMs);
+  EXPECT_DOUBLE_EQ(wait.p50_ns, 2.0 * test::kNsPerMs);
   EXPECT_EQ(rep.latencies.at("map_lock_hold").count, 1u);
   EXPECT_TRUE(StageRecorder(budgets()).report().latencies.empty());
 }
@@ -118,15 +117,15 @@ TEST(StageRecorderSeriesTest, BinEdgesAreLogSpacedWholeNanoseconds) {
   EXPECT_EQ(latency_bin(999), 0u);
   EXPECT_EQ(latency_bin(1000), 1u);  // 1 us
   EXPECT_EQ(latency_bin(1121), 1u);
-  EXPECT_EQ(latency_bin(1122), 2u);                 // 10^(1/20) us = 1122.02 ns, rounded
-  EXPECT_EQ(latency_bin(10'000), 21u);              // 10 us
-  EXPECT_EQ(latency_bin(1 * kMs), 61u);             // 1 ms
-  EXPECT_EQ(latency_bin(100'000 * kMs - 1), 160u);  // just under 100 s
-  EXPECT_EQ(latency_bin(100'000 * kMs), 161u);
+  EXPECT_EQ(latency_bin(1122), 2u);                            // 10^(1/20) us = 1122.02 ns, rounded
+  EXPECT_EQ(latency_bin(10'000), 21u);                         // 10 us
+  EXPECT_EQ(latency_bin(1 * test::kNsPerMs), 61u);             // 1 ms
+  EXPECT_EQ(latency_bin(100'000 * test::kNsPerMs - 1), 160u);  // just under 100 s
+  EXPECT_EQ(latency_bin(100'000 * test::kNsPerMs), 161u);
   EXPECT_EQ(latency_bin(std::numeric_limits<std::int64_t>::max()), 161u);
-  EXPECT_EQ(latency_bin_lower_ns(61), 1 * kMs);
-  EXPECT_EQ(latency_bin_upper_ns(60), 1 * kMs);
-  EXPECT_EQ(latency_bin_lower_ns(81), 10 * kMs);
+  EXPECT_EQ(latency_bin_lower_ns(61), 1 * test::kNsPerMs);
+  EXPECT_EQ(latency_bin_upper_ns(60), 1 * test::kNsPerMs);
+  EXPECT_EQ(latency_bin_lower_ns(81), 10 * test::kNsPerMs);
   EXPECT_EQ(latency_bin_upper_ns(kLatencyBinCount - 1), std::numeric_limits<std::int64_t>::max());
   for (std::size_t i = 0; i < kLatencyBinCount; ++i) {
     const std::int64_t lo = latency_bin_lower_ns(i), hi = latency_bin_upper_ns(i);
@@ -144,8 +143,10 @@ TEST(StageRecorderSeriesTest, BinEdgesAreLogSpacedWholeNanoseconds) {
 TEST(StageRecorderSeriesTest, ServiceBinsCountEveryServiceTime) {
   StageRecorder r(budgets(), RecorderLimits{2, 16});  // tiny reservoir: the bins stay exact
   for (int i = 0; i < 5; ++i) r.record_service(Stage::kFusion, 1ms);
-  r.record_stage(Stage::kFusion, {1 * kMs, 2 * kMs, 12 * kMs});  // 10 ms
-  r.record_stage(Stage::kFusion, {1 * kMs, 2 * kMs, 0});         // unfinished: not counted
+  r.record_stage(Stage::kFusion,
+                 {1 * test::kNsPerMs, 2 * test::kNsPerMs, 12 * test::kNsPerMs});  // 10 ms
+  r.record_stage(Stage::kFusion,
+                 {1 * test::kNsPerMs, 2 * test::kNsPerMs, 0});  // unfinished: not counted
   const RecorderReport rep = r.report();
   const LatencyBins& bins = rep.stages[static_cast<int>(Stage::kFusion)].service_bins;
   ASSERT_EQ(bins.counts.size(), kLatencyBinCount);
@@ -157,11 +158,11 @@ TEST(StageRecorderSeriesTest, ServiceBinsCountEveryServiceTime) {
 
 TEST(StageRecorderSeriesTest, ToJsonHasSeriesLatenciesAndBins) {
   StageRecorder r(budgets());
-  r.record_capture_to_map(1010 * kMs, 20ms);
+  r.record_capture_to_map(1010 * test::kNsPerMs, 20ms);
   r.record_latency("plan_gain", 4ms);
   r.record_service(Stage::kProjection, 1ms);
   r.record_service(Stage::kProjection, 10ms);
-  const nlohmann::json j = to_json(r.report(), 1000 * kMs);
+  const nlohmann::json j = to_json(r.report(), 1000 * test::kNsPerMs);
   const nlohmann::json& map = j.at("end_to_end_series").at("capture_to_map");
   EXPECT_EQ(map.at("recorded"), 1);
   EXPECT_EQ(map.at("stride"), 1);

@@ -11,43 +11,46 @@
 #include <vector>
 
 #include "semex/core/errors.hpp"
+#include "support/nanoseconds.hpp"
 
 namespace semex::profiling {
 namespace {
 
 using namespace std::chrono_literals;
 
-std::array<std::chrono::nanoseconds, kStageCount> budgets() {
+std::array<std::chrono::nanoseconds, kStageCount> recorder_budgets() {
   return {33ms, 30ms, 10ms, 10ms, 30ms};
 }
 
-constexpr std::int64_t kMs = 1'000'000;
-
 TEST(StageRecorderTest, RecordsServiceWaitAndDeadlineMissesFromStamps) {
-  StageRecorder r(budgets());
+  StageRecorder r(recorder_budgets());
   // Projection (budget 10 ms): 12 ms is a miss, 5 ms and exactly 10 ms are not.
-  r.record_stage(Stage::kProjection, {100 * kMs, 101 * kMs, 113 * kMs});
-  r.record_stage(Stage::kProjection, {200 * kMs, 203 * kMs, 208 * kMs});
-  r.record_stage(Stage::kProjection, {300 * kMs, 300 * kMs, 310 * kMs});
+  r.record_stage(Stage::kProjection,
+                 {100 * test::kNsPerMs, 101 * test::kNsPerMs, 113 * test::kNsPerMs});
+  r.record_stage(Stage::kProjection,
+                 {200 * test::kNsPerMs, 203 * test::kNsPerMs, 208 * test::kNsPerMs});
+  r.record_stage(Stage::kProjection,
+                 {300 * test::kNsPerMs, 300 * test::kNsPerMs, 310 * test::kNsPerMs});
   EXPECT_EQ(r.deadline_misses(Stage::kProjection), 1u);
   const RecorderReport rep = r.report();
   const StageReport& p = rep.stages[static_cast<int>(Stage::kProjection)];
   EXPECT_EQ(p.name, "projection");
-  EXPECT_EQ(p.budget_ns, 10 * kMs);
+  EXPECT_EQ(p.budget_ns, 10 * test::kNsPerMs);
   EXPECT_EQ(p.service.count, 3u);
-  EXPECT_DOUBLE_EQ(p.service.p50_ns, 10.0 * kMs);
-  EXPECT_EQ(p.service.max_ns, 12 * kMs);
+  EXPECT_DOUBLE_EQ(p.service.p50_ns, 10.0 * test::kNsPerMs);
+  EXPECT_EQ(p.service.max_ns, 12 * test::kNsPerMs);
   EXPECT_EQ(p.queue_wait.count, 3u);
   EXPECT_EQ(p.queue_wait.min_ns, 0);
-  EXPECT_EQ(p.queue_wait.max_ns, 3 * kMs);
-  EXPECT_DOUBLE_EQ(p.queue_wait.p50_ns, 1.0 * kMs);
+  EXPECT_EQ(p.queue_wait.max_ns, 3 * test::kNsPerMs);
+  EXPECT_DOUBLE_EQ(p.queue_wait.p50_ns, 1.0 * test::kNsPerMs);
   EXPECT_EQ(rep.stages[static_cast<int>(Stage::kFusion)].service.count, 0u);
 }
 
 TEST(StageRecorderTest, SkipsUnsetStamps) {
-  StageRecorder r(budgets());
-  r.record_stage(Stage::kCapture, {0, 5 * kMs, 9 * kMs});  // capture has no input queue
-  r.record_stage(Stage::kFusion, {1 * kMs, 2 * kMs, 0});   // never finished
+  StageRecorder r(recorder_budgets());
+  r.record_stage(Stage::kCapture,
+                 {0, 5 * test::kNsPerMs, 9 * test::kNsPerMs});  // capture has no input queue
+  r.record_stage(Stage::kFusion, {1 * test::kNsPerMs, 2 * test::kNsPerMs, 0});  // never finished
   const RecorderReport rep = r.report();
   EXPECT_EQ(rep.stages[0].service.count, 1u);
   EXPECT_EQ(rep.stages[0].queue_wait.count, 0u);
@@ -56,29 +59,29 @@ TEST(StageRecorderTest, SkipsUnsetStamps) {
 }
 
 TEST(StageRecorderTest, EndToEndRunsFromTheCaptureStart) {
-  StageRecorder r(budgets());
+  StageRecorder r(recorder_budgets());
   Frame f;
-  f.at(Stage::kCapture).started_ns = 10 * kMs;
-  f.at(Stage::kFusion).finished_ns = 55 * kMs;
-  f.at(Stage::kPlanning).finished_ns = 90 * kMs;
+  f.at(Stage::kCapture).started_ns = 10 * test::kNsPerMs;
+  f.at(Stage::kFusion).finished_ns = 55 * test::kNsPerMs;
+  f.at(Stage::kPlanning).finished_ns = 90 * test::kNsPerMs;
   r.record_end_to_end(f);
   Frame dropped_before_planning;
-  dropped_before_planning.at(Stage::kCapture).started_ns = 10 * kMs;
-  dropped_before_planning.at(Stage::kFusion).finished_ns = 30 * kMs;
+  dropped_before_planning.at(Stage::kCapture).started_ns = 10 * test::kNsPerMs;
+  dropped_before_planning.at(Stage::kFusion).finished_ns = 30 * test::kNsPerMs;
   r.record_end_to_end(dropped_before_planning);
   r.record_end_to_end(Frame{});  // no stamps: nothing
   const RecorderReport rep = r.report();
   EXPECT_EQ(rep.capture_to_map.count, 2u);
-  EXPECT_EQ(rep.capture_to_map.min_ns, 20 * kMs);
-  EXPECT_EQ(rep.capture_to_map.max_ns, 45 * kMs);
+  EXPECT_EQ(rep.capture_to_map.min_ns, 20 * test::kNsPerMs);
+  EXPECT_EQ(rep.capture_to_map.max_ns, 45 * test::kNsPerMs);
   EXPECT_EQ(rep.capture_to_plan.count, 1u);
-  EXPECT_EQ(rep.capture_to_plan.max_ns, 80 * kMs);
+  EXPECT_EQ(rep.capture_to_plan.max_ns, 80 * test::kNsPerMs);
 }
 
 TEST(StageRecorderTest, DepthSeriesHalvesPastTheCapAndKeepsExactStatistics) {
-  StageRecorder r(budgets(), RecorderLimits{1024, 4});
+  StageRecorder r(recorder_budgets(), RecorderLimits{1024, 4});
   for (std::int64_t i = 0; i < 10; ++i) {
-    r.record_queue_depth("q", i * kMs, static_cast<std::size_t>(i));
+    r.record_queue_depth("q", i * test::kNsPerMs, static_cast<std::size_t>(i));
   }
   const RecorderReport rep = r.report();
   ASSERT_EQ(rep.queues.size(), 1u);
@@ -93,13 +96,13 @@ TEST(StageRecorderTest, DepthSeriesHalvesPastTheCapAndKeepsExactStatistics) {
   EXPECT_EQ(q.series[0].depth, 0u);
   EXPECT_EQ(q.series[1].depth, 4u);
   EXPECT_EQ(q.series[2].depth, 8u);
-  EXPECT_EQ(q.series[2].t_ns, 8 * kMs);
+  EXPECT_EQ(q.series[2].t_ns, 8 * test::kNsPerMs);
 }
 
 TEST(StageRecorderTest, ConcurrentWritersAreAllCounted) {
   constexpr int kThreads = 4;
   constexpr int kSamples = 2500;
-  StageRecorder r(budgets());
+  StageRecorder r(recorder_budgets());
   std::latch start(kThreads);
   std::vector<std::thread> threads;
   for (int t = 0; t < kThreads; ++t) {
@@ -107,9 +110,9 @@ TEST(StageRecorderTest, ConcurrentWritersAreAllCounted) {
       start.arrive_and_wait();
       for (int i = 0; i < kSamples; ++i) {
         // Segmentation (30 ms budget): odd samples take 40 ms, even ones 20 ms.
-        const std::int64_t service = (i % 2 == 1 ? 40 : 20) * kMs;
-        r.record_stage(Stage::kSegmentation, {1, 1 + kMs, 1 + kMs + service});
-        r.record_capture_to_map(std::chrono::nanoseconds((t + 1) * kMs));
+        const std::int64_t service = (i % 2 == 1 ? 40 : 20) * test::kNsPerMs;
+        r.record_stage(Stage::kSegmentation, {1, 1 + test::kNsPerMs, 1 + test::kNsPerMs + service});
+        r.record_capture_to_map(std::chrono::nanoseconds((t + 1) * test::kNsPerMs));
         r.record_queue_depth(t % 2 == 0 ? "a" : "b", i, static_cast<std::size_t>(t));
       }
     });
@@ -120,11 +123,11 @@ TEST(StageRecorderTest, ConcurrentWritersAreAllCounted) {
   EXPECT_EQ(s.service.count, static_cast<std::uint64_t>(kThreads * kSamples));
   EXPECT_EQ(s.queue_wait.count, static_cast<std::uint64_t>(kThreads * kSamples));
   EXPECT_EQ(s.deadline_misses, static_cast<std::uint64_t>(kThreads * kSamples / 2));
-  EXPECT_EQ(s.service.min_ns, 20 * kMs);
-  EXPECT_EQ(s.service.max_ns, 40 * kMs);
-  EXPECT_DOUBLE_EQ(s.service.mean_ns, 30.0 * kMs);
+  EXPECT_EQ(s.service.min_ns, 20 * test::kNsPerMs);
+  EXPECT_EQ(s.service.max_ns, 40 * test::kNsPerMs);
+  EXPECT_DOUBLE_EQ(s.service.mean_ns, 30.0 * test::kNsPerMs);
   EXPECT_EQ(rep.capture_to_map.count, static_cast<std::uint64_t>(kThreads * kSamples));
-  EXPECT_EQ(rep.capture_to_map.max_ns, kThreads * kMs);
+  EXPECT_EQ(rep.capture_to_map.max_ns, kThreads * test::kNsPerMs);
   ASSERT_EQ(rep.queues.size(), 2u);
   EXPECT_EQ(rep.queues[0].recorded, static_cast<std::uint64_t>(2 * kSamples));
   EXPECT_EQ(rep.queues[1].recorded, static_cast<std::uint64_t>(2 * kSamples));
@@ -132,11 +135,11 @@ TEST(StageRecorderTest, ConcurrentWritersAreAllCounted) {
 }
 
 TEST(StageRecorderTest, ReportToJson) {
-  StageRecorder r(budgets());
-  r.record_stage(Stage::kFusion, {1 * kMs, 3 * kMs, 15 * kMs});
+  StageRecorder r(recorder_budgets());
+  r.record_stage(Stage::kFusion, {1 * test::kNsPerMs, 3 * test::kNsPerMs, 15 * test::kNsPerMs});
   r.record_capture_to_plan(50ms);
-  r.record_queue_depth("projection_to_fusion", 1002 * kMs, 2);
-  const nlohmann::json j = to_json(r.report(), 1000 * kMs);
+  r.record_queue_depth("projection_to_fusion", 1002 * test::kNsPerMs, 2);
+  const nlohmann::json j = to_json(r.report(), 1000 * test::kNsPerMs);
   const nlohmann::json& fusion = j.at("stages").at("fusion");
   EXPECT_DOUBLE_EQ(fusion.at("budget_ms").get<double>(), 10.0);
   EXPECT_EQ(fusion.at("deadline_misses"), 1);
@@ -153,11 +156,11 @@ TEST(StageRecorderTest, ReportToJson) {
 }
 
 TEST(StageRecorderTest, RejectsBadBudgetsAndLimits) {
-  auto b = budgets();
+  auto b = recorder_budgets();
   b[2] = 0ns;
   EXPECT_THROW(StageRecorder{b}, Error);
-  EXPECT_THROW((StageRecorder{budgets(), RecorderLimits{16, 1}}), Error);
-  EXPECT_THROW((StageRecorder{budgets(), RecorderLimits{0, 16}}), Error);
+  EXPECT_THROW((StageRecorder{recorder_budgets(), RecorderLimits{16, 1}}), Error);
+  EXPECT_THROW((StageRecorder{recorder_budgets(), RecorderLimits{0, 16}}), Error);
 }
 
 }  // namespace

@@ -131,7 +131,7 @@ TEST(Bvh, ForEachHitCountsTwoCrossingsThroughAClosedBox) {
   const Bvh bvh(s.vertices, s.triangles);
   auto crossings = [&](const Eigen::Vector3f& o, const Eigen::Vector3f& d, float t_max) {
     std::vector<float> ts;
-    bvh.for_each_hit(o, d, t_max, [&](const RayHit& h) { ts.push_back(h.t); });
+    bvh.for_each_hit(o, d, t_max, [&](const TriangleHit& h) { ts.push_back(h.t); });
     std::sort(ts.begin(), ts.end());
     return ts;
   };

@@ -27,7 +27,7 @@ using test::small_camera;
 
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kRelTol = 1e-4;
-constexpr std::uint64_t kSeed = 1234;
+constexpr std::uint64_t kRenderSeed = 1234;
 
 double deg(double d) { return d * kPi / 180.0; }
 
@@ -83,7 +83,7 @@ TEST(RendererDepth, WallFacingTheCameraHasConstantDepth) {
       const Eigen::Vector3d lateral(-std::sin(h), std::cos(h), 0.0);
       const Eigen::Vector3d eye =
           face_centre - d * facing + 1.3 * lateral + Eigen::Vector3d(0, 0, -0.7);
-      const RenderedImages im = r.render(look_along(eye, facing), kSeed);
+      const RenderedImages im = r.render(look_along(eye, facing), kRenderSeed);
       expect_formats(im, cam);
       int bad_depth = 0, bad_label = 0;
       for (int v = 0; v < cam.height; ++v) {
@@ -113,7 +113,7 @@ TEST(RendererDepth, FloorSeenFromAPitchedCameraMatchesRayPlaneIntersection) {
                               -std::sin(pitch));
     Eigen::Isometry3d T_W_C = look_along(eye, fwd);
     T_W_C.linear() = T_W_C.linear() * Eigen::AngleAxisd(deg(roll_deg), Eigen::Vector3d::UnitZ());
-    const RenderedImages im = r.render(T_W_C, kSeed);
+    const RenderedImages im = r.render(T_W_C, kRenderSeed);
     expect_formats(im, cam);
     int checked = 0, out_of_range = 0, sky = 0, bad = 0;
     for (int v = 0; v < cam.height; ++v) {
@@ -167,14 +167,14 @@ TEST(RendererDepth, RenderBodyAppliesTheCameraMount) {
   Eigen::Isometry3d T_W_B = Eigen::Isometry3d::Identity();
   T_W_B.linear() = Eigen::AngleAxisd(deg(40.0), Eigen::Vector3d::UnitZ()).toRotationMatrix();
   T_W_B.translation() = Eigen::Vector3d(1.0, 2.0, 2.5);
-  const RenderedImages im = r.render_body(T_W_B, kSeed);
+  const RenderedImages im = r.render_body(T_W_B, kRenderSeed);
   int bad = 0;
   for (int v = 0; v < cam.height; ++v) {
     for (int u = 0; u < cam.width; ++u) bad += std::abs(depth_at(im, u, v) - 2.2f) > 2.2f * kRelTol;
   }
   EXPECT_EQ(bad, 0);
   Frame f;
-  r.render_frame(T_W_B, kSeed, f);
+  r.render_frame(T_W_B, kRenderSeed, f);
   EXPECT_TRUE(f.T_W_C.isApprox(T_W_B * cam.T_B_C()));
   EXPECT_TRUE(test::identical(f.depth, im.depth));
   EXPECT_TRUE(test::identical(f.labels, im.labels));
@@ -221,7 +221,7 @@ TEST(RendererBox, FrontFaceDepthAndSilhouetteMatchProjection) {
     if (background) add_wall(s, kHarborWall, Eigen::Vector3d(6.0, 0.0, 0.0), 0.0);
     const Renderer r(s, cam);
     const Eigen::Isometry3d T_W_C = look_along(Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitX());
-    const RenderedImages im = r.render(T_W_C, kSeed);
+    const RenderedImages im = r.render(T_W_C, kRenderSeed);
     const BoxView b = project_box(r.camera(), T_W_C);
     // By hand: fx = 64, (cx, cy) = (63.5, 47.5); image right = world -y, down = world -z.
     EXPECT_NEAR(b.u_lo, 63.5 - 64.0 * 0.9 / 3.5, 1e-9);
@@ -283,7 +283,8 @@ TEST(RendererRange, SurfacesOutsideTheRangeLimitsHaveNoDepthButALabel) {
     Scene s = test::empty_scene();
     add_wall(s, kHarborWall, Eigen::Vector3d(d, 0.0, 0.0), 0.0);
     const Renderer r(s, cam);
-    const RenderedImages im = r.render(look_along({0, 0, 0}, Eigen::Vector3d::UnitX()), kSeed);
+    const RenderedImages im =
+        r.render(look_along({0, 0, 0}, Eigen::Vector3d::UnitX()), kRenderSeed);
     EXPECT_EQ(cv::countNonZero(im.depth), 0) << "wall at " << d;
     EXPECT_EQ(cv::countNonZero(im.labels != kHarborWall), 0) << "wall at " << d;
   }
@@ -295,7 +296,7 @@ TEST(RendererRange, MaxRangeAppliesToRangeAlongTheRayNotDepth) {
   Scene s = test::empty_scene();
   add_wall(s, kHarborWall, Eigen::Vector3d(8.0, 0.0, 0.0), 0.0);
   const Renderer r(s, cam);
-  const RenderedImages im = r.render(look_along({0, 0, 0}, Eigen::Vector3d::UnitX()), kSeed);
+  const RenderedImages im = r.render(look_along({0, 0, 0}, Eigen::Vector3d::UnitX()), kRenderSeed);
   int valid = 0, cut = 0, bad = 0;
   for (int v = 0; v < cam.height; ++v) {
     for (int u = 0; u < cam.width; ++u) {
@@ -324,7 +325,7 @@ TEST(RendererRange, NoisyReturnsBeyondMaxRangeAreNoReturn) {
   Scene s = test::empty_scene();
   add_wall(s, kHarborWall, Eigen::Vector3d(9.8, 0.0, 0.0), 0.0);
   const Renderer r(s, cam);
-  const RenderedImages im = r.render(look_along({0, 0, 0}, Eigen::Vector3d::UnitX()), kSeed);
+  const RenderedImages im = r.render(look_along({0, 0, 0}, Eigen::Vector3d::UnitX()), kRenderSeed);
   int returns = 0, dropped = 0;
   for (int v = 0; v < cam.height; ++v) {
     for (int u = 0; u < cam.width; ++u) {
@@ -350,11 +351,12 @@ TEST(RendererRange, SkyPixelsHaveNoDepthAndTheSkyLabel) {
     const Renderer r(s, cam, sky);
     // Straight up (image up = world +x).
     const RenderedImages im = r.render(
-        look_along({0, 0, 1.5}, Eigen::Vector3d::UnitZ(), Eigen::Vector3d::UnitX()), kSeed);
+        look_along({0, 0, 1.5}, Eigen::Vector3d::UnitZ(), Eigen::Vector3d::UnitX()), kRenderSeed);
     EXPECT_EQ(cv::countNonZero(im.depth), 0);
     EXPECT_EQ(cv::countNonZero(im.labels != sky), 0) << "sky class " << sky;
     // Level: the top half sees sky, the bottom half the floor.
-    const RenderedImages level = r.render(look_along({0, 0, 1.5}, Eigen::Vector3d::UnitX()), kSeed);
+    const RenderedImages level =
+        r.render(look_along({0, 0, 1.5}, Eigen::Vector3d::UnitX()), kRenderSeed);
     EXPECT_EQ(label_at(level, 64, 10), sky);
     EXPECT_EQ(depth_at(level, 64, 10), 0.0f);
     EXPECT_EQ(label_at(level, 64, 90), kFloor);
@@ -373,7 +375,7 @@ TEST(RendererLabels, TwoObjectsLeftAndRightAreLabelledAtTheirPixels) {
   add_box(s, "quay", kHarborWall, Eigen::Vector3d(5.5, -1.5, 0.0), Eigen::Vector3d(0.5, 1.0, 1.0));
   const Renderer r(s, cam);
   const Eigen::Isometry3d T_W_C = look_along(Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitX());
-  const RenderedImages im = r.render(T_W_C, kSeed);
+  const RenderedImages im = r.render(T_W_C, kRenderSeed);
   const PinholeCamera& K = r.camera();
   auto pixel = [&](const Eigen::Vector3d& p_W) {
     const Eigen::Vector2d px = K.project(T_W_C.inverse() * p_W);
@@ -540,7 +542,7 @@ TEST(RendererNoise, ImagesAreIndependentOfTheThreadCount) {
   auto render_with = [&](int threads) {
     const tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
     const Renderer r(s, cam);
-    return r.render(T, kSeed);
+    return r.render(T, kRenderSeed);
   };
   const RenderedImages one = render_with(1), two = render_with(2), four = render_with(4);
   for (const RenderedImages* other : {&two, &four}) {
@@ -576,7 +578,7 @@ TEST(RendererShadows, FloorUnderABoxIsDarkerWithTheSunOverhead) {
     add_floor(s);
     add_box(s, "slab", kUnknown, Eigen::Vector3d(0.0, 0.0, 2.5), Eigen::Vector3d(1.5, 1.5, 0.25));
     const Renderer r(s, cam);
-    images.push_back(r.render(T_W_C, kSeed));
+    images.push_back(r.render(T_W_C, kRenderSeed));
   }
   const PinholeCamera K = cam.intrinsics();
   auto pixel = [&](const Eigen::Vector3d& p_W) {

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <numbers>
 #include <random>
 
 #include "semex/core/errors.hpp"
@@ -15,13 +16,11 @@ namespace {
 using test::add_box;
 using test::add_cylinder;
 
-constexpr double kPi = 3.14159265358979323846;
-
 // Box centred at (5, 3, 1), half extents (2, 0.5, 1), yawed 30 degrees: its long axis
 // points along (cos 30, sin 30) = (0.8660, 0.5).
 const Eigen::Vector3d kBoxCentre(5.0, 3.0, 1.0);
 const Eigen::Vector3d kBoxHalf(2.0, 0.5, 1.0);
-const double kBoxYaw = 30.0 * kPi / 180.0;
+const double kBoxYaw = 30.0 * std::numbers::pi / 180.0;
 
 Eigen::Vector3f box_point(double local_x, double local_y, double local_z) {
   const double c = std::cos(kBoxYaw), s = std::sin(kBoxYaw);

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <limits>
+#include <numbers>
 #include <random>
 #include <string>
 #include <vector>
@@ -15,16 +16,15 @@
 namespace semex {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 constexpr double kEps = 1e-9;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-double deg(double d) { return d * kPi / 180.0; }
+double deg(double d) { return d * std::numbers::pi / 180.0; }
 
 double wrap(double a) {
-  double r = std::remainder(a, 2.0 * kPi);
-  if (r <= -kPi) r += 2.0 * kPi;
+  double r = std::remainder(a, 2.0 * std::numbers::pi);
+  if (r <= -std::numbers::pi) r += 2.0 * std::numbers::pi;
   return r;
 }
 
@@ -67,7 +67,7 @@ TEST(VehicleConfig, DefaultsAreValidAndMatchTheBrief) {
   EXPECT_NO_THROW(c.validate());
   EXPECT_DOUBLE_EQ(c.v_max, 1.0);
   EXPECT_DOUBLE_EQ(c.a_max, 1.0);
-  EXPECT_DOUBLE_EQ(c.yaw_rate_max(), kPi / 4.0);  // 45 deg/s
+  EXPECT_DOUBLE_EQ(c.yaw_rate_max(), std::numbers::pi / 4.0);  // 45 deg/s
   EXPECT_DOUBLE_EQ(c.position_tolerance, 0.05);
   EXPECT_DOUBLE_EQ(c.yaw_tolerance(), deg(2.0));
   EXPECT_EQ(c.body_half_extents, Eigen::Vector3d(0.3, 0.3, 0.15));
@@ -104,7 +104,7 @@ TEST(VehicleConfig, ReadsTheVehicleMap) {
       "test.yaml");
   const VehicleConfig c = VehicleConfig::from_config(doc.reader());
   EXPECT_DOUBLE_EQ(c.v_max, 2.5);
-  EXPECT_DOUBLE_EQ(c.yaw_rate_max(), kPi / 2.0);
+  EXPECT_DOUBLE_EQ(c.yaw_rate_max(), std::numbers::pi / 2.0);
   EXPECT_EQ(c.body_half_extents, Eigen::Vector3d(0.5, 0.4, 0.2));
   EXPECT_DOUBLE_EQ(c.a_max, 1.0);  // absent: default
 }
@@ -194,8 +194,8 @@ TEST(Vehicle, RespectsYawRateLimit) {
   ASSERT_TRUE(v.done());
   for (std::size_t k = 1; k < s.size(); ++k) {
     ASSERT_LE(std::abs(wrap(s[k].yaw - s[k - 1].yaw)), deg(45.0) * dt + kEps) << "step " << k;
-    ASSERT_GT(s[k].yaw, -kPi);
-    ASSERT_LE(s[k].yaw, kPi);
+    ASSERT_GT(s[k].yaw, -std::numbers::pi);
+    ASSERT_LE(s[k].yaw, std::numbers::pi);
   }
 }
 

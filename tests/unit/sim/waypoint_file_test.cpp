@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <numbers>
 #include <random>
 #include <string>
 
@@ -17,9 +18,8 @@ namespace semex {
 namespace {
 
 namespace fs = std::filesystem;
-constexpr double kPi = 3.14159265358979323846;
 
-double deg(double d) { return d * kPi / 180.0; }
+double deg_to_rad(double d) { return d * std::numbers::pi / 180.0; }
 
 // A fresh directory per test and process: other build trees may run this suite at the
 // same time.
@@ -63,14 +63,14 @@ TEST_F(WaypointFileTest, ParsesCommentsCommasAndBlankLines) {
   const auto w = read_waypoint_file(p);
   ASSERT_EQ(w.size(), 5u);
   EXPECT_EQ(w[0].position, Eigen::Vector3d(1, 2, 3));
-  EXPECT_DOUBLE_EQ(w[0].yaw, kPi / 2.0);
+  EXPECT_DOUBLE_EQ(w[0].yaw, std::numbers::pi / 2.0);
   EXPECT_EQ(w[1].position, Eigen::Vector3d(4, 5, 6));
-  EXPECT_DOUBLE_EQ(w[1].yaw, -kPi / 4.0);
+  EXPECT_DOUBLE_EQ(w[1].yaw, -std::numbers::pi / 4.0);
   EXPECT_EQ(w[2].position, Eigen::Vector3d(7, 8, 9));
-  EXPECT_DOUBLE_EQ(w[2].yaw, kPi);
+  EXPECT_DOUBLE_EQ(w[2].yaw, std::numbers::pi);
   EXPECT_EQ(w[3].position, Eigen::Vector3d(10, -2.5, 0.125));
   EXPECT_EQ(w[3].yaw, 0.0);
-  EXPECT_DOUBLE_EQ(w[4].yaw, 4.0 * kPi);
+  EXPECT_DOUBLE_EQ(w[4].yaw, 4.0 * std::numbers::pi);
 }
 
 TEST_F(WaypointFileTest, AcceptsUtf8ByteOrderMark) {
@@ -129,7 +129,7 @@ TEST_F(WaypointFileTest, WriteThenReadRoundTrips) {
   std::uniform_real_distribution<double> u(-100.0, 100.0);
   std::vector<Waypoint> in;
   for (int i = 0; i < 20; ++i) {
-    in.push_back(Waypoint{Eigen::Vector3d(u(rng), u(rng), u(rng)), deg(u(rng) * 1.8)});
+    in.push_back(Waypoint{Eigen::Vector3d(u(rng), u(rng), u(rng)), deg_to_rad(u(rng) * 1.8)});
   }
   in.push_back(Waypoint{Eigen::Vector3d(0.1, -0.0, 1e-300), 0.0});
   const fs::path p = dir_ / "out.txt";
@@ -162,10 +162,10 @@ TEST_F(WaypointFileTest, WriteRejectsNonFiniteAndUnwritablePath) {
 TEST(ParsePoseArgument, ParsesCommaSeparatedPose) {
   const Waypoint w = parse_pose_argument("1.5,0,2,-90");
   EXPECT_EQ(w.position, Eigen::Vector3d(1.5, 0, 2));
-  EXPECT_DOUBLE_EQ(w.yaw, -kPi / 2.0);
+  EXPECT_DOUBLE_EQ(w.yaw, -std::numbers::pi / 2.0);
   const Waypoint spaced = parse_pose_argument(" 1 , -2 , 3.25 , 45 ");
   EXPECT_EQ(spaced.position, Eigen::Vector3d(1, -2, 3.25));
-  EXPECT_DOUBLE_EQ(spaced.yaw, kPi / 4.0);
+  EXPECT_DOUBLE_EQ(spaced.yaw, std::numbers::pi / 4.0);
 }
 
 TEST(ParsePoseArgument, RejectsBadInputWithClearMessage) {
