@@ -12,9 +12,10 @@ set(CMAKE_CXX_FLAGS_RELEASE "-O2 -DNDEBUG")
 
 # Unity build by default: each target's sources compile in batches of 8 per translation unit,
 # so the template code of the headers every file uses (GoogleTest, Eigen, CLI11, spdlog,
-# nlohmann-json) is parsed and instantiated once per batch instead of once per file. Six test
-# files under ASan+UBSan: 54 s of compile CPU one by one, 18 s as one unit. It requires that
-# names at file scope (anonymous namespaces included) are unique within a target.
+# nlohmann-json) is parsed and instantiated once per batch instead of once per file. Measured
+# on two cores: the ASan+UBSan build (GCC) 995 s instead of about 1640 s file by file, the
+# TSan build (clang) 348 s instead of 861 s. It requires that names at file scope (anonymous
+# namespaces included) are unique within a target: a clash is a compile error.
 # -DCMAKE_UNITY_BUILD=OFF compiles file by file (quicker rebuilds after a one-file change).
 if(NOT DEFINED CMAKE_UNITY_BUILD)
   set(CMAKE_UNITY_BUILD ON)

@@ -20,7 +20,7 @@ double ms_between(StressMonitor::Clock::time_point a, StressMonitor::Clock::time
   return std::chrono::duration<double, std::milli>(b - a).count();
 }
 
-std::string fixed(double v, int digits = 1) {
+std::string fixed_text(double v, int digits = 1) {
   std::ostringstream s;
   s.setf(std::ios::fixed);
   s.precision(digits);
@@ -193,7 +193,7 @@ std::vector<Invariant> StressMonitor::invariants() const {
 
   Invariant m{"memory_growth", false, 0.0, bounds_.memory_growth_mib, ""};
   if (!memory_baseline_) {
-    m.detail = "not measured: the run ended within the warm-up of " + fixed(bounds_.warmup_s) +
+    m.detail = "not measured: the run ended within the warm-up of " + fixed_text(bounds_.warmup_s) +
                " s (no sample after it)";
   } else if (*memory_baseline_ == 0) {
     m.detail = "not measured: /proc/self/statm is not readable";
@@ -202,10 +202,11 @@ std::vector<Invariant> StressMonitor::invariants() const {
         (static_cast<double>(memory_peak_) - static_cast<double>(*memory_baseline_)) / kMiB;
     m.value = std::max(0.0, growth);
     m.ok = m.value <= bounds_.memory_growth_mib;
-    m.detail = "resident " + fixed(static_cast<double>(*memory_baseline_) / kMiB) +
-               " MiB after the warm-up of " + fixed(bounds_.warmup_s) + " s, peak " +
-               fixed(static_cast<double>(memory_peak_) / kMiB) + " MiB: grew " + fixed(m.value, 3) +
-               " MiB (bound " + fixed(bounds_.memory_growth_mib, 3) + ")";
+    m.detail = "resident " + fixed_text(static_cast<double>(*memory_baseline_) / kMiB) +
+               " MiB after the warm-up of " + fixed_text(bounds_.warmup_s) + " s, peak " +
+               fixed_text(static_cast<double>(memory_peak_) / kMiB) + " MiB: grew " +
+               fixed_text(m.value, 3) + " MiB (bound " + fixed_text(bounds_.memory_growth_mib, 3) +
+               ")";
   }
   out.push_back(std::move(m));
 
@@ -219,9 +220,9 @@ std::vector<Invariant> StressMonitor::invariants() const {
       w.value = silence;
       longest = name;
     }
-    w.detail += (w.detail.empty() ? "" : ", ") + name + " " + fixed(silence) + " ms";
+    w.detail += (w.detail.empty() ? "" : ", ") + name + " " + fixed_text(silence) + " ms";
   }
-  w.detail = "longest silence with frames to work on: " + longest + " " + fixed(w.value) +
+  w.detail = "longest silence with frames to work on: " + longest + " " + fixed_text(w.value) +
              " ms (bound " + std::to_string(bounds_.watchdog_ms) + " ms); " + w.detail;
   out.push_back(std::move(w));
   return out;

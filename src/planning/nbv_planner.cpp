@@ -35,7 +35,7 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-std::int64_t elapsed_ns(Clock::time_point t0) {
+std::int64_t ns_since(Clock::time_point t0) {
   return std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now() - t0).count();
 }
 
@@ -185,7 +185,7 @@ PlanResult NbvPlanner::plan(const ExplorationGrid& grid, const Eigen::Vector3d& 
       n.view_gain = view_gain(grid, frustum_, n.position, n.yaw).gain;
     });
     evaluated = nodes.size();
-    gain_ns += elapsed_ns(tg);
+    gain_ns += ns_since(tg);
   };
   auto max_view_gain = [&] {
     double m = 0.0;
@@ -248,7 +248,7 @@ PlanResult NbvPlanner::plan(const ExplorationGrid& grid, const Eigen::Vector3d& 
     result.best_gain = nodes[best].gain;
     kept_branch_.assign(result.branch.begin() + 1, result.branch.end());
   }
-  result.total_ns = elapsed_ns(t0);
+  result.total_ns = ns_since(t0);
   return result;
 }
 

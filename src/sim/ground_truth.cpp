@@ -23,13 +23,13 @@ struct Sample {
   }
 };
 
-std::uint64_t pack(const Eigen::Vector3i& i) {
+std::uint64_t pack_index(const Eigen::Vector3i& i) {
   return (static_cast<std::uint64_t>(i.x() + kKeyBias) << 42) |
          (static_cast<std::uint64_t>(i.y() + kKeyBias) << 21) |
          static_cast<std::uint64_t>(i.z() + kKeyBias);
 }
 
-Eigen::Vector3i unpack(std::uint64_t k) {
+Eigen::Vector3i unpack_index(std::uint64_t k) {
   constexpr std::uint64_t mask = (1u << 21) - 1;
   return {static_cast<int>((k >> 42) & mask) - kKeyBias,
           static_cast<int>((k >> 21) & mask) - kKeyBias, static_cast<int>(k & mask) - kKeyBias};
@@ -107,7 +107,7 @@ GroundTruthSurface compute_surface_voxels(const Scene& scene, double resolution)
           const Eigen::Vector3i index = voxel_index(p, resolution);
           if (!centre_in_workspace(index, resolution, scene.workspace)) continue;
           if (scene.inside_solid(p.cast<float>(), object)) continue;
-          local.push_back({pack(index), class_id, 1});
+          local.push_back({pack_index(index), class_id, 1});
         }
       }
       // Merge repeated (voxel, class) samples of this triangle now, so blocks stay small.
@@ -147,7 +147,7 @@ GroundTruthSurface compute_surface_voxels(const Scene& scene, double resolution)
       }
       i = j;
     }
-    gt.voxels.push_back({unpack(key), best_class});
+    gt.voxels.push_back({unpack_index(key), best_class});
   }
   return gt;
 }

@@ -22,7 +22,7 @@ constexpr std::array<const char*, 4> kFieldNames = {"x", "y", "z", "yaw_deg"};
 
 // Splits on commas when there is one (so an empty field between two commas is caught as
 // an error rather than silently skipped), else on runs of whitespace.
-std::vector<std::string_view> split_fields(std::string_view text) {
+std::vector<std::string_view> split_waypoint_fields(std::string_view text) {
   std::vector<std::string_view> fields;
   if (text.find(',') != std::string_view::npos) {
     std::size_t start = 0;
@@ -60,7 +60,7 @@ std::optional<std::string> parse_number(std::string_view field, double& out) {
 
 // Fills `out` from "x y z yaw_deg" or "x,y,z,yaw_deg"; returns what is wrong otherwise.
 std::optional<std::string> parse_waypoint(std::string_view text, Waypoint& out) {
-  const std::vector<std::string_view> fields = split_fields(text);
+  const std::vector<std::string_view> fields = split_waypoint_fields(text);
   if (fields.size() != kFieldNames.size()) {
     return "expected 4 fields (x y z yaw_deg), found " + std::to_string(fields.size());
   }

@@ -14,7 +14,7 @@
 namespace semex {
 namespace {
 
-MissionConfig small_mission(std::vector<std::string> sets) {
+MissionConfig small_sequential_mission(std::vector<std::string> sets) {
   sets.push_back("camera.width=128");
   sets.push_back("camera.height=72");
   // The planner and the loop are under test here, not the network: ground truth is faster.
@@ -26,7 +26,7 @@ TEST(ExplorationMissionTest, StuckBacksOffThenEndsAfterMaxStuckAttempts) {
   // A body 8 m tall cannot fit between the floor and the top of the map anywhere: every
   // plan is stuck.
   MissionConfig c =
-      small_mission({"planner.max_stuck=3", "vehicle.body_half_extents=[0.3,0.3,4.0]"});
+      small_sequential_mission({"planner.max_stuck=3", "vehicle.body_half_extents=[0.3,0.3,4.0]"});
   c.planner.max_nodes = c.planner.initial_nodes;  // keep the stuck plans short
   ExplorationMission m(c, 1);
   const IterationRecord first = m.start();
@@ -47,7 +47,7 @@ TEST(ExplorationMissionTest, StuckBacksOffThenEndsAfterMaxStuckAttempts) {
 }
 
 TEST(ExplorationMissionTest, NothingWorthSeeingIsDone) {
-  MissionConfig c = small_mission({});
+  MissionConfig c = small_sequential_mission({});
   c.planner.gain_threshold = 1e9;
   // A small tree that surely grows to its cutoff (samples near the vehicle): "done" needs a
   // full-grown tree.
@@ -63,7 +63,7 @@ TEST(ExplorationMissionTest, NothingWorthSeeingIsDone) {
 }
 
 TEST(ExplorationMissionTest, PlannedIterationsFlyAndMapAndRecordTheirCost) {
-  ExplorationMission m(small_mission({}), 2);
+  ExplorationMission m(small_sequential_mission({}), 2);
   const IterationRecord start = m.start();
   const IterationRecord r = m.iterate();
   ASSERT_EQ(r.action, "planned");

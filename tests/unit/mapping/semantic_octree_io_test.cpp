@@ -22,7 +22,7 @@ using test::log_of;
 
 namespace fs = std::filesystem;
 
-std::string read_bytes(const fs::path& file) {
+std::string read_octree_bytes(const fs::path& file) {
   std::ifstream in(file, std::ios::binary);
   return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
@@ -115,7 +115,7 @@ TEST_F(SemanticOcTreeIoTest, MissingFileThrowsIoError) {
 TEST_F(SemanticOcTreeIoTest, TruncatedFileThrowsIoError) {
   const fs::path good = dir_ / "map.ot";
   make_tree().save(good);
-  const std::string bytes = read_bytes(good);
+  const std::string bytes = read_octree_bytes(good);
   ASSERT_GT(bytes.size(), 100u);
   for (std::size_t keep : {bytes.size() - 1, bytes.size() - 7, bytes.size() / 2, std::size_t{60},
                            std::size_t{10}, std::size_t{0}}) {
@@ -132,7 +132,7 @@ TEST_F(SemanticOcTreeIoTest, GarbageAndTrailingBytesThrowIoError) {
 
   const fs::path good = dir_ / "map.ot";
   make_tree().save(good);
-  std::string bytes = read_bytes(good);
+  std::string bytes = read_octree_bytes(good);
   const fs::path trailing = dir_ / "trailing.ot";
   write_bytes(trailing, bytes + "xyz");
   expect_io_error_naming(trailing, 4);

@@ -32,7 +32,7 @@ MissionConfig small_mission() {
       {"camera.width=128", "camera.height=72", "segmentation.backend=oracle"}));
 }
 
-double seconds_since(Clock::time_point t0) {
+double seconds_waited_since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
@@ -113,7 +113,7 @@ TEST_F(SimulatedCameraSourceTest, FastPacingWaitsForThePlannersNextPath) {
     waiting.count_down();
     const auto t0 = Clock::now();
     next = source.next();
-    waited_s = seconds_since(t0);
+    waited_s = seconds_waited_since(t0);
   });
   waiting.wait();
   const Waypoint here = flight.path_end().pose;
@@ -148,7 +148,7 @@ TEST_F(SimulatedCameraSourceTest, EndWakesAFastCaptureWaitingForAPath) {
     waiting.count_down();
     const auto t0 = Clock::now();
     got_frame = source.next() != nullptr;
-    waited_s = seconds_since(t0);
+    waited_s = seconds_waited_since(t0);
   });
   waiting.wait();
   flight.end();
@@ -168,7 +168,7 @@ TEST_F(SimulatedCameraSourceTest, RequestStopWakesAWaitingNext) {
     waiting.count_down();
     const auto t0 = Clock::now();
     got_frame = source.next() != nullptr;  // hovering: waits for a path
-    waited_s = seconds_since(t0);
+    waited_s = seconds_waited_since(t0);
   });
   waiting.wait();
   source.request_stop();
@@ -192,7 +192,7 @@ TEST_F(SimulatedCameraSourceTest, RequestStopWakesARealTimeNextWaitingForItsPeri
     waiting.count_down();
     const auto t0 = Clock::now();
     got_frame = source.next() != nullptr;
-    waited_s = seconds_since(t0);
+    waited_s = seconds_waited_since(t0);
   });
   waiting.wait();
   source.request_stop();

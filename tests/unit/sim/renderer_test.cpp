@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <numbers>
 #include <utility>
 #include <vector>
 
@@ -25,11 +26,10 @@ using test::look_along;
 using test::look_at;
 using test::small_camera;
 
-constexpr double kPi = 3.14159265358979323846;
 constexpr double kRelTol = 1e-4;
 constexpr std::uint64_t kRenderSeed = 1234;
 
-double deg(double d) { return d * kPi / 180.0; }
+double radians_of(double d) { return d * std::numbers::pi / 180.0; }
 
 float depth_at(const RenderedImages& im, int u, int v) { return im.depth.at<float>(v, u); }
 int label_at(const RenderedImages& im, int u, int v) { return im.labels.at<std::uint8_t>(v, u); }
@@ -72,7 +72,7 @@ TEST(RendererDepth, WallFacingTheCameraHasConstantDepth) {
   const CameraConfig cam = small_camera();
   for (const double heading_deg : {0.0, 35.0, -120.0}) {
     for (const double d : {0.5, 2.0, 5.0}) {
-      const double h = deg(heading_deg);
+      const double h = radians_of(heading_deg);
       const Eigen::Vector3d facing(std::cos(h), std::sin(h), 0.0);
       const Eigen::Vector3d face_centre(3.0, -1.0, 2.0);
       Scene s = test::empty_scene();
@@ -107,12 +107,13 @@ TEST(RendererDepth, FloorSeenFromAPitchedCameraMatchesRayPlaneIntersection) {
   const PinholeCamera& K = r.camera();
   // (pitch, roll about the optical axis) in degrees.
   for (const auto& [pitch_deg, roll_deg] : {std::pair{20.0, 0.0}, {45.0, 0.0}, {30.0, 15.0}}) {
-    const double h = 2.0, yaw = deg(25.0), pitch = deg(pitch_deg);
+    const double h = 2.0, yaw = radians_of(25.0), pitch = radians_of(pitch_deg);
     const Eigen::Vector3d eye(1.0, -2.0, h);
     const Eigen::Vector3d fwd(std::cos(pitch) * std::cos(yaw), std::cos(pitch) * std::sin(yaw),
                               -std::sin(pitch));
     Eigen::Isometry3d T_W_C = look_along(eye, fwd);
-    T_W_C.linear() = T_W_C.linear() * Eigen::AngleAxisd(deg(roll_deg), Eigen::Vector3d::UnitZ());
+    T_W_C.linear() =
+        T_W_C.linear() * Eigen::AngleAxisd(radians_of(roll_deg), Eigen::Vector3d::UnitZ());
     const RenderedImages im = r.render(T_W_C, kRenderSeed);
     expect_formats(im, cam);
     int checked = 0, out_of_range = 0, sky = 0, bad = 0;
@@ -165,7 +166,7 @@ TEST(RendererDepth, RenderBodyAppliesTheCameraMount) {
   add_floor(s);
   const Renderer r(s, cam);
   Eigen::Isometry3d T_W_B = Eigen::Isometry3d::Identity();
-  T_W_B.linear() = Eigen::AngleAxisd(deg(40.0), Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  T_W_B.linear() = Eigen::AngleAxisd(radians_of(40.0), Eigen::Vector3d::UnitZ()).toRotationMatrix();
   T_W_B.translation() = Eigen::Vector3d(1.0, 2.0, 2.5);
   const RenderedImages im = r.render_body(T_W_B, kRenderSeed);
   int bad = 0;
