@@ -13,26 +13,20 @@
 #include "semex/core/number_text.hpp"
 
 namespace semex {
-namespace {
-
-bool finite_positive(double v) { return std::isfinite(v) && v > 0.0; }
-
-}  // namespace
-
 void CameraCalibration::validate() const {
   const PinholeCamera& c = camera;
   // 16-bit PNG dimensions are not the limit here; these bound a plausible depth camera.
   check_field(c.width >= 1 && c.width <= 16384, "width", "must be in [1, 16384]");
   check_field(c.height >= 1 && c.height <= 16384, "height", "must be in [1, 16384]");
-  check_field(finite_positive(c.fx), "fx", "must be finite and > 0");
-  check_field(finite_positive(c.fy), "fy", "must be finite and > 0");
+  check_field(is_positive_finite(c.fx), "fx", "must be finite and > 0");
+  check_field(is_positive_finite(c.fy), "fy", "must be finite and > 0");
   check_field(std::isfinite(c.cx), "cx", "must be finite");
   check_field(std::isfinite(c.cy), "cy", "must be finite");
   check_field(std::isfinite(c.min_range) && c.min_range >= 0.0, "min_range",
               "must be finite and >= 0");
   check_field(std::isfinite(c.max_range) && c.max_range > c.min_range, "max_range",
               "must be finite and greater than min_range");
-  check_field(finite_positive(depth_scale), "depth_scale", "must be finite and > 0");
+  check_field(is_positive_finite(depth_scale), "depth_scale", "must be finite and > 0");
 }
 
 CameraCalibration CameraCalibration::from_config(const ConfigReader& root) {

@@ -27,12 +27,6 @@ std::string_view to_string(YawMode mode) {
   return mode == YawMode::kRandom ? "random" : "best_sector";
 }
 
-namespace {
-
-bool positive_and_finite(double v) { return std::isfinite(v) && v > 0.0; }
-
-}  // namespace
-
 void PlannerConfig::validate() const {
   check_field(!class_weights.empty(), "class_weights", "must list one weight per class");
   for (double w : class_weights) {
@@ -44,7 +38,7 @@ void PlannerConfig::validate() const {
   check_field(bounds_min.allFinite() && bounds_max.allFinite() &&
                   (bounds_max.array() > bounds_min.array()).all(),
               "bounds", "max must be finite and greater than min on every axis");
-  check_field(positive_and_finite(extension_range) && extension_range <= 20.0, "extension_range",
+  check_field(is_positive_finite(extension_range) && extension_range <= 20.0, "extension_range",
               "must be in (0, 20] metres");
   check_field(initial_nodes >= 1 && initial_nodes <= 10000, "initial_nodes",
               "must be in [1, 10000]");
@@ -52,7 +46,7 @@ void PlannerConfig::validate() const {
               "must be in [initial_nodes, 100000]");
   check_field(std::isfinite(sample_radius) && sample_radius >= 0.0, "sample_radius",
               "must be >= 0 (0: the whole bounds)");
-  check_field(positive_and_finite(gain_range) && gain_range <= 50.0, "gain_range",
+  check_field(is_positive_finite(gain_range) && gain_range <= 50.0, "gain_range",
               "must be in (0, 50] metres");
   check_field(std::isfinite(degressive_lambda) && degressive_lambda >= 0.0, "degressive_lambda",
               "must be >= 0");

@@ -24,16 +24,14 @@ double wrap_angle(double radians) {
 
 bool is_finite(const Waypoint& w) { return w.position.allFinite() && std::isfinite(w.yaw); }
 
-bool positive_finite(double v) { return std::isfinite(v) && v > 0.0; }
-
 }  // namespace
 
 void VehicleConfig::validate() const {
-  check_field(positive_finite(v_max), "v_max", "must be positive and finite (m/s)");
-  check_field(positive_finite(a_max), "a_max", "must be positive and finite (m/s^2)");
-  check_field(positive_finite(yaw_rate_max_deg), "yaw_rate_max_deg",
+  check_field(is_positive_finite(v_max), "v_max", "must be positive and finite (m/s)");
+  check_field(is_positive_finite(a_max), "a_max", "must be positive and finite (m/s^2)");
+  check_field(is_positive_finite(yaw_rate_max_deg), "yaw_rate_max_deg",
               "must be positive and finite (degrees/s)");
-  check_field(positive_finite(position_tolerance), "position_tolerance",
+  check_field(is_positive_finite(position_tolerance), "position_tolerance",
               "must be positive and finite (m)");
   // At 180 degrees any yaw would count as reached.
   check_field(

@@ -2,6 +2,7 @@
 // Exceptions thrown at the system's boundaries (files, configuration, command line).
 // Per-pixel and per-voxel code never throws: bad frames are rejected with a reason instead.
 
+#include <cmath>
 #include <cstddef>
 #include <filesystem>
 #include <stdexcept>
@@ -45,5 +46,8 @@ class InvalidField : public Error {
 inline void check_field(bool ok, const char* field, const std::string& message) {
   if (!ok) throw InvalidField(field, message);
 }
+
+// The commonest check_field condition: a finite value above zero (NaN and +inf fail).
+[[nodiscard]] inline bool is_positive_finite(double v) { return std::isfinite(v) && v > 0.0; }
 
 }  // namespace semex
