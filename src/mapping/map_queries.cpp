@@ -5,6 +5,8 @@
 #include <cmath>
 #include <limits>
 
+#include "semex/mapping/voxel_key.hpp"
+
 namespace semex {
 namespace {
 
