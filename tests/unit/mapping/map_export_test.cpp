@@ -25,6 +25,7 @@
 #include "semex/core/number_text.hpp"
 #include "semex/mapping/sensor_model.hpp"
 #include "support/class_log_probs.hpp"
+#include "support/file_text.hpp"
 #include "support/temp_dir.hpp"
 
 namespace semex {
@@ -55,11 +56,6 @@ SemanticOcTree make_tree() {
   tree.setNodeValue(f, log_odds(0.2));
   EXPECT_TRUE(tree.integrate_class_log_likelihood(f, log_of({0.5f, 0.3f, 0.2f})));
   return tree;
-}
-
-std::string read_bytes(const fs::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
 
 void expect_io_error_naming(const fs::path& file, const std::function<void()>& write) {
@@ -253,7 +249,7 @@ TEST_F(MapExportTest, BinaryPlyHoldsOccupiedLeafCentres) {
   const SemanticOcTree tree = make_tree();
   const fs::path file = temp_.path() / "map.ply";
   export_ply(tree, kColours, file);
-  const auto vertices = parse_ply(read_bytes(file), "binary_little_endian");
+  const auto vertices = parse_ply(test::read_bytes(file), "binary_little_endian");
   ASSERT_EQ(vertices.size(), 3u);  // the free voxel is left out
   expect_occupied_vertices(by_centre(vertices));
 }
@@ -262,7 +258,7 @@ TEST_F(MapExportTest, AsciiPlyWithFreeLeavesRoundTripsValues) {
   const SemanticOcTree tree = make_tree();
   const fs::path file = temp_.path() / "map_all.ply";
   export_ply(tree, kColours, file, /*occupied_only=*/false, PlyFormat::kAscii);
-  const auto m = by_centre(parse_ply(read_bytes(file), "ascii"));
+  const auto m = by_centre(parse_ply(test::read_bytes(file), "ascii"));
   ASSERT_EQ(m.size(), 4u);
   expect_occupied_vertices(m);
   ASSERT_TRUE(m.count({550, 50, 50}));
@@ -279,7 +275,7 @@ TEST_F(MapExportTest, ClassBeyondThePaletteIsMagenta) {
   const SemanticOcTree tree = make_tree();
   const fs::path file = temp_.path() / "short_palette.ply";
   export_ply(tree, {{1, 2, 3}, {4, 5, 6}}, file);  // no colour for class 2
-  const auto m = by_centre(parse_ply(read_bytes(file), "binary_little_endian"));
+  const auto m = by_centre(parse_ply(test::read_bytes(file), "binary_little_endian"));
   ASSERT_TRUE(m.count({1050, 50, 50}));
   const Vertex& a = m.at({1050, 50, 50});
   EXPECT_EQ(std::tie(a.r, a.g, a.b, a.class_id), std::make_tuple(255, 0, 255, 2));

@@ -13,6 +13,7 @@
 #include "semex/core/errors.hpp"
 #include "semex/mapping/semantic_octree.hpp"
 #include "support/class_log_probs.hpp"
+#include "support/file_text.hpp"
 #include "support/temp_dir.hpp"
 
 namespace semex {
@@ -21,11 +22,6 @@ namespace {
 using test::log_of;
 
 namespace fs = std::filesystem;
-
-std::string read_octree_bytes(const fs::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
 
 void write_bytes(const fs::path& file, const std::string& bytes) {
   std::ofstream(file, std::ios::binary) << bytes;
@@ -115,7 +111,7 @@ TEST_F(SemanticOcTreeIoTest, MissingFileThrowsIoError) {
 TEST_F(SemanticOcTreeIoTest, TruncatedFileThrowsIoError) {
   const fs::path good = dir_ / "map.ot";
   make_tree().save(good);
-  const std::string bytes = read_octree_bytes(good);
+  const std::string bytes = test::read_bytes(good);
   ASSERT_GT(bytes.size(), 100u);
   for (std::size_t keep : {bytes.size() - 1, bytes.size() - 7, bytes.size() / 2, std::size_t{60},
                            std::size_t{10}, std::size_t{0}}) {
@@ -132,7 +128,7 @@ TEST_F(SemanticOcTreeIoTest, GarbageAndTrailingBytesThrowIoError) {
 
   const fs::path good = dir_ / "map.ot";
   make_tree().save(good);
-  std::string bytes = read_octree_bytes(good);
+  std::string bytes = test::read_bytes(good);
   const fs::path trailing = dir_ / "trailing.ot";
   write_bytes(trailing, bytes + "xyz");
   expect_io_error_naming(trailing, 4);

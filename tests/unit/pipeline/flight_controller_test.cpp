@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "semex/core/errors.hpp"
+#include "support/durations.hpp"
 
 namespace semex::pipeline {
 namespace {
@@ -28,10 +29,6 @@ constexpr std::chrono::seconds kLongWait{10};
 
 Waypoint at(double x, double y, double z = 1.0, double yaw = 0.0) {
   return {Eigen::Vector3d(x, y, z), yaw};
-}
-
-double seconds_since(Clock::time_point t0) {
-  return std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
 TEST(FlightControllerTest, FlightTimeOfALongLegIsTheTrapezoid) {
@@ -198,7 +195,7 @@ TEST(FlightControllerTest, WaitForPathReturnsAtOnceWithAPath) {
   flight.extend({at(1, 0)}, true);
   const auto t0 = Clock::now();
   EXPECT_TRUE(flight.wait_for_path(kLongWait));
-  EXPECT_LT(seconds_since(t0), 1.0);
+  EXPECT_LT(test::seconds_since(t0), 1.0);
 }
 
 TEST(FlightControllerTest, WaitForPathTimesOutWithoutAPath) {
@@ -214,7 +211,7 @@ TEST(FlightControllerTest, WaitForPathIsFalseAfterEndEvenWithAPath) {
   EXPECT_TRUE(flight.ended());
   const auto t0 = Clock::now();
   EXPECT_FALSE(flight.wait_for_path(kLongWait));
-  EXPECT_LT(seconds_since(t0), 1.0);
+  EXPECT_LT(test::seconds_since(t0), 1.0);
 }
 
 TEST(FlightControllerTest, WaitForPathIsWokenByExtendFromAnotherThread) {
@@ -226,7 +223,7 @@ TEST(FlightControllerTest, WaitForPathIsWokenByExtendFromAnotherThread) {
     waiting.count_down();
     const auto t0 = Clock::now();
     result = flight.wait_for_path(kLongWait);
-    waited_s = seconds_since(t0);
+    waited_s = test::seconds_since(t0);
   });
   waiting.wait();
   flight.extend({at(1, 0)}, true);
@@ -244,7 +241,7 @@ TEST(FlightControllerTest, WaitForPathIsWokenByEndFromAnotherThread) {
     waiting.count_down();
     const auto t0 = Clock::now();
     result = flight.wait_for_path(kLongWait);
-    waited_s = seconds_since(t0);
+    waited_s = test::seconds_since(t0);
   });
   waiting.wait();
   flight.end();
@@ -262,7 +259,7 @@ TEST(FlightControllerTest, WakeReleasesAWaiterOnceWithoutAPath) {
     waiting.count_down();
     const auto t0 = Clock::now();
     result = flight.wait_for_path(kLongWait);
-    waited_s = seconds_since(t0);
+    waited_s = test::seconds_since(t0);
   });
   waiting.wait();
   flight.wake();

@@ -13,7 +13,7 @@
 
 #include "profiling/recorder/stage_names.hpp"
 #include "semex/io/line_plot.hpp"
-#include "support/nanoseconds.hpp"
+#include "support/durations.hpp"
 #include "support/temp_dir.hpp"
 
 namespace semex::profiling {

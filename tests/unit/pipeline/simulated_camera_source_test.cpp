@@ -20,6 +20,7 @@
 #include "pipeline/exploration_mission.hpp"
 #include "profiling/recorder/stage_recorder.hpp"
 #include "semex/core/errors.hpp"
+#include "support/durations.hpp"
 
 namespace semex::pipeline {
 namespace {
@@ -30,10 +31,6 @@ MissionConfig small_mission() {
   return app::mission_config(app::load_app_config(
       app::default_config_path(),
       {"camera.width=128", "camera.height=72", "segmentation.backend=oracle"}));
-}
-
-double seconds_waited_since(Clock::time_point t0) {
-  return std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
 std::int64_t released_ns(const Frame& f) {
@@ -113,7 +110,7 @@ TEST_F(SimulatedCameraSourceTest, FastPacingWaitsForThePlannersNextPath) {
     waiting.count_down();
     const auto t0 = Clock::now();
     next = source.next();
-    waited_s = seconds_waited_since(t0);
+    waited_s = test::seconds_since(t0);
   });
   waiting.wait();
   const Waypoint here = flight.path_end().pose;
@@ -148,7 +145,7 @@ TEST_F(SimulatedCameraSourceTest, EndWakesAFastCaptureWaitingForAPath) {
     waiting.count_down();
     const auto t0 = Clock::now();
     got_frame = source.next() != nullptr;
-    waited_s = seconds_waited_since(t0);
+    waited_s = test::seconds_since(t0);
   });
   waiting.wait();
   flight.end();
@@ -168,7 +165,7 @@ TEST_F(SimulatedCameraSourceTest, RequestStopWakesAWaitingNext) {
     waiting.count_down();
     const auto t0 = Clock::now();
     got_frame = source.next() != nullptr;  // hovering: waits for a path
-    waited_s = seconds_waited_since(t0);
+    waited_s = test::seconds_since(t0);
   });
   waiting.wait();
   source.request_stop();
@@ -192,7 +189,7 @@ TEST_F(SimulatedCameraSourceTest, RequestStopWakesARealTimeNextWaitingForItsPeri
     waiting.count_down();
     const auto t0 = Clock::now();
     got_frame = source.next() != nullptr;
-    waited_s = seconds_waited_since(t0);
+    waited_s = test::seconds_since(t0);
   });
   waiting.wait();
   source.request_stop();

@@ -11,7 +11,7 @@
 
 #include "profiling/recorder/stage_recorder.hpp"
 #include "semex/core/errors.hpp"
-#include "support/nanoseconds.hpp"
+#include "support/durations.hpp"
 
 namespace semex::profiling {
 namespace {

@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "semex/core/errors.hpp"
-#include "support/nanoseconds.hpp"
+#include "support/durations.hpp"
 
 namespace semex::profiling {
 namespace {
