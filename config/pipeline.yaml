@@ -12,9 +12,13 @@ pipeline:
   # The capture stage's checks of every frame (rejected with a reason: bad_pose, wrong_size,
   # stale_stamp for a stamp not after the last accepted one, pose_jump for motion faster than
   # these bounds since the last accepted frame). The simulated vehicle flies at 1 m/s, 45 deg/s.
+  # After a relocalisation (the pose estimate corrected in one step) or a clock restart, the
+  # rejected frames that agree with each other make a new track; once it is
+  # relocalise_after_frames long it becomes the reference (logged, counted in summary.json).
   capture_checks:
-    max_speed_mps: 20.0        # (0, 1e6]
-    max_yaw_rate_deg_s: 720.0  # (0, 1e6]
+    max_speed_mps: 20.0          # (0, 1e6]
+    max_yaw_rate_deg_s: 720.0    # (0, 1e6]
+    relocalise_after_frames: 10  # 0 (never) or [2, 100000]
   replan_lead_s: 1.0       # real_time: replan this long (s of flight) before the path ends, [0, 30]
   # Per edge: capacity (frames, [1, 1024]) and policy:
   #   block        the producer waits for room (backpressure; no frame is lost)

@@ -31,6 +31,10 @@ void FrameValidatorConfig::validate() const {
   check_field(
       std::isfinite(max_yaw_rate_deg_s) && max_yaw_rate_deg_s > 0.0 && max_yaw_rate_deg_s <= 1e6,
       "max_yaw_rate_deg_s", "must be in (0, 1e6] degrees/s");
+  // One frame would take every jump at once, which is no check at all.
+  check_field(relocalise_after_frames == 0 ||
+                  (relocalise_after_frames >= 2 && relocalise_after_frames <= 100000),
+              "relocalise_after_frames", "must be 0 (never) or in [2, 100000] frames");
 }
 
 FrameValidator::FrameValidator(FrameValidatorConfig config, PinholeCamera camera)
@@ -83,47 +87,81 @@ FrameVerdict FrameValidator::check_images(const Frame& frame) const {
   return {};
 }
 
-FrameVerdict FrameValidator::check_motion(const Frame& frame) const {
+FrameVerdict FrameValidator::check_motion(const Frame& frame,
+                                          const std::optional<Accepted>& reference) const {
   if (!std::isfinite(frame.stamp)) {
     std::ostringstream s;
     s << "stamp " << frame.stamp << " is not finite";
     return reject(frame, kRejectStaleStamp, s.str());
   }
-  if (!last_) return {};
-  const double dt = frame.stamp - last_->stamp;
+  if (!reference) return {};
+  const Accepted& last = *reference;
+  const double dt = frame.stamp - last.stamp;
   if (!(dt > 0.0)) {
     std::ostringstream s;
     s.precision(9);
-    s << "stamp " << frame.stamp << " s is not after " << last_->stamp
-      << " s of the last accepted frame " << last_->id
+    s << "stamp " << frame.stamp << " s is not after " << last.stamp
+      << " s of the last accepted frame " << last.id
       << (dt == 0.0 ? " (a duplicate)" : " (out of order)");
     return reject(frame, kRejectStaleStamp, s.str());
   }
-  const double distance = (frame.T_W_C.translation() - last_->T_W_C.translation()).norm();
+  const double distance = (frame.T_W_C.translation() - last.T_W_C.translation()).norm();
   const double speed = distance / dt;
   if (speed > config_.max_speed_mps) {
     std::ostringstream s;
-    s << "moved " << distance << " m in " << dt << " s since frame " << last_->id << ": " << speed
+    s << "moved " << distance << " m in " << dt << " s since frame " << last.id << ": " << speed
       << " m/s, above max_speed_mps " << config_.max_speed_mps;
     return reject(frame, kRejectPoseJump, s.str());
   }
-  const Eigen::AngleAxisd relative(last_->T_W_C.linear().transpose() * frame.T_W_C.linear());
+  const Eigen::AngleAxisd relative(last.T_W_C.linear().transpose() * frame.T_W_C.linear());
   const double angle_deg = std::abs(relative.angle()) * 180.0 / M_PI;
   const double rate = angle_deg / dt;
   if (rate > config_.max_yaw_rate_deg_s) {
     std::ostringstream s;
-    s << "turned " << angle_deg << " degrees in " << dt << " s since frame " << last_->id << ": "
+    s << "turned " << angle_deg << " degrees in " << dt << " s since frame " << last.id << ": "
       << rate << " degrees/s, above max_yaw_rate_deg_s " << config_.max_yaw_rate_deg_s;
     return reject(frame, kRejectPoseJump, s.str());
   }
   return {};
 }
 
+FrameVerdict FrameValidator::follow_candidate(const Frame& frame, FrameVerdict rejection) {
+  // A stamp that is not finite can start nothing: no later stamp can be after it.
+  if (!std::isfinite(frame.stamp) || config_.relocalise_after_frames == 0) return rejection;
+  if (candidate_ && check_motion(frame, candidate_).ok()) {
+    ++candidate_length_;
+  } else {
+    candidate_first_id_ = frame.id;
+    candidate_length_ = 1;
+  }
+  candidate_ = Accepted{frame.id, frame.stamp, frame.T_W_C};
+  if (candidate_length_ < config_.relocalise_after_frames) return rejection;
+
+  // The rejection's detail without its "frame N: ", which the message already names.
+  const std::string own = prefix(frame);
+  std::string_view why = rejection.detail;
+  if (why.starts_with(own)) why.remove_prefix(own.size());
+  std::ostringstream s;
+  s << "relocalised: frames " << candidate_first_id_ << " to " << frame.id << " ("
+    << candidate_length_ << " in a row) agree with each other and not with frame " << last_->id
+    << ", the last accepted (" << why << "); frame " << frame.id << " is the new reference";
+  last_ = candidate_;
+  candidate_.reset();
+  candidate_length_ = 0;
+  ++relocalisations_;
+  FrameVerdict accepted;
+  accepted.detail = s.str();
+  accepted.relocalised = true;
+  return accepted;
+}
+
 FrameVerdict FrameValidator::check(const Frame& frame) {
   if (FrameVerdict v = check_pose(frame); !v.ok()) return v;
   if (FrameVerdict v = check_images(frame); !v.ok()) return v;
-  if (FrameVerdict v = check_motion(frame); !v.ok()) return v;
+  if (FrameVerdict v = check_motion(frame, last_); !v.ok()) return follow_candidate(frame, v);
   last_ = Accepted{frame.id, frame.stamp, frame.T_W_C};
+  candidate_.reset();
+  candidate_length_ = 0;
   return {};
 }
 

@@ -19,9 +19,17 @@
 // "no return", skipped by projection, which rejects a frame without any return), labels'
 // type and ids (segmentation), class probabilities (projection).
 //
-// Only accepted frames update the state. So after a real relocalisation (or a source that
-// restarts its clock) every later frame is rejected against the old state: the bounds are
-// for a vehicle that cannot teleport.
+// Only accepted frames update the state, so a single teleported or stale frame cannot move
+// the reference. A real relocalisation (the state estimator corrects its drift in one step)
+// or a source that restarts its clock would then have every later frame rejected against a
+// reference the vehicle will never return to, and the mission would map nothing more. So
+// the validator keeps a second, candidate track of the frames it rejected for stale_stamp
+// or pose_jump: a rejected frame that passes the stamp and motion checks against the
+// previous rejected one extends the track, any other starts it again, and an accepted
+// frame clears it. When relocalise_after_frames frames in a row make up one track, its
+// last frame is accepted as a relocalisation (FrameVerdict::relocalised, counted) and
+// becomes the reference. A single outlier, or outliers scattered at random, never make a
+// track; frames that fail bad_pose or wrong_size neither extend nor break one.
 //
 // One thread (the capture stage's) uses a validator.
 
@@ -44,12 +52,18 @@ inline constexpr std::string_view kRejectPoseJump = "pose_jump";
 struct FrameValidatorConfig {
   double max_speed_mps = 20.0;        // (0, 1e6]; the simulated vehicle flies at 1 m/s
   double max_yaw_rate_deg_s = 720.0;  // (0, 1e6]; the simulated vehicle turns at 45 deg/s
-  void validate() const;              // throws InvalidField naming the field
+  // Consistent rejected frames in a row that are taken as a relocalisation: 0 (never: every
+  // frame after a relocalisation is rejected) or [2, 100000].
+  int relocalise_after_frames = 10;
+  void validate() const;  // throws InvalidField naming the field
 };
 
 struct FrameVerdict {
   std::string reason;  // empty: accepted; else one of the kReject* names
-  std::string detail;  // names the frame id and the values, e.g. "frame 12: ..."
+  // Rejected: names the frame id and the values, e.g. "frame 12: ...". Accepted: empty, or
+  // for a relocalisation what the frame was accepted against.
+  std::string detail;
+  bool relocalised = false;  // accepted as the end of a relocalisation track
   [[nodiscard]] bool ok() const { return reason.empty(); }
 };
 
@@ -63,6 +77,8 @@ class FrameValidator {
 
   [[nodiscard]] const FrameValidatorConfig& config() const { return config_; }
   [[nodiscard]] const PinholeCamera& camera() const { return camera_; }
+  // Relocalisations accepted so far.
+  [[nodiscard]] std::uint64_t relocalisations() const { return relocalisations_; }
 
  private:
   struct Accepted {
@@ -73,11 +89,20 @@ class FrameValidator {
 
   [[nodiscard]] FrameVerdict check_pose(const Frame& frame) const;
   [[nodiscard]] FrameVerdict check_images(const Frame& frame) const;
-  [[nodiscard]] FrameVerdict check_motion(const Frame& frame) const;
+  // Stamp and motion of `frame` against `reference` (none: only a finite stamp is needed).
+  [[nodiscard]] FrameVerdict check_motion(const Frame& frame,
+                                          const std::optional<Accepted>& reference) const;
+  // A frame rejected for stale_stamp or pose_jump: extends or restarts the candidate track;
+  // the relocalisation verdict when the track is long enough, else `rejection`.
+  [[nodiscard]] FrameVerdict follow_candidate(const Frame& frame, FrameVerdict rejection);
 
   FrameValidatorConfig config_;
   PinholeCamera camera_;
   std::optional<Accepted> last_;
+  std::optional<Accepted> candidate_;  // the newest frame of the candidate track
+  std::uint64_t candidate_first_id_ = 0;
+  int candidate_length_ = 0;
+  std::uint64_t relocalisations_ = 0;
 };
 
 }  // namespace semex::pipeline

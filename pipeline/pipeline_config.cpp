@@ -99,7 +99,8 @@ PipelineConfig PipelineConfig::from_config(const ConfigReader& root) {
   c.pacing = *parsed_pacing;
   ConfigReader checks = r.child("capture_checks");
   checks.get("max_speed_mps", c.capture_checks.max_speed_mps)
-      .get("max_yaw_rate_deg_s", c.capture_checks.max_yaw_rate_deg_s);
+      .get("max_yaw_rate_deg_s", c.capture_checks.max_yaw_rate_deg_s)
+      .get("relocalise_after_frames", c.capture_checks.relocalise_after_frames);
   checks.finish();
 
   ConfigReader edges = r.child("edges");

@@ -7,7 +7,8 @@
 //     stop_timeout_ms: 1000     # how long a stop waits for the stage threads
 //     pacing: fast              # semex run's simulated camera: real_time | fast
 //     replan_lead_s: 1.0        # real_time: replan this long before the path ends
-//     capture_checks: {max_speed_mps: 20, max_yaw_rate_deg_s: 720}
+//     capture_checks: {max_speed_mps: 20, max_yaw_rate_deg_s: 720,
+//                      relocalise_after_frames: 10}
 //     edges:
 //       capture_to_segmentation: {capacity: 4, policy: block}
 //       ...                     # segmentation_to_projection, projection_to_fusion,

@@ -88,6 +88,7 @@ nlohmann::json PipelineResult::to_json() const {
           {"accounting", accounting},
           {"queues", queues},
           {"unreadable", unreadable},
+          {"relocalisations", relocalisations},
           {"stopped", stopped},
           {"stop_timed_out", stop_timed_out},
           {"stop_latency_ms", to_ms(stop_latency)},
@@ -258,6 +259,7 @@ FrameOutcome StagedPipeline::work(Stage stage, Frame& frame, SemanticCloud* clou
       case Stage::kCapture: {
         // The frame itself comes from the source's next(); this is its admission check.
         FrameVerdict v = validator_->check(frame);
+        if (v.relocalised) spdlog::warn("pipeline: capture: frame {}: {}", frame.id, v.detail);
         verdict = {std::move(v.reason), std::move(v.detail)};
         break;
       }
@@ -582,6 +584,7 @@ PipelineResult StagedPipeline::finish_run(bool threaded, FrameSource& source,
   result.counts = accounting_.counts();
   result.check = check_counts(result.counts);
   result.unreadable = source.unreadable();
+  result.relocalisations = validator_ ? validator_->relocalisations() : 0;
   result.stopped = stop_requested();
   result.wall = std::chrono::steady_clock::now() - started;
   if (result.stopped) {

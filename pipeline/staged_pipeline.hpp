@@ -133,6 +133,7 @@ struct PipelineResult {
   AccountingCheck check;
   std::vector<QueueStats> queues;            // the three edges used (threaded mode)
   std::uint64_t unreadable = 0;              // = counts.rejected[("capture", "unreadable")]
+  std::uint64_t relocalisations = 0;         // the capture checks' (FrameValidator)
   bool stopped = false;                      // stop was requested (by a caller or a failure)
   bool stop_timed_out = false;               // the threads took longer than stop_timeout to end
   std::chrono::nanoseconds stop_latency{0};  // stop request -> every stage ended
@@ -142,7 +143,7 @@ struct PipelineResult {
   std::map<std::string, double> thread_cpu_s;
 
   // {"mode", "accounting": {FrameAccounting::to_json fields}, "queues": [...],
-  //  "unreadable", "stopped", "stop_timed_out", "stop_latency_ms", "wall_ms"}
+  //  "unreadable", "relocalisations", "stopped", "stop_timed_out", "stop_latency_ms", "wall_ms"}
   [[nodiscard]] nlohmann::json to_json() const;
 };
 

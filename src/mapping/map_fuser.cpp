@@ -57,6 +57,13 @@ octomap::OcTreeKey unpack(std::uint64_t c) {
                             static_cast<octomap::key_type>((c >> 32) & 0xFFFFu));
 }
 
+}  // namespace
+
+// A named namespace, not the anonymous one, for the types that MapFuser::Scratch holds: a
+// member of a class with external linkage should not hold a type without linkage (GCC's
+// -Wsubobject-linkage, which fires in a unity build, where this file is not the main file).
+namespace map_fuser_scratch {
+
 struct FrameKeyBox {
   octomap::OcTreeKey lo{0xFFFF, 0xFFFF, 0xFFFF};
   octomap::OcTreeKey hi{0, 0, 0};
@@ -113,8 +120,6 @@ struct ChunkRuns {
   std::size_t outside = 0;
 };
 
-constexpr int kFlushEvery = 32;
-
 // Thread-local scratch of collect_voxels: an open-addressing table from packed key to the
 // chunk's voxel record, and the running class products of each record.
 struct ChunkTable {
@@ -126,6 +131,18 @@ struct ChunkTable {
   std::vector<double> products;  // K per record
   std::vector<int> in_product;   // factors in the product since its last logarithm
 };
+
+}  // namespace map_fuser_scratch
+
+namespace {
+
+using map_fuser_scratch::ChunkRuns;
+using map_fuser_scratch::ChunkTable;
+using map_fuser_scratch::Endpoint;
+using map_fuser_scratch::FrameKeyBox;
+using map_fuser_scratch::Run;
+
+constexpr int kFlushEvery = 32;
 
 // The voxels of points [begin, end) of a cloud (see prepare, step 1), in first-seen order.
 // K is a template parameter so the class loops unroll; K = 0: no classes.

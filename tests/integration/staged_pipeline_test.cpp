@@ -326,6 +326,37 @@ TEST_F(StagedPipelineTest, RejectedFramesAreCountedByReasonAndTheRunGoesOn) {
   });
 }
 
+// The pose estimate relocalises at frame 8: from there every pose is 30 m further along y.
+// With relocalise_after_frames 3, frames 8 and 9 are rejected as jumps and frame 10, the
+// third of the new track, is accepted and the run maps the rest.
+TEST_F(StagedPipelineTest, ARelocalisedTrackIsTakenUpAfterTheConfiguredFrames) {
+  constexpr std::size_t kN = 14;
+  const auto relocalise = [](Frame& f) {
+    if (f.id >= 8) f.T_W_C.translation().y() += 30.0;
+  };
+  PipelineConfig config = all_edges(2);
+  config.capture_checks.relocalise_after_frames = 3;
+  const FrameCounts::RejectMap expected = {{{"capture", std::string(kRejectPoseJump)}, 2}};
+
+  StagedPipeline threaded(config, components());
+  GeneratorSource thr_source = frames(kN, relocalise);
+  const PipelineResult rt = threaded.run(thr_source);
+  StagedPipeline sequential(config, components());
+  GeneratorSource seq_source = frames(kN, relocalise);
+  const PipelineResult rs = sequential.run_sequential(seq_source);
+
+  for (const PipelineResult* r : {&rt, &rs}) {
+    expect_balanced(*r);
+    EXPECT_EQ(r->counts.completed, kN - 2);
+    EXPECT_EQ(r->counts.rejected, expected);
+    EXPECT_EQ(r->relocalisations, 1u);
+    EXPECT_EQ(r->to_json()["relocalisations"], 1);
+  }
+  sequential.map().read([&](const SemanticOcTree& a) {
+    threaded.map().read([&](const SemanticOcTree& b) { expect_same_map(a, b); });
+  });
+}
+
 // A segmenter whose own machinery fails on frame 3 (as a network runtime might).
 class FailingSegmenter final : public Segmenter {
  public:

@@ -184,6 +184,85 @@ TEST_F(FrameValidatorTest, ChecksComeInOrderPoseSizeStampMotion) {
   EXPECT_EQ(validator_.check(everything).reason, kRejectPoseJump);
 }
 
+// A relocalisation at frame 10: the pose estimate moves 50 m in one step and the flight goes
+// on from there at 1 m/s. With relocalise_after_frames 3, frames 10 and 11 are rejected
+// (the track is 1, then 2 long) and frame 12 is accepted as the new reference.
+TEST_F(FrameValidatorTest, ATrackOfConsistentJumpsBecomesTheNewReference) {
+  FrameValidator v({20.0, 720.0, 3}, validator_camera());
+  for (int i = 0; i < 10; ++i) ASSERT_TRUE(v.check(frame(i, 0.1 * i, 0.1 * i)).ok());
+  EXPECT_TRUE(
+      rejected(v.check(frame(10, 1.0, 51.0)), kRejectPoseJump, {"frame 10", "since frame 9"}));
+  EXPECT_TRUE(rejected(v.check(frame(11, 1.1, 51.1)), kRejectPoseJump, {"since frame 9"}));
+  const FrameVerdict moved = v.check(frame(12, 1.2, 51.2));
+  ASSERT_TRUE(moved.ok()) << moved.reason << ": " << moved.detail;
+  EXPECT_TRUE(moved.relocalised);
+  for (const std::string_view part :
+       {"relocalised: frames 10 to 12 (3 in a row)", "not with frame 9", "moved 50.3 m in 0.3 s"}) {
+    EXPECT_NE(moved.detail.find(part), std::string::npos) << moved.detail;
+  }
+  EXPECT_EQ(v.relocalisations(), 1u);
+  // Frame 12 is the reference now: frame 13 flies on from it, and a return to the old track
+  // is the jump.
+  const FrameVerdict next = v.check(frame(13, 1.3, 51.3));
+  EXPECT_TRUE(next.ok());
+  EXPECT_FALSE(next.relocalised);
+  EXPECT_TRUE(
+      rejected(v.check(frame(14, 1.4, 1.4)), kRejectPoseJump, {"frame 14", "since frame 13"}));
+}
+
+TEST_F(FrameValidatorTest, ScatteredOutliersNeverMakeATrack) {
+  FrameValidator v({20.0, 720.0, 2}, validator_camera());
+  ASSERT_TRUE(v.check(frame(0, 0.0, 0.0)).ok());
+  // Teleports in alternating directions: each disagrees with the one before, so each starts
+  // a track of 1 again.
+  for (int i = 1; i <= 8; ++i) {
+    const double x = (i % 2 == 0 ? 100.0 : -100.0) + 0.1 * i;
+    EXPECT_EQ(v.check(frame(i, 0.1 * i, x)).reason, kRejectPoseJump) << "frame " << i;
+  }
+  // An outlier between good frames: the good frame clears the track, so the next outlier,
+  // which agrees with the first, is only 1 long.
+  ASSERT_TRUE(v.check(frame(9, 0.9, 0.9)).ok());
+  EXPECT_EQ(v.check(frame(10, 1.0, 60.0)).reason, kRejectPoseJump);
+  ASSERT_TRUE(v.check(frame(11, 1.1, 1.1)).ok());
+  EXPECT_EQ(v.check(frame(12, 1.2, 60.2)).reason, kRejectPoseJump);
+  EXPECT_EQ(v.relocalisations(), 0u);
+}
+
+TEST_F(FrameValidatorTest, AClockRestartBecomesTheNewReference) {
+  FrameValidator v({20.0, 720.0, 3}, validator_camera());
+  for (int i = 0; i < 5; ++i) ASSERT_TRUE(v.check(frame(i, 100.0 + 0.1 * i, 0.1 * i)).ok());
+  // The source restarts its clock at 0 s; duplicates of a stamp never make a track.
+  EXPECT_EQ(v.check(frame(5, 0.0, 0.5)).reason, kRejectStaleStamp);
+  EXPECT_EQ(v.check(frame(6, 0.0, 0.5)).reason, kRejectStaleStamp);
+  EXPECT_EQ(v.check(frame(7, 0.1, 0.6)).reason, kRejectStaleStamp);
+  const FrameVerdict restarted = v.check(frame(8, 0.2, 0.7));
+  EXPECT_TRUE(restarted.ok() && restarted.relocalised) << restarted.detail;
+  EXPECT_NE(restarted.detail.find("frames 6 to 8"), std::string::npos) << restarted.detail;
+  EXPECT_TRUE(v.check(frame(9, 0.3, 0.8)).ok());
+}
+
+TEST_F(FrameValidatorTest, BadFramesNeitherExtendNorBreakATrack) {
+  FrameValidator v({20.0, 720.0, 3}, validator_camera());
+  ASSERT_TRUE(v.check(frame(0, 0.0, 0.0)).ok());
+  EXPECT_EQ(v.check(frame(1, 0.1, 50.0)).reason, kRejectPoseJump);
+  Frame broken = frame(2, 0.2, 50.1);
+  broken.depth = cv::Mat(2, 2, CV_32FC1);
+  EXPECT_EQ(v.check(broken).reason, kRejectWrongSize);
+  Frame nan_stamp = frame(3, kNan, 50.2);
+  EXPECT_EQ(v.check(nan_stamp).reason, kRejectStaleStamp);
+  EXPECT_EQ(v.check(frame(4, 0.4, 50.3)).reason, kRejectPoseJump);  // the track is 2 long
+  EXPECT_TRUE(v.check(frame(5, 0.5, 50.4)).relocalised);
+}
+
+TEST_F(FrameValidatorTest, ZeroNeverRelocalises) {
+  FrameValidator v({20.0, 720.0, 0}, validator_camera());
+  ASSERT_TRUE(v.check(frame(0, 0.0, 0.0)).ok());
+  for (int i = 1; i < 50; ++i) {  // 500 m in at most 4.9 s: over 100 m/s
+    EXPECT_EQ(v.check(frame(i, 0.1 * i, 500.0 + 0.1 * i)).reason, kRejectPoseJump);
+  }
+  EXPECT_EQ(v.relocalisations(), 0u);
+}
+
 TEST(FrameValidatorConfigTest, RejectsBoundsThatAreNotPositiveAndFinite) {
   for (const double bad : {0.0, -1.0, kNan, std::numeric_limits<double>::infinity()}) {
     EXPECT_THROW(FrameValidator({bad, 720.0}, validator_camera()), InvalidField);
@@ -195,6 +274,15 @@ TEST(FrameValidatorConfigTest, RejectsBoundsThatAreNotPositiveAndFinite) {
   } catch (const InvalidField& e) {
     EXPECT_EQ(e.field(), "max_yaw_rate_deg_s");
   }
+  for (const int bad : {-1, 1, 100001}) {
+    try {
+      FrameValidatorConfig{20.0, 720.0, bad}.validate();
+      FAIL() << "no throw for " << bad;
+    } catch (const InvalidField& e) {
+      EXPECT_EQ(e.field(), "relocalise_after_frames");
+    }
+  }
+  EXPECT_NO_THROW((FrameValidatorConfig{20.0, 720.0, 2}.validate()));
   PinholeCamera empty = validator_camera();
   empty.width = 0;
   EXPECT_THROW(FrameValidator({}, empty), Error);
