@@ -172,13 +172,18 @@ class BiSeNet(nn.Module):
         self.aux32 = Head(fused, 32, num_classes)
         self.detach_aux = False
 
-    def forward(self, x):
-        """Normalised input -> logits at input size (and the two auxiliary logits in training)."""
+    def forward(self, x, at_eighth=False):
+        """Normalised input -> logits at input size (and the two auxiliary logits in training);
+        at_eighth (eval only): the main head's logits at 1/8 of the input size, not upsampled.
+        (One forward for both, so that the export, which calls the network as a module,
+        names its nodes /net/... either way: onnx_import.py maps those names to modules.)"""
         h, w = x.shape[2:]
         sp = self.spatial(x)
         c8, c16, _ = self.context(x, (int(sp.shape[2]), int(sp.shape[3])))
-        logits = F.interpolate(self.head(self.ffm(sp, c8)), size=(int(h), int(w)), mode="bilinear",
-                               align_corners=False)
+        logits8 = self.head(self.ffm(sp, c8))
+        if at_eighth and not self.training:
+            return logits8
+        logits = F.interpolate(logits8, size=(int(h), int(w)), mode="bilinear", align_corners=False)
         if not self.training:
             return logits
         if self.detach_aux:  # auxiliary heads learn without moving the features they read
@@ -195,14 +200,42 @@ def normalise(bgr):
     return (bgr - mean) / std
 
 
+# Where the deployed network takes its softmax (the sidecar's "softmax_at"):
+#   "quarter" the head's logits (1/8 of the input) upsampled bilinearly to 1/4, softmax
+#             there, the probabilities upsampled bilinearly to the input size (a convex
+#             combination, so they still sum to one). Exports from 2026-12-18 on.
+#   "eighth"  softmax on the 1/8 logits, the probabilities upsampled 8x.
+#   "input"   softmax on the logits upsampled to the input size: the order of the training
+#             loss. Earlier exports; a sidecar without the key means this.
+# OpenCV DNN's Softmax over 5 x 288 x 512 took 7.7 of the 61 ms of a frame (its axis-1
+# softmax is slow); at 1/4 it takes 0.5 ms. The orders differ only where interpolating the
+# probabilities ranks the classes otherwise than interpolating the logits: near class
+# boundaries, over the interpolation's span. Measured on the shipped model (500 images):
+# "quarter" scores val / test mIoU 0.7626 / 0.7327 against 0.7625 / 0.7329 for "input";
+# "eighth" loses 0.003 (mostly sky, whose logits have the largest margins).
+SOFTMAX_AT = ("quarter", "eighth", "input")
+
+
 class DeployedBiSeNet(nn.Module):
     """Raw BGR 0-255 in, per-pixel class probabilities out (softmax over dim 1)."""
 
-    def __init__(self, net):
+    def __init__(self, net, softmax_at="quarter"):
         super().__init__()
+        if softmax_at not in SOFTMAX_AT:
+            raise ValueError("softmax_at %r: one of %s" % (softmax_at, ", ".join(SOFTMAX_AT)))
         self.net = net
+        self.softmax_at = softmax_at
         self.register_buffer("scale", 1.0 / torch.tensor(BGR_STD).view(1, 3, 1, 1))
         self.register_buffer("shift", -torch.tensor(BGR_MEAN).view(1, 3, 1, 1) / torch.tensor(BGR_STD).view(1, 3, 1, 1))
 
     def forward(self, bgr):
-        return torch.softmax(self.net(bgr * self.scale + self.shift), dim=1)
+        x = bgr * self.scale + self.shift
+        if self.softmax_at == "input":
+            return torch.softmax(self.net(x), dim=1)
+        h, w = bgr.shape[2:]
+        logits = self.net(x, at_eighth=True)
+        if self.softmax_at == "quarter":
+            logits = F.interpolate(logits, size=(int(h) // 4, int(w) // 4), mode="bilinear",
+                                   align_corners=False)
+        probabilities = torch.softmax(logits, dim=1)
+        return F.interpolate(probabilities, size=(int(h), int(w)), mode="bilinear", align_corners=False)

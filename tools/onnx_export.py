@@ -2,7 +2,8 @@
 
 Writes three files:
   MODEL.onnx             opset 13, input "bgr" 1x3x288x512 raw BGR 0-255, output
-                         "probabilities" 1xKx288x512 (softmax over classes), fp32 weights;
+                         "probabilities" 1xKx288x512 (softmax over classes, taken at 1/4
+                         and upsampled: bisenet.SOFTMAX_AT), fp32 weights;
   MODEL.json             the sidecar the C++ OnnxSegmenter checks: classes, input shape,
                          normalisation, and where the weights came from;
   MODEL.reference.json   PyTorch's output on a fixed pattern input at sampled pixels, which
@@ -13,6 +14,11 @@ tensors used twice, which OpenCV cannot import, so each is replaced by a copy of
 under the Identity's output name; softmax is exported at opset 13, where it is a single node
 over axis 1 (below 13 it becomes transposes that cost ~10 ms); weights stay fp32 (fp16 and
 DequantizeLinear weights do not load).
+
+  python3 tools/onnx_export.py --from-onnx OLD.onnx --out NEW.onnx
+re-exports a shipped model (its checkpoint need not be kept) with today's graph: the weights
+are imported exactly (onnx_import.load_onnx_weights, checked against OLD's reference output)
+and written again; the sidecar keeps OLD's provenance (checkpoint, epoch, validation).
 """
 
 import json
@@ -23,7 +29,7 @@ import onnx
 import torch
 from onnx import numpy_helper
 
-from bisenet import BGR_MEAN, BGR_STD, DeployedBiSeNet, build
+from bisenet import BGR_MEAN, BGR_STD, SOFTMAX_AT, DeployedBiSeNet, build
 
 INPUT_SHAPE = (1, 3, 288, 512)
 
@@ -82,7 +88,32 @@ def export(checkpoint_path, onnx_path):
     arch = ckpt.get("arch", "v1")
     net = build(arch, len(classes))
     net.load_state_dict(ckpt["model"])
-    deployed = DeployedBiSeNet(net).eval()
+    provenance = {
+        "source_checkpoint": os.path.basename(checkpoint_path),
+        "epoch": ckpt.get("epoch", ckpt.get("state", {}).get("epoch")),
+        "validation": ckpt.get("val"),
+    }
+    write_model(net, classes, arch, provenance, onnx_path)
+
+
+def reexport(old_onnx_path, onnx_path, softmax_at="quarter"):
+    """OLD's weights in today's graph (see the module's docstring)."""
+    from onnx_import import check_against_reference, load_onnx_weights
+    with open(os.path.splitext(old_onnx_path)[0] + ".json") as f:
+        old = json.load(f)
+    net = build(old.get("architecture", "v1"), len(old["classes"]))
+    load_onnx_weights(net, old_onnx_path)
+    worst = check_against_reference(net, old_onnx_path)
+    net.eval()
+    provenance = {k: old.get(k) for k in ("source_checkpoint", "epoch", "validation")}
+    provenance["reexported_from"] = "%s (softmax_at %s; imported to %.1e of its reference)" % (
+        os.path.basename(old_onnx_path), old.get("softmax_at", "input"), worst)
+    write_model(net, old["classes"], old.get("architecture", "v1"), provenance, onnx_path, softmax_at)
+
+
+def write_model(net, classes, arch, provenance, onnx_path, softmax_at="quarter"):
+    """MODEL.onnx, MODEL.json and MODEL.reference.json of `net` (see the module's docstring)."""
+    deployed = DeployedBiSeNet(net, softmax_at).eval()
     dummy = torch.zeros(INPUT_SHAPE)
     tmp = onnx_path + ".partial"
     torch.onnx.export(deployed, dummy, tmp, opset_version=13, input_names=["bgr"],
@@ -120,11 +151,10 @@ def export(checkpoint_path, onnx_path):
         "input": list(INPUT_SHAPE),
         "input_format": "raw BGR 0-255 float (cv::dnn::blobFromImage with scale 1, no mean, no swap)",
         "output": "softmax probabilities, 1 x K x H x W",
+        "softmax_at": deployed.softmax_at,
         "normalisation": {"mean_bgr": list(BGR_MEAN), "std_bgr": list(BGR_STD), "inside_graph": True},
         "opset": 13,
-        "source_checkpoint": os.path.basename(checkpoint_path),
-        "epoch": ckpt.get("epoch", ckpt.get("state", {}).get("epoch")),
-        "validation": ckpt.get("val"),
+        **provenance,
         "architecture": arch,
         "parameters": int(sum(p.numel() for p in net.parameters())),
     }
@@ -136,3 +166,13 @@ def export(checkpoint_path, onnx_path):
     size = os.path.getsize(onnx_path)
     print("wrote %s (%.2f MB, %d Identity nodes replaced), %s.json, %s.reference.json"
           % (onnx_path, size / 1e6, replaced, base, base))
+
+
+if __name__ == "__main__":
+    import argparse
+    parser = argparse.ArgumentParser(description="Re-export a shipped model with today's graph.")
+    parser.add_argument("--from-onnx", required=True, help="the shipped model (with its .json and .reference.json)")
+    parser.add_argument("--out", required=True, help="the model to write (may be the same file)")
+    parser.add_argument("--softmax-at", default="quarter", choices=SOFTMAX_AT)
+    cli = parser.parse_args()
+    reexport(cli.from_onnx, cli.out, cli.softmax_at)

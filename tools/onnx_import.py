@@ -148,13 +148,23 @@ def recalibrate_batchnorms(net, batchnorms, images):
     net.train(was_training)
 
 
+def exported_softmax_at(onnx_path):
+    """Where the model's graph takes its softmax (bisenet.SOFTMAX_AT), from its sidecar:
+    "input" for the exports from before the sidecar named it."""
+    sidecar_path = os.path.splitext(onnx_path)[0] + ".json"
+    if not os.path.exists(sidecar_path):
+        return "input"
+    with open(sidecar_path) as f:
+        return json.load(f).get("softmax_at", "input")
+
+
 def check_against_reference(net, onnx_path, tolerance=1e-4):
     """The largest difference from the export's reference output (MODEL.reference.json)."""
     ref_path = os.path.splitext(onnx_path)[0] + ".reference.json"
     with open(ref_path) as f:
         ref = json.load(f)
     from onnx_export import pattern_input
-    deployed = DeployedBiSeNet(net).eval()
+    deployed = DeployedBiSeNet(net, exported_softmax_at(onnx_path)).eval()
     with torch.no_grad():
         probs = deployed(torch.from_numpy(pattern_input())).numpy()[0]
     worst = 0.0
