@@ -11,11 +11,15 @@
 
 // nanoflann 1.4 leaves KDTreeBaseClass::root_bbox unset until the first build, which GCC 12
 // reports (from inside the header) when the dynamic index is instantiated; it is written
-// before any read.
+// before any read. Clang has no such warning (and would warn of the unknown option).
+#if defined(__GNUC__) && !defined(__clang__)
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
 #include <nanoflann.hpp>
+#if defined(__GNUC__) && !defined(__clang__)
 #pragma GCC diagnostic pop
+#endif
 
 namespace semex {
 
