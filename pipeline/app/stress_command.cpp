@@ -273,6 +273,9 @@ void run_stress(const GlobalOptions& global, const StressOptions& opt) {
           monitor_ptr->on_after_stage(s, outcome);
         };
   }
+  if (plan.enabled(FaultKind::kStall)) {
+    options.before_plan = [&stalls](int iteration) { stalls.before_plan(iteration); };
+  }
   options.wrap_source = [&](std::unique_ptr<pipeline::FrameSource> inner) {
     auto wrapped = std::make_unique<FaultyCamera>(std::move(inner), plan, injected);
     camera = wrapped.get();

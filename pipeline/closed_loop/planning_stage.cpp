@@ -163,6 +163,7 @@ void PlanningStage::plan() {
   open_.iteration = ++iteration_;
   const PathEnd end = flight_.path_end();
   const std::int64_t t0 = steady_now_ns();
+  if (options_.before_plan) options_.before_plan(iteration_);
   const PlanResult plan =
       arena_->execute([&] { return planner_.plan(grid_, end.pose.position, end.pose.yaw); });
   open_.planning_ms = static_cast<double>(plan.total_ns) / 1e6;

@@ -37,6 +37,7 @@
 
 #include <atomic>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <mutex>
 #include <vector>
@@ -69,6 +70,9 @@ struct PlanningStageOptions {
   int iterations = 300;      // plans at most
   bool measure_each = true;  // map metrics (entropy, coverage) per iteration, under the read lock
   std::size_t refresh_chunk = 4096;  // voxels re-read per reader-lock hold
+  // Called on the planning thread as each plan begins (its 1-based iteration), inside the
+  // plan's timed span: the stress run's stall fault. Empty: none.
+  std::function<void(int)> before_plan;
 };
 
 class PlanningStage {

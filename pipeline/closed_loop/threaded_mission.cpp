@@ -61,6 +61,7 @@ ThreadedMission::ThreadedMission(MissionConfig config, PipelineConfig pipeline, 
   PlanningStageOptions planning;
   planning.iterations = options_.iterations;
   planning.measure_each = options_.measure_each;
+  planning.before_plan = options_.before_plan;
   planning_ = std::make_unique<PlanningStage>(
       config_, pipeline_->config(), *flight_, pipeline_->map(), pipeline_->accounting(),
       pipeline_->recorder(), pipeline_->trace(), seed, planning);

@@ -40,6 +40,7 @@ struct ThreadedMissionOptions {
   double rate_hz = 0.0;      // capture rate; 0 = the camera's rate_hz
   bool measure_each = true;  // map metrics per iteration (PlanningStageOptions::measure_each)
   PipelineHooks hooks;       // test hooks of the four mapping stages
+  std::function<void(int)> before_plan;  // the planning stage's (PlanningStageOptions)
   // Wrap the simulated camera and the segmenter (fault injection); identity when empty.
   std::function<std::unique_ptr<FrameSource>(std::unique_ptr<FrameSource>)> wrap_source;
   std::function<std::unique_ptr<Segmenter>(std::unique_ptr<Segmenter>)> wrap_segmenter;

@@ -13,7 +13,8 @@
 //   drop                               the source skips the frame: never captured
 //   duplicate                          the same frame (id, stamp) delivered twice: the copy
 //                                      is rejected by capture, stale_stamp
-//   stall                              a stage sleeps on the frame for a configured time
+//   stall                              a stage sleeps on the frame for a configured time (or
+//                                      the planner before a plan: StallInjector)
 //                                      (PipelineHooks::before_stage); survived
 //   bad_probs                          class probability planes that do not sum to one
 //                                      (a Segmenter decorator): projection,

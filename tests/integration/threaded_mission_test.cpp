@@ -200,6 +200,37 @@ TEST(ThreadedMissionTest, RealTimePacingEndsOnTheIterationLimit) {
   EXPECT_NEAR(traj.back().stamp, static_cast<double>(traj.size() - 1) / 50.0, 1e-6);
 }
 
+// The stress run's planning stall: before_plan runs on the planning thread at each plan, in
+// order, inside the plan's timed span, and the camera goes on while the planner is held.
+TEST(ThreadedMissionTest, BeforePlanHookRunsAtEachPlanInsideItsServiceTime) {
+  PipelineConfig pc;
+  pc.pacing = CapturePacing::kRealTime;
+  ThreadedMissionOptions options;
+  options.iterations = 2;
+  options.rate_hz = 50.0;
+  std::vector<int> calls;  // the planning thread's only; read after run() has joined it
+  std::vector<std::uint64_t> completed_at_call;
+  ThreadedMission* running = nullptr;
+  options.before_plan = [&](int iteration) {
+    calls.push_back(iteration);
+    completed_at_call.push_back(running->pipeline().accounting().counts().completed);
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  };
+  ThreadedMission mission(quick_mission(), pc, 2, options);
+  running = &mission;
+  const ThreadedMissionResult result = mission.run();
+  EXPECT_EQ(result.termination, Termination::kIterations);
+  expect_balanced(result);
+  EXPECT_EQ(calls, (std::vector<int>{1, 2}));
+  const auto report = mission.pipeline().recorder().report();  // a copy: service refers into it
+  const auto& service = report.stages[static_cast<int>(Stage::kPlanning)].service;
+  EXPECT_EQ(service.count, 2u);
+  EXPECT_GE(service.min_ns, 300'000'000);
+  // While plan 1 was held, the vehicle flew its initial turn on and frames were mapped.
+  ASSERT_EQ(completed_at_call.size(), 2u);
+  EXPECT_GT(completed_at_call[1], completed_at_call[0]);
+}
+
 // -- (c) a stop from another thread -------------------------------------------------------------
 
 TEST(ThreadedMissionTest, RequestStopFromAnotherThreadEndsPromptlyAndCountsInFlight) {

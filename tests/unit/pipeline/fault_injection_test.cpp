@@ -287,5 +287,37 @@ TEST(StallInjectorTest, FramesWithoutTheFaultDoNotStall) {
   EXPECT_EQ(counts.get(FaultKind::kStall), 0u);
 }
 
+TEST(StallInjectorTest, PlansStallOnTheirOwnDrawAndStopEndsTheStall) {
+  const FaultPlan mixed({FaultKind::kStall, FaultKind::kDrop}, {0.5, 0.25, 10.0, 60000}, 2);
+  FaultCounts counts;
+  StallInjector stalls(mixed, counts);
+  int stalled = 0;
+  for (int i = 1; i <= 200; ++i) {
+    const bool expected = mixed.fault_for(StallInjector::kPlanKeyBase +
+                                          static_cast<std::uint64_t>(i)) == FaultKind::kStall;
+    EXPECT_EQ(stalls.plan_stalls(i), expected) << "plan " << i;
+    stalled += expected;
+    if (!expected) stalls.before_plan(i);  // returns at once, counts nothing
+  }
+  // Each kind owns p = 0.5 of the unit interval: about half of the plans (binomial, 200
+  // draws: 100 +- 7).
+  EXPECT_GT(stalled, 70);
+  EXPECT_LT(stalled, 130);
+  EXPECT_EQ(counts.get(FaultKind::kStall), 0u);
+
+  const FaultPlan always({FaultKind::kStall}, {1.0, 0.25, 10.0, 60000}, 2);
+  StallInjector held(always, counts);
+  ASSERT_TRUE(held.plan_stalls(1));
+  std::thread stopper([&] {
+    while (counts.get(FaultKind::kStall) == 0) std::this_thread::yield();
+    held.stop();
+  });
+  const auto t0 = std::chrono::steady_clock::now();
+  held.before_plan(1);  // would sleep 60 s
+  stopper.join();
+  EXPECT_LT(std::chrono::steady_clock::now() - t0, std::chrono::seconds(30));
+  EXPECT_EQ(counts.get(FaultKind::kStall), 1u);
+}
+
 }  // namespace
 }  // namespace semex::pipeline
