@@ -161,13 +161,22 @@ TEST(ThreadedMissionTest, FastPacingFliesTheSequentialMissionWithTheOccupancyGai
 
 // -- (b) real-time pacing -----------------------------------------------------------------------
 
-TEST(ThreadedMissionTest, RealTimePacingEndsOnTheIterationLimit) {
+PipelineConfig real_time_pacing() {
   PipelineConfig pc;
   pc.pacing = CapturePacing::kRealTime;
+  return pc;
+}
+
+// Two plans, the camera at 50 Hz.
+ThreadedMissionOptions two_plans_at_50_hz() {
   ThreadedMissionOptions options;
   options.iterations = 2;
   options.rate_hz = 50.0;
-  ThreadedMission mission(quick_mission(), pc, 2, options);
+  return options;
+}
+
+TEST(ThreadedMissionTest, RealTimePacingEndsOnTheIterationLimit) {
+  ThreadedMission mission(quick_mission(), real_time_pacing(), 2, two_plans_at_50_hz());
   const ThreadedMissionResult result = mission.run();
   EXPECT_EQ(result.termination, Termination::kIterations);
   expect_balanced(result);
@@ -203,11 +212,7 @@ TEST(ThreadedMissionTest, RealTimePacingEndsOnTheIterationLimit) {
 // The stress run's planning stall: before_plan runs on the planning thread at each plan, in
 // order, inside the plan's timed span, and the camera goes on while the planner is held.
 TEST(ThreadedMissionTest, BeforePlanHookRunsAtEachPlanInsideItsServiceTime) {
-  PipelineConfig pc;
-  pc.pacing = CapturePacing::kRealTime;
-  ThreadedMissionOptions options;
-  options.iterations = 2;
-  options.rate_hz = 50.0;
+  ThreadedMissionOptions options = two_plans_at_50_hz();
   std::vector<int> calls;  // the planning thread's only; read after run() has joined it
   std::vector<std::uint64_t> completed_at_call;
   ThreadedMission* running = nullptr;
@@ -216,7 +221,7 @@ TEST(ThreadedMissionTest, BeforePlanHookRunsAtEachPlanInsideItsServiceTime) {
     completed_at_call.push_back(running->pipeline().accounting().counts().completed);
     std::this_thread::sleep_for(std::chrono::milliseconds(300));
   };
-  ThreadedMission mission(quick_mission(), pc, 2, options);
+  ThreadedMission mission(quick_mission(), real_time_pacing(), 2, options);
   running = &mission;
   const ThreadedMissionResult result = mission.run();
   EXPECT_EQ(result.termination, Termination::kIterations);
