@@ -125,6 +125,11 @@ FrameVerdict FrameValidator::check_motion(const Frame& frame,
   return {};
 }
 
+void FrameValidator::drop_candidate() {
+  candidate_.reset();
+  candidate_length_ = 0;
+}
+
 FrameVerdict FrameValidator::follow_candidate(const Frame& frame, FrameVerdict rejection) {
   // A stamp that is not finite can start nothing: no later stamp can be after it.
   if (!std::isfinite(frame.stamp) || config_.relocalise_after_frames == 0) return rejection;
@@ -146,8 +151,7 @@ FrameVerdict FrameValidator::follow_candidate(const Frame& frame, FrameVerdict r
     << candidate_length_ << " in a row) agree with each other and not with frame " << last_->id
     << ", the last accepted (" << why << "); frame " << frame.id << " is the new reference";
   last_ = candidate_;
-  candidate_.reset();
-  candidate_length_ = 0;
+  drop_candidate();
   ++relocalisations_;
   FrameVerdict accepted;
   accepted.detail = s.str();
@@ -160,8 +164,7 @@ FrameVerdict FrameValidator::check(const Frame& frame) {
   if (FrameVerdict v = check_images(frame); !v.ok()) return v;
   if (FrameVerdict v = check_motion(frame, last_); !v.ok()) return follow_candidate(frame, v);
   last_ = Accepted{frame.id, frame.stamp, frame.T_W_C};
-  candidate_.reset();
-  candidate_length_ = 0;
+  drop_candidate();
   return {};
 }
 

@@ -95,6 +95,7 @@ class FrameValidator {
   // A frame rejected for stale_stamp or pose_jump: extends or restarts the candidate track;
   // the relocalisation verdict when the track is long enough, else `rejection`.
   [[nodiscard]] FrameVerdict follow_candidate(const Frame& frame, FrameVerdict rejection);
+  void drop_candidate();  // no track: after an accepted frame or a relocalisation
 
   FrameValidatorConfig config_;
   PinholeCamera camera_;

@@ -98,16 +98,17 @@ def export(checkpoint_path, onnx_path):
 
 def reexport(old_onnx_path, onnx_path, softmax_at="quarter"):
     """OLD's weights in today's graph (see the module's docstring)."""
-    from onnx_import import check_against_reference, load_onnx_weights
-    with open(os.path.splitext(old_onnx_path)[0] + ".json") as f:
-        old = json.load(f)
+    from onnx_import import check_against_reference, exported_softmax_at, load_onnx_weights, read_sidecar
+    old = read_sidecar(old_onnx_path)
+    if "classes" not in old:
+        raise ValueError("%s: no sidecar with its classes beside it" % old_onnx_path)
     net = build(old.get("architecture", "v1"), len(old["classes"]))
     load_onnx_weights(net, old_onnx_path)
     worst = check_against_reference(net, old_onnx_path)
     net.eval()
     provenance = {k: old.get(k) for k in ("source_checkpoint", "epoch", "validation")}
     provenance["reexported_from"] = "%s (softmax_at %s; imported to %.1e of its reference)" % (
-        os.path.basename(old_onnx_path), old.get("softmax_at", "input"), worst)
+        os.path.basename(old_onnx_path), exported_softmax_at(old_onnx_path), worst)
     write_model(net, old["classes"], old.get("architecture", "v1"), provenance, onnx_path, softmax_at)
 
 

@@ -148,14 +148,19 @@ def recalibrate_batchnorms(net, batchnorms, images):
     net.train(was_training)
 
 
+def read_sidecar(onnx_path):
+    """The model's sidecar (MODEL.json beside MODEL.onnx) as a dict; {} when there is none."""
+    sidecar_path = os.path.splitext(onnx_path)[0] + ".json"
+    if not os.path.exists(sidecar_path):
+        return {}
+    with open(sidecar_path) as f:
+        return json.load(f)
+
+
 def exported_softmax_at(onnx_path):
     """Where the model's graph takes its softmax (bisenet.SOFTMAX_AT), from its sidecar:
     "input" for the exports from before the sidecar named it."""
-    sidecar_path = os.path.splitext(onnx_path)[0] + ".json"
-    if not os.path.exists(sidecar_path):
-        return "input"
-    with open(sidecar_path) as f:
-        return json.load(f).get("softmax_at", "input")
+    return read_sidecar(onnx_path).get("softmax_at", "input")
 
 
 def check_against_reference(net, onnx_path, tolerance=1e-4):
@@ -181,12 +186,10 @@ def import_onnx(onnx_path, num_classes, calibration_images, arch="v1"):
     """A BiSeNet of size `arch` with the exported weights, BatchNorms recalibrated; checked
     against the reference output written beside the model. The sidecar (MODEL.json) names the
     model's architecture (v1 when it does not); another `arch` is an error."""
-    sidecar_path = os.path.splitext(onnx_path)[0] + ".json"
-    if os.path.exists(sidecar_path):
-        with open(sidecar_path) as f:
-            exported = json.load(f).get("architecture", "v1")
-        if exported != arch:
-            raise ValueError("%s: architecture %s, not %s" % (onnx_path, exported, arch))
+    sidecar = read_sidecar(onnx_path)
+    exported = sidecar.get("architecture", "v1")
+    if sidecar and exported != arch:
+        raise ValueError("%s: architecture %s, not %s" % (onnx_path, exported, arch))
     net = build(arch, num_classes)
     batchnorms = load_onnx_weights(net, onnx_path)
     exact = check_against_reference(net, onnx_path)

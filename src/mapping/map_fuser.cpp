@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "frame_window.hpp"
+#include "semex/core/ns_since.hpp"
 #include "semex/mapping/fast_log.hpp"
 #include "semex/mapping/ray_keys.hpp"
 #include "semex/mapping/sensor_model.hpp"
@@ -39,10 +40,6 @@ std::string_view to_string(FusionReject reason) {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-
-std::int64_t elapsed_ns(Clock::time_point since) {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now() - since).count();
-}
 
 // Points per chunk of the parallel key pass. Fixed (not derived from the thread count) so
 // the per-chunk results, and everything computed from them, do not depend on it.
@@ -369,7 +366,7 @@ FusionResult MapFuser::prepare(const SemanticCloud& cloud) {
     s.free_ends.push_back(k);
   }
   s.free_end_set.clear();
-  stats.keys_ns = elapsed_ns(t);
+  stats.keys_ns = ns_since(t);
 
   // 2. Endpoint voxels: the runs of all chunks, in chunk order, merged by voxel.
   t = Clock::now();
@@ -402,7 +399,7 @@ FusionResult MapFuser::prepare(const SemanticCloud& cloud) {
     }
   }
   stats.endpoint_voxels = s.endpoints.size();
-  stats.endpoints_ns = elapsed_ns(t);
+  stats.endpoints_ns = ns_since(t);
 
   // 3. Rays, in parallel, into per-thread bit sets on the window.
   t = Clock::now();
@@ -431,7 +428,7 @@ FusionResult MapFuser::prepare(const SemanticCloud& cloud) {
                         (void)for_each_ray_key(grid, origin, end, mark);
                       }
                     });
-  stats.rays_ns = elapsed_ns(t);
+  stats.rays_ns = ns_since(t);
 
   // 4. Merge, then list the updates in depth-first order.
   t = Clock::now();
@@ -495,7 +492,7 @@ FusionResult MapFuser::prepare(const SemanticCloud& cloud) {
   }
   s.free_set.clear();
   s.endpoint_set.clear();
-  stats.collect_ns = elapsed_ns(t);
+  stats.collect_ns = ns_since(t);
   s.stats = stats;
   s.prepared = true;
   return result;
@@ -518,7 +515,7 @@ FusionStats MapFuser::apply(SemanticOcTree& tree) {
   if (!s.prepared) return FusionStats{};
   const auto t = Clock::now();
   tree.apply_sorted_updates(s.updates, s.class_rows);
-  s.stats.apply_ns = elapsed_ns(t);
+  s.stats.apply_ns = ns_since(t);
   s.stats.nodes_after = tree.size();
   s.prepared = false;
   s.applied = true;

@@ -8,6 +8,7 @@
 #include <numbers>
 
 #include "semex/core/errors.hpp"
+#include "semex/core/ns_since.hpp"
 
 // nanoflann 1.4 leaves KDTreeBaseClass::root_bbox unset until the first build, which GCC 12
 // reports (from inside the header) when the dynamic index is instantiated; it is written
@@ -38,10 +39,6 @@ const char* to_string(PlanStatus status) {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-
-std::int64_t ns_since(Clock::time_point t0) {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now() - t0).count();
-}
 
 // nanoflann's view of the tree's node positions.
 struct NodeCloud {
