@@ -17,6 +17,7 @@
 #include "semex/core/atomic_file.hpp"
 #include "semex/io/image_file.hpp"
 #include "semex/io/segmentation_dataset.hpp"
+#include "semex/segmentation/calibration.hpp"
 #include "semex/segmentation/confusion_matrix.hpp"
 
 namespace semex::app {
@@ -68,6 +69,34 @@ cv::Mat confusion_picture(const ConfusionMatrix& m, const ClassSet& classes) {
   return img;
 }
 
+// The probabilities' reliability (semex/segmentation/calibration.hpp): ECE, NLL, Brier score
+// and the reliability diagram's bins (confidence range, pixels, mean confidence, accuracy).
+nlohmann::json calibration_json(const CalibrationStats& c) {
+  nlohmann::json bins = nlohmann::json::array();
+  for (const auto& b : c.bins()) {
+    bins.push_back({{"lower", b.lower},
+                    {"upper", b.upper},
+                    {"pixels", b.pixels},
+                    {"mean_confidence", number_or_null(b.mean_confidence)},
+                    {"accuracy", number_or_null(b.accuracy)}});
+  }
+  return {{"pixels", c.pixels()},
+          {"ece", number_or_null(c.expected_calibration_error())},
+          {"nll", number_or_null(c.mean_nll())},
+          {"brier", number_or_null(c.brier_score())},
+          {"bins", bins}};
+}
+
+std::string reliability_csv(const CalibrationStats& c) {
+  std::string csv = "lower,upper,pixels,mean_confidence,accuracy\n";
+  for (const auto& b : c.bins()) {
+    csv += b.pixels ? fmt::format("{:.4f},{:.4f},{},{:.6f},{:.6f}\n", b.lower, b.upper, b.pixels,
+                                  b.mean_confidence, b.accuracy)
+                    : fmt::format("{:.4f},{:.4f},0,,\n", b.lower, b.upper);
+  }
+  return csv;
+}
+
 void run_eval(const GlobalOptions& global, const EvalOptions& opt) {
   if (opt.count <= 0) throw UsageError("--count must be positive");
   const AppConfig config = load_app_config(global.config_file, global.assignments);
@@ -102,6 +131,7 @@ void run_eval(const GlobalOptions& global, const EvalOptions& opt) {
   std::filesystem::create_directories(out);
 
   ConfusionMatrix confusion(K);
+  CalibrationStats calibration(K);
   std::vector<double> ms;
   std::size_t rejected = 0;
   for (int i = 0; i < count; ++i) {
@@ -125,6 +155,7 @@ void run_eval(const GlobalOptions& global, const EvalOptions& opt) {
     }
     const cv::Mat predicted = argmax_labels(frame.class_probs);
     confusion.add(frame.labels, predicted);
+    calibration.add(frame.class_probs, frame.labels);
     if (i < opt.examples) {
       cv::Mat row;
       cv::hconcat(std::vector<cv::Mat>{frame.bgr, config.classes.colourise(frame.labels),
@@ -167,11 +198,13 @@ void run_eval(const GlobalOptions& global, const EvalOptions& opt) {
     csv << "\n";
   }
   j["per_class_iou"] = per_class;
+  j["calibration"] = calibration_json(calibration);
   j["confusion"] = matrix;
   j["segment_median_ms"] = ms.empty() ? 0.0 : ms[ms.size() / 2];
   j["paper_table_ii"] = paper_table();
   write_file_atomically(out / "seg_eval.json", j.dump(2) + "\n");
   write_file_atomically(out / "confusion.csv", csv.str());
+  write_file_atomically(out / "reliability.csv", reliability_csv(calibration));
   write_png_atomically(out / "confusion.png", confusion_picture(confusion, config.classes));
   std::string ious;
   for (int k = 0; k < K; ++k) {
@@ -179,9 +212,12 @@ void run_eval(const GlobalOptions& global, const EvalOptions& opt) {
   }
   spdlog::info(
       "eval-seg {} ({} images, {}): overall acc {:.4f}, mean acc {:.4f}, mIoU {:.4f} ({}); "
-      "wrote seg_eval.json, confusion.csv, confusion.png to {}",
+      "calibration: ECE {:.4f}, NLL {:.4f}, Brier {:.4f}; wrote seg_eval.json, confusion.csv, "
+      "confusion.png, reliability.csv to {}",
       split_name, count, config.segmentation.backend, confusion.overall_accuracy(),
-      confusion.mean_accuracy(), confusion.mean_iou(), ious, out.string());
+      confusion.mean_accuracy(), confusion.mean_iou(), ious,
+      calibration.expected_calibration_error(), calibration.mean_nll(), calibration.brier_score(),
+      out.string());
 }
 
 }  // namespace

@@ -4,6 +4,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -48,9 +51,10 @@ TEST_F(SegmentationCommands, TestSplitRendersTheSeparateTestScene) {
   EXPECT_NE(j["scene"].get<std::string>().find("shipyard_test.yaml"), std::string::npos);
 }
 
-// The extra training docks (config/scenes/training/): --scene on a train split renders that
-// scene, randomised, with every class in view over a few samples, and other pictures than the
-// default dock for the same seed.
+// The extra training docks (config/scenes/training/) and the validation dock
+// (config/scenes/validation/): --scene on a train split renders that scene, randomised, with
+// every class in view over a few samples, and other pictures than the default dock for the
+// same seed.
 TEST_F(SegmentationCommands, TrainSplitRendersAnotherSceneWhenNamed) {
   const fs::path base = dir_ / "default";
   ASSERT_EQ(
@@ -58,9 +62,10 @@ TEST_F(SegmentationCommands, TrainSplitRendersAnotherSceneWhenNamed) {
       0)
       << log();
   const SegmentationDataset default_dock(base);
-  for (const std::string name : {"dock_supply_vessel", "dock_bulk_carrier"}) {
-    const fs::path data = dir_ / name;
-    const std::string scene = SEMEX_SOURCE_DIR "/config/scenes/training/" + name + ".yaml";
+  for (const std::string name :
+       {"training/dock_supply_vessel", "training/dock_bulk_carrier", "validation/dock_tanker"}) {
+    const fs::path data = dir_ / fs::path(name).filename();
+    const std::string scene = SEMEX_SOURCE_DIR "/config/scenes/" + name + ".yaml";
     ASSERT_EQ(run(kSmallSegFrame + "dataset --out " + data.string() +
                   " --count 6 --split train --seed 3 --scene " + scene),
               0)
@@ -93,6 +98,18 @@ TEST_F(SegmentationCommands, EvalSegScoresTheOracleAsPerfect) {
   }
   EXPECT_EQ(j["count"].get<int>(), 2);
   EXPECT_TRUE(j.contains("paper_table_ii"));
+  // The oracle is always right and says 0.8 for the truth, 0.05 for each other class
+  // (segmentation.oracle.confidence): ECE |1 - 0.8|, NLL -ln 0.8, Brier 0.2^2 + 4 x 0.05^2.
+  const auto& cal = j["calibration"];
+  EXPECT_NEAR(cal["ece"].get<double>(), 0.2, 1e-6);
+  EXPECT_NEAR(cal["nll"].get<double>(), -std::log(0.8), 1e-6);
+  EXPECT_NEAR(cal["brier"].get<double>(), 0.05, 1e-6);
+  ASSERT_EQ(cal["bins"].size(), 15u);
+  EXPECT_EQ(cal["bins"][12]["pixels"].get<std::uint64_t>(), cal["pixels"].get<std::uint64_t>());
+  EXPECT_TRUE(cal["bins"][0]["accuracy"].is_null());
+  const std::string reliability = test::read_text(out / "reliability.csv");
+  EXPECT_EQ(reliability.rfind("lower,upper,pixels,mean_confidence,accuracy\n", 0), 0u);
+  EXPECT_EQ(std::count(reliability.begin(), reliability.end(), '\n'), 16);
   const std::string csv = test::read_text(out / "confusion.csv");
   EXPECT_EQ(csv.rfind("truth\\predicted,sky,floor,vessel,harbor_wall,unknown\n", 0), 0u);
   EXPECT_TRUE(fs::exists(out / "confusion.png"));
