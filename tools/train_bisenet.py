@@ -4,16 +4,18 @@
   /usr/bin/python3 tools/train_bisenet.py --train DATA/train [DATA/train2 ...] --val DATA/val \
       --out RUN [--epochs 12] [--batch 8] [--lr 0.004] [--threads 2] [--seed 0] [--resume] \
       [--init OTHER_RUN/best.pt | --init models/bisenet_shipyard.onnx] [--augment] \
-      [--crop-width 256] [--aux-warmup 300] [--arch v1|deep|deeper]
-  /usr/bin/python3 tools/train_bisenet.py --export models/bisenet_shipyard.onnx --out RUN
+      [--crop-width 256] [--aux-warmup 300] [--arch v1|deep|deeper] [--keep-epochs]
+  /usr/bin/python3 tools/train_bisenet.py --export models/bisenet_shipyard.onnx --out RUN \
+      [--export-from epoch_07.pt]
 
 Training is seeded and resumable: RUN/checkpoint.pt (model, optimiser, schedule, RNG state,
 position in the epoch) is replaced atomically every --checkpoint-every iterations and at
 each epoch's end, so --resume after a kill continues where the last checkpoint stood.
 RUN/train_log.csv has one line per logged iteration, RUN/val_log.csv one per epoch
 (pixel accuracy, mean IoU on --val-count validation images); RUN/best.pt is the epoch with the
-best validation mIoU, which --export writes out. Several --train directories are trained
-on as one set. --init starts from another run's weights (a fresh optimiser and schedule:
+best validation mIoU, which --export writes out (--export-from another checkpoint of RUN;
+--keep-epochs also keeps each epoch's as RUN/epoch_NN.pt). Several --train directories are
+trained on as one set. --init starts from another run's weights (a fresh optimiser and schedule:
 fine-tuning on new data), or from an exported model's weights (MODEL.onnx, see
 onnx_import.py: the checkpoint of a shipped model need not be kept). --augment adds
 photometric augmentation on top of the renderer's domain randomisation (channel
@@ -280,13 +282,16 @@ def train(args):
                     "%.4f" % m["miou"]] + ["%.4f" % v for v in m["per_class_iou"]])
         print("epoch %d val: acc %.4f mIoU %.4f %s" % (state["epoch"], m["overall_acc"], m["miou"],
                                                      ["%.3f" % v for v in m["per_class_iou"]]), flush=True)
+        weights_now = {"model": net.state_dict(), "classes": train_split.classes, "val": m,
+                       "arch": args.arch, "epoch": state["epoch"], "iteration": state["iteration"],
+                       "train_seconds": state["seconds"], "args": vars(args)}
         if m["miou"] > state["best_miou"]:
             state["best_miou"] = m["miou"]
-            save_atomically({"model": net.state_dict(), "classes": train_split.classes, "val": m,
-                             "arch": args.arch,
-                             "epoch": state["epoch"], "iteration": state["iteration"],
-                             "train_seconds": state["seconds"], "args": vars(args)},
-                            os.path.join(args.out, "best.pt"))
+            save_atomically(weights_now, os.path.join(args.out, "best.pt"))
+        if args.keep_epochs:
+            # Each epoch's weights, so that the epoch can be chosen afterwards on another
+            # validation set (`--export-from epoch_NN.pt`, `semex eval-seg`).
+            save_atomically(weights_now, os.path.join(args.out, "epoch_%02d.pt" % state["epoch"]))
         checkpoint()
     print("done: %d iterations, %.0f s of training, best val mIoU %.4f" %
           (state["iteration"], state["seconds"], state["best_miou"]), flush=True)
@@ -312,6 +317,8 @@ def main():
     p.add_argument("--crop-width", type=int, default=0,
                    help="train on a random window of this width of each image (0: whole image)")
     p.add_argument("--arch", default="v1", help="network size: %s" % ", ".join(ARCHITECTURES))
+    p.add_argument("--keep-epochs", action="store_true",
+                   help="also keep each epoch's weights as RUN/epoch_NN.pt")
     p.add_argument("--export", help="write RUN/best.pt to this ONNX file and stop")
     p.add_argument("--export-from", default="best.pt", help="checkpoint in RUN to export")
     args = p.parse_args()
