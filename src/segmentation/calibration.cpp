@@ -35,12 +35,12 @@ void CalibrationStats::add(const std::vector<cv::Mat>& probs, const cv::Mat& tru
     const auto* t = truth.ptr<std::uint8_t>(r);
     for (int c = 0; c < truth.cols; ++c) {
       if (t[c] >= k_) continue;
-      bool finite = true;
+      bool probability = true;  // every value in [0, 1]
       int best = 0;
       double best_p = row[0][c], brier = 0.0;
       for (int k = 0; k < k_; ++k) {
         const double p = row[k][c];
-        finite = finite && std::isfinite(p);
+        probability = probability && p >= 0.0 && p <= 1.0;  // false for NaN and infinities too
         if (p > best_p) {
           best_p = p;
           best = k;
@@ -48,7 +48,7 @@ void CalibrationStats::add(const std::vector<cv::Mat>& probs, const cv::Mat& tru
         const double e = p - (k == t[c] ? 1.0 : 0.0);
         brier += e * e;
       }
-      if (!finite) continue;
+      if (!probability) continue;
       const int b = std::clamp(static_cast<int>(best_p * num_bins), 0, num_bins - 1);
       BinSums& bin = bins_[b];
       ++bin.pixels;

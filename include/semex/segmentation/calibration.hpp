@@ -28,8 +28,8 @@ class CalibrationStats {
   explicit CalibrationStats(int num_classes, int num_bins = 15);
 
   // `probs`: K CV_32FC1 planes, `truth`: CV_8UC1 of their size; pixels whose truth is >= K or
-  // whose probabilities are not all finite are not scored. Throws std::invalid_argument on
-  // another plane count, type or size.
+  // with a value that is not a probability (NaN, outside [0, 1]) are not scored. Throws
+  // std::invalid_argument on another plane count, type or size.
   void add(const std::vector<cv::Mat>& probs, const cv::Mat& truth);
   void merge(const CalibrationStats& other);
 

@@ -81,12 +81,14 @@ TEST(CalibrationStats, ZeroProbabilityForTheTruthCostsTheFloorNotInfinity) {
   EXPECT_DOUBLE_EQ(s.brier_score(), 2.0);
 }
 
-TEST(CalibrationStats, UnlabelledAndNonFinitePixelsAreNotScored) {
+TEST(CalibrationStats, UnlabelledPixelsAndValuesThatAreNotProbabilitiesAreNotScored) {
   CalibrationStats s(2, 4);
   auto rows = kHandRows;
   rows.push_back({0.875F, 0.125F, 255});  // no truth
   rows.push_back({std::numeric_limits<float>::quiet_NaN(), 0.5F, 0});
   rows.push_back({std::numeric_limits<float>::infinity(), 0.0F, 1});
+  rows.push_back({1e30F, 0.0F, 0});  // not a probability (and past int's range in a bin index)
+  rows.push_back({-0.25F, 1.25F, 1});
   const Pixels p = pixels(rows);
   s.add(p.probs, p.truth);
   EXPECT_EQ(s.pixels(), 4u);
