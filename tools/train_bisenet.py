@@ -319,7 +319,7 @@ def main():
     p.add_argument("--arch", default="v1", help="network size: %s" % ", ".join(ARCHITECTURES))
     p.add_argument("--keep-epochs", action="store_true",
                    help="also keep each epoch's weights as RUN/epoch_NN.pt")
-    p.add_argument("--export", help="write RUN/best.pt to this ONNX file and stop")
+    p.add_argument("--export", help="write RUN/best.pt (or --export-from) to this ONNX file and stop")
     p.add_argument("--export-from", default="best.pt", help="checkpoint in RUN to export")
     args = p.parse_args()
     if args.export:

@@ -49,6 +49,9 @@ scene:
     - {name: dock_gate,  type: box, class: harbor_wall, material: dock_gate, min: [150.0, 0.0, -1.0], max: [153.0, 30.0, 9.0]}
 
     # The vessel: 105 m from x = 25, superstructure aft, pipe rack and manifold crane midships.
+    # The deck trunk and the forecastle are straight boxes: where the bow narrows they stand
+    # out over its sides (up to 2 m and 4 m), an exaggerated flare. Left as it is: the
+    # validation set was rendered and the runs chosen with this scene.
     - {name: hull, type: hull, class: vessel, material: hull_paint, stern_keel: [25.0, 15.0, 1.2], yaw_deg: -1.0,
        length: 105.0, beam: 18.0, depth: 7.8, bow_fraction: 0.25, bilge_exponent: 6.0, sheer: 0.4}
     - {name: superstructure, type: box, class: vessel, material: house_paint, min: [27.0, 8.0, 9.0], max: [38.0, 22.0, 17.0]}
