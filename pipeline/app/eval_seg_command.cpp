@@ -227,8 +227,8 @@ void add_eval_seg_command(CLI::App& app, const GlobalOptions& global) {
   CLI::App* cmd = app.add_subcommand(
       "eval-seg",
       "Score the configured segmenter (segmentation.backend) on a split: overall and mean "
-      "accuracy, mean IoU, per-class IoU and the confusion matrix (seg_eval.json, "
-      "confusion.csv, confusion.png, examples/)");
+      "accuracy, mean IoU, per-class IoU, the confusion matrix and the probabilities' "
+      "calibration (seg_eval.json, confusion.csv, confusion.png, reliability.csv, examples/)");
   cmd->add_option("--split", opt->split, "train, val or test (rendered)")->capture_default_str();
   cmd->add_option("--count", opt->count, "Number of images")->capture_default_str();
   cmd->add_option("--out", opt->out_dir, "Output directory")->capture_default_str();
