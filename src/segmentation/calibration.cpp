@@ -61,20 +61,6 @@ void CalibrationStats::add(const std::vector<cv::Mat>& probs, const cv::Mat& tru
   }
 }
 
-void CalibrationStats::merge(const CalibrationStats& other) {
-  if (other.k_ != k_ || other.bins_.size() != bins_.size()) {
-    throw std::invalid_argument("CalibrationStats::merge: class or bin counts differ");
-  }
-  for (std::size_t b = 0; b < bins_.size(); ++b) {
-    bins_[b].pixels += other.bins_[b].pixels;
-    bins_[b].right += other.bins_[b].right;
-    bins_[b].confidence += other.bins_[b].confidence;
-  }
-  pixels_ += other.pixels_;
-  nll_sum_ += other.nll_sum_;
-  brier_sum_ += other.brier_sum_;
-}
-
 double CalibrationStats::expected_calibration_error() const {
   if (pixels_ == 0) return std::numeric_limits<double>::quiet_NaN();
   double ece = 0.0;

@@ -31,7 +31,6 @@ class CalibrationStats {
   // with a value that is not a probability (NaN, outside [0, 1]) are not scored. Throws
   // std::invalid_argument on another plane count, type or size.
   void add(const std::vector<cv::Mat>& probs, const cv::Mat& truth);
-  void merge(const CalibrationStats& other);
 
   [[nodiscard]] std::uint64_t pixels() const { return pixels_; }
   [[nodiscard]] double expected_calibration_error() const;  // NaN when empty

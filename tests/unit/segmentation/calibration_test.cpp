@@ -96,21 +96,19 @@ TEST(CalibrationStats, UnlabelledPixelsAndValuesThatAreNotProbabilitiesAreNotSco
   EXPECT_DOUBLE_EQ(s.brier_score(), 1.9375 / 4.0);
 }
 
-TEST(CalibrationStats, MergingTwoHalvesEqualsAddingTheWhole) {
-  CalibrationStats whole(2, 4), first(2, 4), second(2, 4);
+// eval-seg adds one image at a time: the sums run on across add() calls.
+TEST(CalibrationStats, AddingTwoHalvesEqualsAddingTheWhole) {
+  CalibrationStats whole(2, 4), halves(2, 4);
   const Pixels all = pixels(kHandRows);
   whole.add(all.probs, all.truth);
   const Pixels a = pixels({kHandRows[0], kHandRows[3]});
   const Pixels b = pixels({kHandRows[1], kHandRows[2]});
-  first.add(a.probs, a.truth);
-  second.add(b.probs, b.truth);
-  first.merge(second);
-  EXPECT_EQ(first.pixels(), whole.pixels());
-  EXPECT_DOUBLE_EQ(first.expected_calibration_error(), whole.expected_calibration_error());
-  EXPECT_DOUBLE_EQ(first.mean_nll(), whole.mean_nll());
-  EXPECT_DOUBLE_EQ(first.brier_score(), whole.brier_score());
-  EXPECT_THROW(first.merge(CalibrationStats(2, 5)), std::invalid_argument);
-  EXPECT_THROW(first.merge(CalibrationStats(3, 4)), std::invalid_argument);
+  halves.add(a.probs, a.truth);
+  halves.add(b.probs, b.truth);
+  EXPECT_EQ(halves.pixels(), whole.pixels());
+  EXPECT_DOUBLE_EQ(halves.expected_calibration_error(), 0.1875);
+  EXPECT_DOUBLE_EQ(halves.mean_nll(), whole.mean_nll());
+  EXPECT_DOUBLE_EQ(halves.brier_score(), whole.brier_score());
 }
 
 TEST(CalibrationStats, EmptyIsNanAndBadInputIsRefused) {
