@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
 #include "semex/io/segmentation_dataset.hpp"
 #include "support/cli_test.hpp"
@@ -62,10 +63,20 @@ TEST_F(SegmentationCommands, TrainSplitRendersAnotherSceneWhenNamed) {
       0)
       << log();
   const SegmentationDataset default_dock(base);
-  for (const std::string name :
-       {"training/dock_supply_vessel", "training/dock_bulk_carrier", "validation/dock_tanker"}) {
-    const fs::path data = dir_ / fs::path(name).filename();
-    const std::string scene = SEMEX_SOURCE_DIR "/config/scenes/" + name + ".yaml";
+  // Every scene file of both folders, so that a dock added there is checked without editing
+  // this test.
+  std::vector<std::string> scenes;
+  for (const char* folder : {"training", "validation"}) {
+    for (const auto& e :
+         fs::directory_iterator(fs::path(SEMEX_SOURCE_DIR "/config/scenes") / folder)) {
+      if (e.path().extension() == ".yaml") scenes.push_back(e.path().string());
+    }
+  }
+  std::sort(scenes.begin(), scenes.end());
+  ASSERT_GE(scenes.size(), 6u);
+  for (const std::string& scene : scenes) {
+    const std::string name = fs::path(scene).stem().string();
+    const fs::path data = dir_ / name;
     ASSERT_EQ(run(kSmallSegFrame + "dataset --out " + data.string() +
                   " --count 6 --split train --seed 3 --scene " + scene),
               0)
