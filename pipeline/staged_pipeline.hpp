@@ -164,6 +164,9 @@ class StagedPipeline {
 
   // Set before run(): see FusionListener.
   void set_fusion_listener(FusionListener listener) { fusion_listener_ = std::move(listener); }
+  // The fusion stage's fuser: a FusionListener may read its last_applied_* during its call
+  // (the fusion thread); nothing else may while the pipeline runs.
+  [[nodiscard]] const MapFuser& fuser() const { return *fuser_; }
 
   // Any thread (not from a signal handler: it notifies condition variables).
   void request_stop();

@@ -12,6 +12,7 @@
 #include <mutex>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <span>
 #include <string>
 #include <thread>
 #include <utility>
@@ -30,6 +31,7 @@
 #include "semex/mapping/class_colours.hpp"
 #include "semex/mapping/map_export.hpp"
 #include "semex/mapping/map_picture.hpp"
+#include "semex/metrics/fusion_versus_frames.hpp"
 #include "semex/metrics/map_metrics.hpp"
 #include "semex/metrics/map_statistics.hpp"
 #include "semex/segmentation/segmentation_config.hpp"
@@ -227,6 +229,16 @@ void run_map(const GlobalOptions& global, const MapOptions& opt) {
   const ScoringSegmenter* scores = scoring.get();
   components.segmenter = std::move(scoring);
   pipeline::StagedPipeline pipeline(config.pipeline, std::move(components));
+  // Each frame's own class for each voxel it updated, to set beside the fused map's on the
+  // same voxels (fusion_versus_frames in the report). The listener runs in the fusion
+  // thread; the tally is read after the run has joined it.
+  FrameVoteTally frame_votes(static_cast<int>(config.classes.size()));
+  if (!opt.no_ground_truth) {
+    pipeline.set_fusion_listener(
+        [&frame_votes, &pipeline](const Frame&, std::span<const VoxelUpdate> updates) {
+          frame_votes.add_frame(updates, pipeline.fuser().last_applied_class_rows());
+        });
+  }
 
   const fs::path out(opt.out_dir);
   fs::create_directories(out);
@@ -295,6 +307,8 @@ void run_map(const GlobalOptions& global, const MapOptions& opt) {
     } else {
       const GroundTruthSurface gt = compute_surface_voxels(config.scene, config.mapping.resolution);
       report["metrics"] = compute_map_metrics(tree, ws, gt, p_occ).to_json();
+      report["fusion_versus_frames"] =
+          compare_fusion_with_frames(frame_votes, tree, gt, p_occ).to_json();
     }
   });
   write_file_atomically(out / "map_report.json", report.dump(2) + "\n");
@@ -316,6 +330,14 @@ void run_map(const GlobalOptions& global, const MapOptions& opt) {
         m["coverage"].get<double>(),
         m["class_accuracy"].is_number() ? m["class_accuracy"].get<double>() : 0.0,
         pixels_all.overall_accuracy(), pixels_returned.overall_accuracy());
+    const auto& f = report["fusion_versus_frames"];
+    if (f["fused_accuracy"].is_number()) {
+      spdlog::info(
+          "on the {} mapped surface voxels a frame classified: one frame's class right {:.4f} "
+          "(mean per voxel), majority of the frames {:.4f}, fused {:.4f}",
+          f["voxels"].get<std::uint64_t>(), f["single_frame_accuracy"].get<double>(),
+          f["majority_vote_accuracy"].get<double>(), f["fused_accuracy"].get<double>());
+    }
   }
 }
 

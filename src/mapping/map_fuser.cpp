@@ -527,6 +527,11 @@ std::span<const VoxelUpdate> MapFuser::last_applied_updates() const {
   return scratch_->updates;
 }
 
+std::span<const float> MapFuser::last_applied_class_rows() const {
+  if (!scratch_->applied) return {};
+  return scratch_->class_rows;
+}
+
 FusionResult MapFuser::fuse(const SemanticCloud& cloud, SemanticOcTree& tree) {
   FusionResult result = prepare(cloud);
   if (result.ok()) result.stats = apply(tree);

@@ -8,6 +8,7 @@
 
 #include "semex/core/errors.hpp"
 #include "semex/metrics/voxel_box.hpp"
+#include "surface_metrics_detail.hpp"
 
 namespace semex {
 
@@ -15,26 +16,27 @@ namespace {
 
 constexpr double kResolutionTolerance = 1e-9;
 
+nlohmann::json numbers_or_null(const std::vector<double>& v) {
+  nlohmann::json a = nlohmann::json::array();
+  for (double x : v) a.push_back(detail::number_or_null(x));
+  return a;
+}
+
+}  // namespace
+
+namespace detail {
+
 double ratio(std::uint64_t num, std::uint64_t den) {
   if (den == 0) return std::numeric_limits<double>::quiet_NaN();
   return static_cast<double>(num) / static_cast<double>(den);
 }
 
-// NaN has no JSON encoding (nlohmann would dump it as null anyway, but as a float value
-// that is_null() does not see); make it a real null.
 nlohmann::json number_or_null(double v) {
   if (std::isnan(v)) return nullptr;
   return v;
 }
 
-nlohmann::json numbers_or_null(const std::vector<double>& v) {
-  nlohmann::json a = nlohmann::json::array();
-  for (double x : v) a.push_back(number_or_null(x));
-  return a;
-}
-
-// False for an index an OctoMap key cannot hold (the GT allows +-2^20 per axis).
-bool key_of(const Eigen::Vector3i& index, octomap::OcTreeKey& key) {
+bool surface_voxel_key(const Eigen::Vector3i& index, octomap::OcTreeKey& key) {
   for (int a = 0; a < 3; ++a) {
     const int k = index[a] + kKeyOffset;
     if (k < 0 || k > 2 * kKeyOffset - 1) return false;
@@ -43,7 +45,8 @@ bool key_of(const Eigen::Vector3i& index, octomap::OcTreeKey& key) {
   return true;
 }
 
-void check_inputs(const SemanticOcTree& tree, const GroundTruthSurface& gt, double threshold) {
+void check_surface_inputs(const SemanticOcTree& tree, const GroundTruthSurface& gt,
+                          double threshold) {
   if (!(threshold >= 0.0 && threshold <= 1.0)) {
     std::ostringstream m;
     m << "metrics: occupied threshold must be in [0, 1], got " << threshold;
@@ -70,11 +73,11 @@ void check_inputs(const SemanticOcTree& tree, const GroundTruthSurface& gt, doub
   }
 }
 
-}  // namespace
+}  // namespace detail
 
 SurfaceCoverage compute_surface_coverage(const SemanticOcTree& tree, const GroundTruthSurface& gt,
                                          double occupied_threshold) {
-  check_inputs(tree, gt, occupied_threshold);
+  detail::check_surface_inputs(tree, gt, occupied_threshold);
   const int k = tree.num_classes();
   const auto uk = static_cast<std::size_t>(k);
   SurfaceCoverage c;
@@ -89,7 +92,7 @@ SurfaceCoverage compute_surface_coverage(const SemanticOcTree& tree, const Groun
     const auto truth = static_cast<std::size_t>(v.class_id);
     ++c.surface_voxels_per_class[truth];
     octomap::OcTreeKey key;
-    if (!key_of(v.index, key)) continue;
+    if (!detail::surface_voxel_key(v.index, key)) continue;
     const SemanticOcTreeNode* node = tree.search(key);
     if (node == nullptr || !(node->getOccupancy() > occupied_threshold)) continue;
     const auto mapped = static_cast<std::size_t>(node->most_likely(k));
@@ -104,11 +107,11 @@ SurfaceCoverage compute_surface_coverage(const SemanticOcTree& tree, const Groun
     c.surface_voxels += c.surface_voxels_per_class[i];
     c.covered += c.covered_per_class[i];
     c.correct += c.correct_per_class[i];
-    c.coverage_per_class[i] = ratio(c.covered_per_class[i], c.surface_voxels_per_class[i]);
-    c.class_accuracy_per_class[i] = ratio(c.correct_per_class[i], c.covered_per_class[i]);
+    c.coverage_per_class[i] = detail::ratio(c.covered_per_class[i], c.surface_voxels_per_class[i]);
+    c.class_accuracy_per_class[i] = detail::ratio(c.correct_per_class[i], c.covered_per_class[i]);
   }
-  c.coverage = ratio(c.covered, c.surface_voxels);
-  c.class_accuracy = ratio(c.correct, c.covered);
+  c.coverage = detail::ratio(c.covered, c.surface_voxels);
+  c.class_accuracy = detail::ratio(c.correct, c.covered);
   return c;
 }
 
@@ -121,9 +124,9 @@ nlohmann::json SurfaceCoverage::to_json() const {
                         {"covered_per_class", covered_per_class},
                         {"correct", correct},
                         {"correct_per_class", correct_per_class},
-                        {"coverage", number_or_null(coverage)},
+                        {"coverage", detail::number_or_null(coverage)},
                         {"coverage_per_class", numbers_or_null(coverage_per_class)},
-                        {"class_accuracy", number_or_null(class_accuracy)},
+                        {"class_accuracy", detail::number_or_null(class_accuracy)},
                         {"class_accuracy_per_class", numbers_or_null(class_accuracy_per_class)},
                         {"confusion", confusion}};
 }

@@ -111,9 +111,37 @@ TEST_F(MapCommand, FusesAFlightAndWritesMapExportsPicturesAndReport) {
   EXPECT_GT(m["class_accuracy_per_class"][2].get<double>(), 0.95);
   EXPECT_EQ(report["segmentation"]["backend"], "oracle");
   EXPECT_DOUBLE_EQ(report["segmentation"]["pixel_accuracy"].get<double>(), 1.0);
+  // Each frame's class of the mapped surface voxels, beside the fused one on the same voxels.
+  const auto& f = report["fusion_versus_frames"];
+  EXPECT_GT(f["voxels"].get<std::uint64_t>(), 100u);
+  EXPECT_LE(f["voxels"].get<std::uint64_t>(), m["covered"].get<std::uint64_t>());
+  EXPECT_GE(f["frame_votes"].get<std::uint64_t>(), f["voxels"].get<std::uint64_t>());
+  EXPECT_GT(f["single_frame_accuracy"].get<double>(), 0.9);
+  EXPECT_GT(f["fused_accuracy"].get<double>(), 0.9);
   EXPECT_EQ(report["mode"], "threaded");
   EXPECT_FALSE(report["stopped"].get<bool>());
   expect_every_frame_accounted(report);
+}
+
+// The oracle wrong on 30 % of its tiles, drawn anew each frame: one frame's classes of the
+// mapped voxels are as wrong, the fused map's much less (the errors do not repeat, the truth
+// does), and on the same voxels.
+TEST_F(MapCommand, FusionCorrectsMistakesThatDoNotRepeatFromFrameToFrame) {
+  const fs::path out = dir_ / "map";
+  ASSERT_EQ(run("--set segmentation.backend=oracle --set segmentation.oracle.confusion=0.3 map "
+                "--waypoints " +
+                waypoints().string() + " --out " + out.string()),
+            0)
+      << log();
+  const nlohmann::json report = report_of(out);
+  EXPECT_LT(report["segmentation"]["pixel_accuracy"].get<double>(), 0.85);
+  const auto& f = report["fusion_versus_frames"];
+  ASSERT_GT(f["voxels"].get<std::uint64_t>(), 100u) << f.dump();
+  const double single = f["single_frame_accuracy"].get<double>();
+  const double fused = f["fused_accuracy"].get<double>();
+  EXPECT_LT(single, 0.85) << f.dump();
+  EXPECT_GT(fused, single + 0.05) << f.dump();
+  EXPECT_GT(f["majority_vote_accuracy"].get<double>(), single) << f.dump();
 }
 
 TEST_F(MapCommand, ThreadedAndSequentialReplaysOfASequenceBuildTheSameMap) {
@@ -241,6 +269,12 @@ TEST_F(MapCommand, FusesWithTheNetworkAndScoresItsPixelsAgainstTheLabels) {
   EXPECT_GT(report["segmentation"]["pixel_accuracy"].get<double>(), 0.5);
   EXPECT_LE(report["segmentation"]["pixel_accuracy"].get<double>(), 1.0);
   EXPECT_GT(report["fused"].get<int>(), 10);
+  const auto& f = report["fusion_versus_frames"];
+  EXPECT_GT(f["voxels"].get<std::uint64_t>(), 0u);
+  for (const char* key : {"single_frame_accuracy", "majority_vote_accuracy", "fused_accuracy"}) {
+    EXPECT_GE(f[key].get<double>(), 0.0) << key;
+    EXPECT_LE(f[key].get<double>(), 1.0) << key;
+  }
   // --confidence belongs to the oracle.
   EXPECT_EQ(
       run("map --confidence 0.9 --waypoints " + waypoints().string() + " --out " + out.string()),

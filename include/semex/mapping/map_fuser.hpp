@@ -111,6 +111,9 @@ class MapFuser {
   // a mirror of the map (the planner's ExplorationGrid) must refresh. Empty after a
   // rejected or unapplied frame; valid until the next prepare().
   [[nodiscard]] std::span<const VoxelUpdate> last_applied_updates() const;
+  // The class rows those updates name (VoxelUpdate::class_row), K log-likelihoods each: what
+  // the frame alone said of each voxel's class. Empty and valid as last_applied_updates().
+  [[nodiscard]] std::span<const float> last_applied_class_rows() const;
 
   [[nodiscard]] const MappingConfig& config() const { return config_; }
   [[nodiscard]] int num_classes() const { return num_classes_; }
