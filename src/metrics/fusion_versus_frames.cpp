@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <iterator>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <string>
 
@@ -77,8 +78,8 @@ FusionVersusFrames compare_fusion_with_frames(const FrameVoteTally& tally,
     if (majority == truth) ++majority_right;
     if (node->most_likely(k) == v.class_id) ++fused_right;
   }
-  if (r.voxels > 0) single_sum /= static_cast<double>(r.voxels);
-  r.single_frame_accuracy = r.voxels > 0 ? single_sum : detail::ratio(0, 0);
+  r.single_frame_accuracy = r.voxels > 0 ? single_sum / static_cast<double>(r.voxels)
+                                         : std::numeric_limits<double>::quiet_NaN();
   r.vote_accuracy = detail::ratio(right_votes, r.frame_votes);
   r.majority_vote_accuracy = detail::ratio(majority_right, r.voxels);
   r.fused_accuracy = detail::ratio(fused_right, r.voxels);
