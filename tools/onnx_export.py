@@ -93,6 +93,16 @@ def export(checkpoint_path, onnx_path):
         "epoch": ckpt.get("epoch", ckpt.get("state", {}).get("epoch")),
         "validation": ckpt.get("val"),
     }
+    # Which sets the run trained and was validated on, so that "validation" can be read:
+    # runs are validated on different sets (model card, "Choosing between runs").
+    args = ckpt.get("args") or {}
+    if args.get("train"):
+        provenance["trained_on"] = [os.path.basename(os.path.normpath(d)) for d in args["train"]]
+    if args.get("val"):
+        provenance["validation_set"] = {"data": os.path.basename(os.path.normpath(args["val"])),
+                                        "images": args.get("val_count")}
+    if args.get("init"):
+        provenance["initialised_from"] = os.path.basename(args["init"])
     write_model(net, classes, arch, provenance, onnx_path)
 
 
@@ -106,7 +116,8 @@ def reexport(old_onnx_path, onnx_path, softmax_at="quarter"):
     load_onnx_weights(net, old_onnx_path)
     worst = check_against_reference(net, old_onnx_path)
     net.eval()
-    provenance = {k: old.get(k) for k in ("source_checkpoint", "epoch", "validation")}
+    provenance = {k: old[k] for k in ("source_checkpoint", "epoch", "validation", "trained_on",
+                                      "validation_set", "initialised_from") if k in old}
     provenance["reexported_from"] = "%s (softmax_at %s; imported to %.1e of its reference)" % (
         os.path.basename(old_onnx_path), exported_softmax_at(old_onnx_path), worst)
     write_model(net, old["classes"], old.get("architecture", "v1"), provenance, onnx_path, softmax_at)
