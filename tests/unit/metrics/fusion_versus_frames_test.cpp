@@ -107,6 +107,16 @@ TEST(FrameVoteTallyTest, RejectsARowOutsideTheRowsAndNoClasses) {
   EXPECT_THROW(FrameVoteTally(0), Error);
 }
 
+// The hand-computed result, field by field.
+void expect_scores(const FusionVersusFrames& r, const FusionVersusFrames& want) {
+  EXPECT_EQ(r.voxels, want.voxels);
+  EXPECT_EQ(r.frame_votes, want.frame_votes);
+  EXPECT_NEAR(r.single_frame_accuracy, want.single_frame_accuracy, 1e-12);
+  EXPECT_NEAR(r.vote_accuracy, want.vote_accuracy, 1e-12);
+  EXPECT_NEAR(r.majority_vote_accuracy, want.majority_vote_accuracy, 1e-12);
+  EXPECT_NEAR(r.fused_accuracy, want.fused_accuracy, 1e-12);
+}
+
 // On the tiny map (P_occ 0.5): (0,0,0) fused class 0, (1,0,0) fused class 2, (3,3,3) p 0.6
 // fused class 0 are compared; (2,0,0) is free and (0,1,0) has no node.
 //   single frame: (2/3 + 1/3 + 1) / 3 = 2/3;   votes: (2 + 1 + 1) / 7 = 4/7
@@ -115,12 +125,7 @@ TEST(FusionVersusFramesTest, TinyMapMatchesHandComputation) {
   SemanticOcTree tree(1.0, kTinyClasses);
   fill_tiny_map(tree);
   const FusionVersusFrames r = compare_fusion_with_frames(tiny_tally(), tree, votes_test_gt(), 0.5);
-  EXPECT_EQ(r.voxels, 3u);
-  EXPECT_EQ(r.frame_votes, 7u);
-  EXPECT_NEAR(r.single_frame_accuracy, 2.0 / 3.0, 1e-12);
-  EXPECT_NEAR(r.vote_accuracy, 4.0 / 7.0, 1e-12);
-  EXPECT_NEAR(r.majority_vote_accuracy, 2.0 / 3.0, 1e-12);
-  EXPECT_NEAR(r.fused_accuracy, 2.0 / 3.0, 1e-12);
+  expect_scores(r, {3, 7, 2.0 / 3.0, 4.0 / 7.0, 2.0 / 3.0, 2.0 / 3.0});
 
   const nlohmann::json j = r.to_json();
   EXPECT_EQ(j["voxels"].get<int>(), 3);
@@ -133,12 +138,7 @@ TEST(FusionVersusFramesTest, OnlyVoxelsTheMapHoldsOccupiedAreCompared) {
   SemanticOcTree tree(1.0, kTinyClasses);
   fill_tiny_map(tree);
   const FusionVersusFrames r = compare_fusion_with_frames(tiny_tally(), tree, votes_test_gt(), 0.7);
-  EXPECT_EQ(r.voxels, 2u);
-  EXPECT_EQ(r.frame_votes, 6u);
-  EXPECT_NEAR(r.single_frame_accuracy, 0.5, 1e-12);
-  EXPECT_NEAR(r.vote_accuracy, 0.5, 1e-12);
-  EXPECT_NEAR(r.majority_vote_accuracy, 0.5, 1e-12);
-  EXPECT_NEAR(r.fused_accuracy, 0.5, 1e-12);
+  expect_scores(r, {2, 6, 0.5, 0.5, 0.5, 0.5});
 }
 
 TEST(FusionVersusFramesTest, NothingComparedGivesNullScores) {
