@@ -15,11 +15,12 @@ RUN/train_log.csv has one line per logged iteration, RUN/val_log.csv one per epo
 (pixel accuracy, mean IoU on --val-count validation images); RUN/best.pt is the epoch with the
 best validation mIoU, which --export writes out (--export-from another checkpoint of RUN;
 --keep-epochs also keeps each epoch's as RUN/epoch_NN.pt). Several --train directories are
-trained on as one set. --init starts from another run's weights (a fresh optimiser and schedule:
-fine-tuning on new data), or from an exported model's weights (MODEL.onnx, see
-onnx_import.py: the checkpoint of a shipped model need not be kept). --augment adds
-photometric augmentation on top of the renderer's domain randomisation (channel
-permutations, grey, haze veils, gain and contrast), drawn from (seed, epoch, position) so that a resumed epoch sees the same images; --crop-width
+trained on as one set; DIR:START:END takes samples START to END-1 of one. --init starts from
+another run's weights (a fresh optimiser and schedule: fine-tuning on new data), or from an
+exported model's weights (MODEL.onnx, see onnx_import.py: the checkpoint of a shipped model
+need not be kept). --augment adds photometric augmentation on top of the renderer's domain
+randomisation (channel permutations, grey, haze veils, gain and contrast), drawn from (seed,
+epoch, position) so that a resumed epoch sees the same images; --crop-width
 trains on a random window of each image (drawn the same way), at full scale; --aux-warmup N
 trains only the auxiliary heads for the first N iterations (for an --init without them).
 --arch picks the network's size (bisenet.ARCHITECTURES; v1 is the shipped model's); it is kept
@@ -48,19 +49,41 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from bisenet import ARCHITECTURES, build, normalise  # noqa: E402
 
 
-class RenderedSplit:
-    """A `semex dataset` directory, memory-mapped (dataset.json, rgb.u8, labels.u8)."""
+def split_range(spec):
+    """'DIR' -> (DIR, None); 'DIR:START:END' -> (DIR, (START, END)): samples START to END-1."""
+    parts = spec.rsplit(":", 2)
+    if len(parts) == 3 and parts[1].isdigit() and parts[2].isdigit():
+        return parts[0], (int(parts[1]), int(parts[2]))
+    return spec, None
 
-    def __init__(self, directory):
+
+class RenderedSplit:
+    """A `semex dataset` directory, memory-mapped (dataset.json, rgb.u8, labels.u8); as
+    DIR:START:END only its samples START to END-1 (a render's samples depend only on the seed
+    and their index, so these are the images `--count END` renders after the first START)."""
+
+    def __init__(self, spec):
+        directory, window = split_range(spec)
         with open(os.path.join(directory, "dataset.json")) as f:
             info = json.load(f)
-        self.count, self.h, self.w = info["count"], info["height"], info["width"]
+        self.h, self.w = info["height"], info["width"]
         self.classes = info["classes"]
-        self.class_pixels = np.array(info["class_pixels"], dtype=np.float64)
-        self.rgb = np.memmap(os.path.join(directory, "rgb.u8"), np.uint8, "r",
+        start, end = window if window else (0, info["count"])
+        if not 0 <= start < end <= info["count"]:
+            sys.exit("%s: samples %d to %d asked, the set has %d" % (spec, start, end, info["count"]))
+        self.count = end - start
+        pixels = self.h * self.w
+        self.rgb = np.memmap(os.path.join(directory, "rgb.u8"), np.uint8, "r", offset=start * pixels * 3,
                              shape=(self.count, self.h, self.w, 3))
-        self.labels = np.memmap(os.path.join(directory, "labels.u8"), np.uint8, "r",
+        self.labels = np.memmap(os.path.join(directory, "labels.u8"), np.uint8, "r", offset=start * pixels,
                                 shape=(self.count, self.h, self.w))
+        if window:  # the class frequencies (loss weights) of the samples used
+            counts = np.zeros(len(self.classes), dtype=np.float64)
+            for i in range(0, self.count, 100):
+                counts += np.bincount(self.labels[i:i + 100].reshape(-1), minlength=len(self.classes))
+            self.class_pixels = counts
+        else:
+            self.class_pixels = np.array(info["class_pixels"], dtype=np.float64)
 
     def batch(self, indices, flips=None):
         x = torch.from_numpy(np.ascontiguousarray(self.rgb[indices])).permute(0, 3, 1, 2).float()
@@ -299,7 +322,8 @@ def train(args):
 
 def main():
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("--train", nargs="+", help="one or more `semex dataset` directories")
+    p.add_argument("--train", nargs="+",
+                   help="one or more `semex dataset` directories (DIR:START:END: its samples START to END-1)")
     p.add_argument("--val")
     p.add_argument("--out", required=True, help="run directory: checkpoints and logs")
     p.add_argument("--epochs", type=int, default=12)
