@@ -51,6 +51,30 @@ class BasicBlock(nn.Module):
         identity = x if self.shortcut is None else self.shortcut(x)
         return F.relu(self.conv2(self.conv1(x)) + identity)
 
+    def start_as_identity(self):
+        """Zero the last BatchNorm: the block returns relu(x), which is x for the
+        non-negative output of the block before it (bisenet.grow_from)."""
+        nn.init.zeros_(self.conv2[1].weight)
+        nn.init.zeros_(self.conv2[1].bias)
+
+
+class Bottleneck(nn.Module):
+    """ResNet bottleneck block (1x1 down to `mid`, 3x3, 1x1 back up, identity shortcut): depth
+    and receptive field for few weights and little work, for the 1/16 and 1/32 stages."""
+
+    def __init__(self, c, mid):
+        super().__init__()
+        self.reduce = ConvBNReLU(c, mid, 1, 1)
+        self.conv = ConvBNReLU(mid, mid, 3, 1)
+        self.expand = nn.Sequential(nn.Conv2d(mid, c, 1, bias=False), nn.BatchNorm2d(c))
+
+    def forward(self, x):
+        return F.relu(self.expand(self.conv(self.reduce(x))) + x)
+
+    def start_as_identity(self):
+        nn.init.zeros_(self.expand[1].weight)
+        nn.init.zeros_(self.expand[1].bias)
+
 
 class SpatialPath(nn.Sequential):
     def __init__(self, width=(16, 32, 64), out=64):
@@ -63,11 +87,13 @@ class SpatialPath(nn.Sequential):
 
 
 class Backbone(nn.Module):
-    """Stride-4 stem, then blocks[i] basic blocks per stage (1/8, 1/16, 1/32); returns the 1/16
-    and 1/32 features. A stage's blocks after its first sit in `stageN_more`, an empty (and
-    weightless) Sequential for one block, so models of one block per stage keep their names."""
+    """Stride-4 stem, then blocks[i] basic blocks per stage (1/8, 1/16, 1/32), then
+    bottlenecks[j] bottleneck blocks (width / 2.67) at 1/16 and 1/32; returns the 1/16 and
+    1/32 features. A stage's blocks after its first sit in `stageN_more`, its bottlenecks in
+    `stageN_extra`: empty (weightless) Sequentials where there are none, so that models
+    without them keep their names."""
 
-    def __init__(self, width=(16, 32, 48, 96, 192), blocks=(1, 1, 1)):
+    def __init__(self, width=(16, 32, 48, 96, 192), blocks=(1, 1, 1), bottlenecks=(0, 0)):
         super().__init__()
         self.stem = nn.Sequential(ConvBNReLU(3, width[0], 3, 2), ConvBNReLU(width[0], width[1], 3, 2))
         self.stage8 = BasicBlock(width[1], width[2], 2)
@@ -76,11 +102,13 @@ class Backbone(nn.Module):
         for name, c, n in (("stage8_more", width[2], blocks[0]), ("stage16_more", width[3], blocks[1]),
                            ("stage32_more", width[4], blocks[2])):
             setattr(self, name, nn.Sequential(*[BasicBlock(c, c, 1) for _ in range(n - 1)]))
+        for name, c, n in (("stage16_extra", width[3], bottlenecks[0]), ("stage32_extra", width[4], bottlenecks[1])):
+            setattr(self, name, nn.Sequential(*[Bottleneck(c, c * 3 // 8) for _ in range(n)]))
 
     def forward(self, x):
         x = self.stage8_more(self.stage8(self.stem(x)))
-        f16 = self.stage16_more(self.stage16(x))
-        f32 = self.stage32_more(self.stage32(f16))
+        f16 = self.stage16_extra(self.stage16_more(self.stage16(x)))
+        f32 = self.stage32_extra(self.stage32_more(self.stage32(f16)))
         return f16, f32
 
 
@@ -97,9 +125,9 @@ class AttentionRefinement(nn.Module):
 
 
 class ContextPath(nn.Module):
-    def __init__(self, width=(16, 32, 48, 96, 192), out=64, blocks=(1, 1, 1)):
+    def __init__(self, width=(16, 32, 48, 96, 192), out=64, blocks=(1, 1, 1), bottlenecks=(0, 0)):
         super().__init__()
-        self.backbone = Backbone(width, blocks)
+        self.backbone = Backbone(width, blocks, bottlenecks)
         self.arm16 = AttentionRefinement(width[3], out)
         self.arm32 = AttentionRefinement(width[4], out)
         self.global_context = ConvBNReLU(width[4], out, 1, 1)
@@ -150,7 +178,40 @@ ARCHITECTURES = {
     "v1": dict(spatial=(16, 32, 64), context=(16, 32, 48, 96, 192), fused=64, blocks=(1, 1, 1)),
     "deep": dict(spatial=(16, 32, 64), context=(16, 32, 48, 128, 192), fused=64, blocks=(1, 2, 1)),
     "deeper": dict(spatial=(16, 32, 64), context=(16, 32, 48, 128, 160), fused=64, blocks=(1, 2, 2)),
+    # "deeper" with two bottleneck blocks at 1/16 (128 -> 48 -> 128) and two at 1/32
+    # (160 -> 60 -> 160): depth and receptive field where the errors are (whole regions, see
+    # MODEL_CARD.md) for 0.18 M weights and 6 % more work. Grown from a trained "deeper" with
+    # the new blocks starting as the identity (grow_from): fine-tuning starts from its output.
+    "deepest": dict(spatial=(16, 32, 64), context=(16, 32, 48, 128, 160), fused=64, blocks=(1, 2, 2),
+                    bottlenecks=(2, 2)),
 }
+
+
+def grow_from(net, state_dict):
+    """Loads a smaller network's weights (state_dict, of the same widths) into net, whose
+    backbone stages may have more blocks; each block the smaller one lacks starts as the
+    identity: its last BatchNorm's weight and bias are zero, so the block returns
+    relu(0 + x) = x (x, the block before's output, is already non-negative). Returns the
+    names of the blocks added. Any other difference (a width, a missing module) is an error."""
+    own = net.state_dict()
+    unexpected = [k for k in state_dict if k not in own]
+    if unexpected:
+        raise ValueError("weights not in the larger network: %s" % ", ".join(unexpected[:5]))
+    for k, v in state_dict.items():
+        if own[k].shape != v.shape:
+            raise ValueError("%s: shape %s, the larger network's %s" % (k, tuple(v.shape), tuple(own[k].shape)))
+    missing = [k for k in own if k not in state_dict]
+    added = sorted({".".join(k.split(".")[:4]) for k in missing})
+    modules = dict(net.named_modules())
+    for block in added:
+        parts = block.split(".")
+        if (len(parts) != 4 or parts[:2] != ["context", "backbone"] or
+                not parts[2].endswith(("_more", "_extra")) or not hasattr(modules[block], "start_as_identity")):
+            raise ValueError("%s: only extra blocks of a backbone stage can be grown" % block)
+    net.load_state_dict(state_dict, strict=False)
+    for block in added:
+        modules[block].start_as_identity()
+    return added
 
 
 def build(arch, num_classes):
@@ -162,10 +223,10 @@ def build(arch, num_classes):
 
 class BiSeNet(nn.Module):
     def __init__(self, num_classes, spatial=(16, 32, 64), context=(16, 32, 48, 96, 192), fused=64,
-                 blocks=(1, 1, 1)):
+                 blocks=(1, 1, 1), bottlenecks=(0, 0)):
         super().__init__()
         self.spatial = SpatialPath(spatial, fused)
-        self.context = ContextPath(context, fused, blocks)
+        self.context = ContextPath(context, fused, blocks, bottlenecks)
         self.ffm = FeatureFusion(2 * fused, fused)
         self.head = Head(fused, 32, num_classes)
         self.aux16 = Head(fused, 32, num_classes)

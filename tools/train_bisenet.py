@@ -23,8 +23,9 @@ randomisation (channel permutations, grey, haze veils, gain and contrast), drawn
 epoch, position) so that a resumed epoch sees the same images; --crop-width
 trains on a random window of each image (drawn the same way), at full scale; --aux-warmup N
 trains only the auxiliary heads for the first N iterations (for an --init without them).
---arch picks the network's size (bisenet.ARCHITECTURES; v1 is the shipped model's); it is kept
-in the checkpoints and the exported sidecar: --resume and --init refuse one of another size,
+--arch picks the network's size (bisenet.ARCHITECTURES); it is kept in the checkpoints and
+the exported sidecar: --resume refuses one of another size, --init accepts a smaller one
+only where the larger adds basic blocks (they start as the identity, bisenet.grow_from),
 --export builds the checkpoint's.
 
 Export (see onnx_export.py): opset 13, input 1x3x288x512 raw BGR 0-255, normalisation and
@@ -46,7 +47,7 @@ import torch
 import torch.nn.functional as F
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from bisenet import ARCHITECTURES, build, normalise  # noqa: E402
+from bisenet import ARCHITECTURES, build, grow_from, normalise  # noqa: E402
 
 
 def split_range(spec):
@@ -219,10 +220,17 @@ def train(args):
         if init.get("classes", train_split.classes) != train_split.classes:
             sys.exit("%s: classes %s differ from the training set's %s" %
                      (args.init, init.get("classes"), train_split.classes))
-        if init.get("arch", "v1") != args.arch:
-            sys.exit("%s: architecture %s, not --arch %s" % (args.init, init.get("arch", "v1"), args.arch))
-        net.load_state_dict(init["model"])
-        print("initialised from %s" % args.init, flush=True)
+        if init.get("arch", "v1") == args.arch:
+            net.load_state_dict(init["model"])
+            print("initialised from %s" % args.init, flush=True)
+        else:  # a smaller network grown by basic blocks that start as the identity
+            try:
+                added = grow_from(net, init["model"])
+            except ValueError as e:
+                sys.exit("%s: architecture %s cannot grow into --arch %s: %s" %
+                         (args.init, init.get("arch", "v1"), args.arch, e))
+            print("initialised from %s (%s), grown by %s" % (args.init, init.get("arch", "v1"), ", ".join(added)),
+                  flush=True)
     if resuming:
         ckpt = torch.load(ckpt_path)
         if ckpt.get("arch", "v1") != args.arch:
