@@ -25,7 +25,7 @@ trains on a random window of each image (drawn the same way), at full scale; --a
 trains only the auxiliary heads for the first N iterations (for an --init without them).
 --arch picks the network's size (bisenet.ARCHITECTURES); it is kept in the checkpoints and
 the exported sidecar: --resume refuses one of another size, --init accepts a smaller one
-only where the larger adds basic blocks (they start as the identity, bisenet.grow_from),
+only where the larger adds backbone blocks (they start as the identity, bisenet.grow_from),
 --export builds the checkpoint's.
 
 Export (see onnx_export.py): opset 13, input 1x3x288x512 raw BGR 0-255, normalisation and

@@ -49,7 +49,9 @@ TEST_P(WaypointLoopTest, FliesClearOfEverySolidAndInsideTheBounds) {
 INSTANTIATE_TEST_SUITE_P(
     ShippedLoops, WaypointLoopTest,
     ::testing::Values(WaypointLoop{"default.yaml", "vessel_loop.txt", "shipyard"},
-                      WaypointLoop{"test_dock.yaml", "test_dock_loop.txt", "shipyard_test"}),
+                      WaypointLoop{"test_dock.yaml", "test_dock_loop.txt", "shipyard_test"},
+                      WaypointLoop{"validation_tanker.yaml", "tanker_dock_loop.txt",
+                                   "dock_tanker"}),
     [](const ::testing::TestParamInfo<WaypointLoop>& info) { return info.param.scene_name; });
 
 TEST(TestDockConfig, HasTheTestDocksBoundsInsideItsWorkspace) {

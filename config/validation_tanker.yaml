@@ -1,0 +1,21 @@
+# The tanker validation dock (scenes/validation/dock_tanker.yaml: no training run renders it)
+# as a whole mission, rendered as written: `semex map --config config/validation_tanker.yaml
+# --waypoints config/waypoints/tanker_dock_loop.txt` measures a model's map in a dock it has
+# not seen without touching the test dock, so that runs can be chosen on their maps too
+# (models/MODEL_CARD.md, "Choosing between runs"). Everything but the scene and the
+# planner's bounds is the default mission's.
+include:
+  - classes.yaml
+  - camera.yaml
+  - vehicle.yaml
+  - domain_randomization.yaml
+  - segmentation.yaml
+  - projection.yaml
+  - mapping.yaml
+  - planner.yaml
+  - pipeline.yaml
+  - scenes/validation/dock_tanker.yaml
+planner:
+  # This dock is 150 x 30 m: its bounds, as planner.yaml's, 0.5 m clear of the walls and 1 m
+  # above the floor.
+  bounds: {min: [0.5, 0.5, 1.0], max: [149.5, 29.5, 7.5]}
