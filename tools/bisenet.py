@@ -88,7 +88,7 @@ class SpatialPath(nn.Sequential):
 
 class Backbone(nn.Module):
     """Stride-4 stem, then blocks[i] basic blocks per stage (1/8, 1/16, 1/32), then
-    bottlenecks[j] bottleneck blocks (width / 2.67) at 1/16 and 1/32; returns the 1/16 and
+    bottlenecks[j] bottleneck blocks (3/8 of the width inside) at 1/16 and 1/32; returns the 1/16 and
     1/32 features. A stage's blocks after its first sit in `stageN_more`, its bottlenecks in
     `stageN_extra`: empty (weightless) Sequentials where there are none, so that models
     without them keep their names."""

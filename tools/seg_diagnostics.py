@@ -59,8 +59,7 @@ def resolution_ceiling(labels, k, cell):
     return confusion(up.argmax(1), labels, k)
 
 
-def diagnose(net, spec, batch):
-    split = RenderedSplit(spec)
+def diagnose(net, spec, split, batch):
     k = len(split.classes)
     nb = len(BANDS)
     cm = torch.zeros(k, k, dtype=torch.long)
@@ -107,14 +106,16 @@ def main():
     args = p.parse_args()
     torch.set_num_threads(args.threads)
     ckpt = torch.load(args.checkpoint)
-    classes = RenderedSplit(args.data[0]).classes
-    if ckpt.get("classes", classes) != classes:
-        sys.exit("%s: classes %s, the data's are %s" % (args.checkpoint, ckpt.get("classes"), classes))
+    splits = [RenderedSplit(spec) for spec in args.data]
+    classes = splits[0].classes
+    for spec, split in zip(args.data, splits):
+        if ckpt.get("classes", classes) != split.classes:
+            sys.exit("%s: classes %s, %s's are %s" % (args.checkpoint, ckpt.get("classes"), spec, split.classes))
     net = build(ckpt.get("arch", "v1"), len(classes))
     net.load_state_dict(ckpt["model"])
     net.eval()
-    for spec in args.data:
-        diagnose(net, spec, args.batch)
+    for spec, split in zip(args.data, splits):
+        diagnose(net, spec, split, args.batch)
 
 
 if __name__ == "__main__":

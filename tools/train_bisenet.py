@@ -78,13 +78,18 @@ class RenderedSplit:
                              shape=(self.count, self.h, self.w, 3))
         self.labels = np.memmap(os.path.join(directory, "labels.u8"), np.uint8, "r", offset=start * pixels,
                                 shape=(self.count, self.h, self.w))
-        if window:  # the class frequencies (loss weights) of the samples used
+        # A whole set's class pixels are in dataset.json; a window's are counted when first asked.
+        self._class_pixels = None if window else np.array(info["class_pixels"], dtype=np.float64)
+
+    @property
+    def class_pixels(self):
+        """Pixels of each class over the samples used (the training loss's class weights)."""
+        if self._class_pixels is None:
             counts = np.zeros(len(self.classes), dtype=np.float64)
             for i in range(0, self.count, 100):
                 counts += np.bincount(self.labels[i:i + 100].reshape(-1), minlength=len(self.classes))
-            self.class_pixels = counts
-        else:
-            self.class_pixels = np.array(info["class_pixels"], dtype=np.float64)
+            self._class_pixels = counts
+        return self._class_pixels
 
     def batch(self, indices, flips=None):
         x = torch.from_numpy(np.ascontiguousarray(self.rgb[indices])).permute(0, 3, 1, 2).float()
@@ -223,7 +228,7 @@ def train(args):
         if init.get("arch", "v1") == args.arch:
             net.load_state_dict(init["model"])
             print("initialised from %s" % args.init, flush=True)
-        else:  # a smaller network grown by basic blocks that start as the identity
+        else:  # a smaller network grown by backbone blocks that start as the identity
             try:
                 added = grow_from(net, init["model"])
             except ValueError as e:
