@@ -4,7 +4,8 @@
   /usr/bin/python3 tools/train_bisenet.py --train DATA/train [DATA/train2 ...] --val DATA/val \
       --out RUN [--epochs 12] [--batch 8] [--lr 0.004] [--threads 2] [--seed 0] [--resume] \
       [--init OTHER_RUN/best.pt | --init models/bisenet_shipyard.onnx] [--augment] \
-      [--crop-width 256] [--aux-warmup 300] [--arch v1|deep|deeper] [--keep-epochs]
+      [--crop-width 256] [--scale 0.5] [--aux-warmup 300] [--arch v1|deep|deeper|deepest] \
+      [--keep-epochs]
   /usr/bin/python3 tools/train_bisenet.py --export models/bisenet_shipyard.onnx --out RUN \
       [--export-from epoch_07.pt]
 
@@ -21,7 +22,10 @@ exported model's weights (MODEL.onnx, see onnx_import.py: the checkpoint of a sh
 need not be kept). --augment adds photometric augmentation on top of the renderer's domain
 randomisation (channel permutations, grey, haze veils, gain and contrast), drawn from (seed,
 epoch, position) so that a resumed epoch sees the same images; --crop-width
-trains on a random window of each image (drawn the same way), at full scale; --aux-warmup N
+trains on a random window of each image (drawn the same way), at full scale; --scale S trains
+on the images shrunk by S (area averaging; labels by nearest neighbour), for more images per
+second (0.5: 3.4 times, 0.29 against 0.98 s per batch of 8 for `deepest` on two cores), the
+validation stays at full scale; --aux-warmup N
 trains only the auxiliary heads for the first N iterations (for an --init without them).
 --arch picks the network's size (bisenet.ARCHITECTURES); it is kept in the checkpoints and
 the exported sidecar: --resume refuses one of another size, --init accepts a smaller one
@@ -41,6 +45,7 @@ import os
 import random
 import sys
 import time
+from concurrent.futures import ThreadPoolExecutor
 
 import numpy as np
 import torch
@@ -267,10 +272,23 @@ def train(args):
         rng.shuffle(order)
         flips = [rng.random() < 0.5 for _ in order]
         first = state["iteration"] - state["epoch"] * iters_per_epoch
+
+        def selection(b):  # the batch's positions in the epoch, in file order (fewer seeks)
+            return sorted(range(b * args.batch, (b + 1) * args.batch), key=lambda i: order[i])
+
+        def load(b):
+            sel = selection(b)
+            return train_split.batch([order[i] for i in sel], [flips[i] for i in sel])
+
+        # The next batch is read while this one trains: the twelve docks (21 GB) outgrow the
+        # page cache, and a batch read from disk took 0.2 s, half of a half-scale iteration.
+        reader = ThreadPoolExecutor(max_workers=1)
+        upcoming = reader.submit(load, first) if first < iters_per_epoch else None
         for b in range(first, iters_per_epoch):
             t0 = time.time()
-            sel = sorted(range(b * args.batch, (b + 1) * args.batch), key=lambda i: order[i])
-            x, y = train_split.batch([order[i] for i in sel], [flips[i] for i in sel])
+            sel = selection(b)
+            x, y = upcoming.result()
+            upcoming = reader.submit(load, b + 1) if b + 1 < iters_per_epoch else None
             if args.augment:
                 for n, i in enumerate(sel):
                     x[n] = photometric(x[n], random.Random((args.seed * 1000 + state["epoch"]) * 100003 + i))
@@ -284,6 +302,12 @@ def train(args):
                     xs.append(x[n:n + 1, :, :, x0:x0 + args.crop_width])
                     ys.append(y[n:n + 1, :, x0:x0 + args.crop_width])
                 x, y = torch.cat(xs), torch.cat(ys)
+            if args.scale != 1.0:
+                # Smaller images: the same scenes and context for a quarter of the work at 0.5.
+                # Objects look smaller than at 512 x 288, so a short run at full scale follows.
+                size = (max(8, round(x.shape[2] * args.scale)), max(8, round(x.shape[3] * args.scale)))
+                x = F.interpolate(x, size=size, mode="area")
+                y = F.interpolate(y[:, None].float(), size=size, mode="nearest")[:, 0].long()
             for g in opt.param_groups:
                 g["lr"] = lr_at(state["iteration"])
             # Auxiliary warm-up (--aux-warmup): heads that start from scratch beside trained
@@ -310,6 +334,7 @@ def train(args):
                        time.time() - t0), flush=True)
             if state["iteration"] % args.checkpoint_every == 0:
                 checkpoint()
+        reader.shutdown()
         state["epoch"] += 1
         m = evaluate(net, val_split, args.val_count, args.batch)
         append_csv(os.path.join(args.out, "val_log.csv"),
@@ -353,6 +378,8 @@ def main():
                    help="first train only the auxiliary heads for this many iterations")
     p.add_argument("--crop-width", type=int, default=0,
                    help="train on a random window of this width of each image (0: whole image)")
+    p.add_argument("--scale", type=float, default=1.0,
+                   help="train on the images shrunk by this factor (0 < S <= 1; validation stays at full scale)")
     p.add_argument("--arch", default="v1", help="network size: %s" % ", ".join(ARCHITECTURES))
     p.add_argument("--keep-epochs", action="store_true",
                    help="also keep each epoch's weights as RUN/epoch_NN.pt")
@@ -365,6 +392,8 @@ def main():
         return
     if not args.train or not args.val:
         p.error("--train and --val are required for training")
+    if not 0.0 < args.scale <= 1.0:
+        p.error("--scale must be in (0, 1], not %g" % args.scale)
     train(args)
 
 
