@@ -33,6 +33,12 @@ domain_randomization:
   camera_pitch_max_deg: 35.0
   look_at_probability: 0.5   # else a random yaw: look at a random point of this class
   look_at_class: vessel
+  # Close views (a survey flight's frames: a stretch of hull a few metres away). Off here so
+  # that the documented renders stay as they were; a render asks for them with
+  # --set domain_randomization.close_view_probability=0.5
+  close_view_probability: 0.0
+  close_view_distance_min: 2.0  # m from the surface looked at
+  close_view_distance_max: 6.0
   placement_jitter: true     # objects marked `movable: true` shift horizontally
   placement_jitter_m: 1.5    # up to this much on x and y
   hull_shape: true           # hulls: length, beam, depth scaled, bow/bilge/sheer drawn anew

@@ -2,6 +2,7 @@
 
 #include <array>
 #include <cmath>
+#include <optional>
 #include <random>
 #include <vector>
 
@@ -31,6 +32,47 @@ bool clear_of_solids(const Scene& scene, const Eigen::Vector3d& p) {
   return true;
 }
 
+// Moves `pose` along its line of sight to a random point of one of `targets` until it is
+// close_view_distance_min..max from the surface hit there, looking straight at it. Nothing
+// when that line first meets another class or the surface is already nearer than the
+// minimum, or the pose would leave the allowed heights or pitches (the caller draws again).
+std::optional<DatasetPose> close_view(const Scene& scene, const DomainRandomizationConfig& c,
+                                      const std::vector<const SceneObject*>& targets,
+                                      const DatasetPose& from, double z_lo, double z_hi,
+                                      std::mt19937_64& rng) {
+  auto uniform = [&rng](double lo, double hi) {
+    return std::uniform_real_distribution<double>(lo, hi)(rng);
+  };
+  const SceneObject& o =
+      *targets[std::uniform_int_distribution<std::size_t>(0, targets.size() - 1)(rng)];
+  const Eigen::Vector3d target(uniform(o.bounds.min.x(), o.bounds.max.x()),
+                               uniform(o.bounds.min.y(), o.bounds.max.y()),
+                               uniform(o.bounds.min.z(), o.bounds.max.z()));
+  const double distance = uniform(c.close_view_distance_min, c.close_view_distance_max);
+  const Eigen::Vector3d ray = target - from.position;
+  const double length = ray.norm();
+  if (length < 1e-6) return std::nullopt;
+  const Eigen::Vector3d dir = ray / length;
+  const auto hit = scene.geometry().bvh.raycast(from.position.cast<float>(), dir.cast<float>(),
+                                                0.0f, static_cast<float>(length) + 50.0f);
+  if (!hit || hit->t < c.close_view_distance_min ||
+      scene.objects[scene.object_of_triangle(hit->triangle)].class_id != o.class_id) {
+    return std::nullopt;
+  }
+  const Eigen::Vector3d surface = from.position + dir * hit->t;
+  DatasetPose pose = from;
+  if (hit->t > distance) pose.position = surface - dir * distance;
+  if (pose.position.z() < z_lo || pose.position.z() > z_hi) return std::nullopt;
+  const Eigen::Vector3d look = surface - pose.position;
+  pose.yaw = std::atan2(look.y(), look.x());
+  pose.pitch = std::atan2(-look.z(), look.head<2>().norm());  // positive = down
+  if (c.camera_pose &&
+      (pose.pitch < c.camera_pitch_min_deg * kDeg || pose.pitch > c.camera_pitch_max_deg * kDeg)) {
+    return std::nullopt;
+  }
+  return pose;
+}
+
 DatasetPose sample_pose(const Scene& scene, const DomainRandomizationConfig& c,
                         const CameraConfig& camera, int look_at_class, std::mt19937_64& rng) {
   auto uniform = [&rng](double lo, double hi) {
@@ -48,11 +90,19 @@ DatasetPose sample_pose(const Scene& scene, const DomainRandomizationConfig& c,
                      floor_z + uniform(h_lo, h_hi)};
     pose.yaw = uniform(-M_PI, M_PI);
     const double look = uniform(0.0, 1.0);
+    std::vector<const SceneObject*> targets;
+    for (const auto& o : scene.objects) {
+      if (o.class_id == look_at_class) targets.push_back(&o);
+    }
+    // Drawn only when asked for, so that renders without close views keep their poses.
+    if (c.close_view_probability > 0.0f && !targets.empty() &&
+        uniform(0.0, 1.0) < c.close_view_probability) {
+      pose.pitch = 0.0;
+      const auto close = close_view(scene, c, targets, pose, floor_z + h_lo, floor_z + h_hi, rng);
+      if (close && clear_of_solids(scene, close->position)) return *close;
+      continue;
+    }
     if (look_at_class >= 0 && look < c.look_at_probability) {
-      std::vector<const SceneObject*> targets;
-      for (const auto& o : scene.objects) {
-        if (o.class_id == look_at_class) targets.push_back(&o);
-      }
       if (!targets.empty()) {
         const SceneObject& o =
             *targets[std::uniform_int_distribution<std::size_t>(0, targets.size() - 1)(rng)];

@@ -78,6 +78,10 @@ void DomainRandomizationConfig::validate() const {
   check_range(camera_pitch_min_deg, camera_pitch_max_deg, "camera_pitch_min_deg", -89.0f, 89.0f);
   check_field(look_at_probability >= 0.0f && look_at_probability <= 1.0f, "look_at_probability",
               "must be in [0, 1]");
+  check_field(close_view_probability >= 0.0f && close_view_probability <= 1.0f,
+              "close_view_probability", "must be in [0, 1]");
+  check_range(close_view_distance_min, close_view_distance_max, "close_view_distance_min", 0.1f,
+              100.0f);
   check_field(placement_jitter_m >= 0.0f && placement_jitter_m <= 100.0f, "placement_jitter_m",
               "must be in [0, 100]");
   check_field(hull_scale >= 0.0f && hull_scale <= 0.3f, "hull_scale", "must be in [0, 0.3]");
@@ -121,6 +125,9 @@ DomainRandomizationConfig DomainRandomizationConfig::from_config(const ConfigRea
       .get("camera_pitch_max_deg", c.camera_pitch_max_deg)
       .get("look_at_probability", c.look_at_probability)
       .get("look_at_class", c.look_at_class)
+      .get("close_view_probability", c.close_view_probability)
+      .get("close_view_distance_min", c.close_view_distance_min)
+      .get("close_view_distance_max", c.close_view_distance_max)
       .get("placement_jitter", c.placement_jitter)
       .get("placement_jitter_m", c.placement_jitter_m)
       .get("hull_shape", c.hull_shape)

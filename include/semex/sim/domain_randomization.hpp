@@ -56,6 +56,15 @@ struct DomainRandomizationConfig {
   // `look_at_class` (the class the mission cares about) instead of a random yaw.
   float look_at_probability = 0.5f;
   std::string look_at_class = "vessel";
+  // With this probability (and a `look_at_class` in the scene) a pose is a close view: the
+  // camera is moved along its line of sight to a random point of such an object until it is
+  // close_view_distance_min..max from the surface it hits there, and looks straight at it.
+  // Random poses over the workspace are mostly far from the hull; a survey flight's frames
+  // are mostly close to it (a flat stretch of hull with little context). 0 keeps the poses
+  // (and every earlier render) exactly as they were.
+  float close_view_probability = 0.0f;
+  float close_view_distance_min = 2.0f;
+  float close_view_distance_max = 6.0f;
   // Objects marked `movable: true` in the scene shift horizontally by up to this much.
   bool placement_jitter = true;
   float placement_jitter_m = 1.5f;

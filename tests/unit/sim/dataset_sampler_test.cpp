@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <set>
 
 #include "pipeline/app/app_config.hpp"
@@ -58,6 +59,48 @@ TEST(DatasetSampler, PosesStayInTheConfiguredHeightAndPitchAndOutOfSolids) {
     EXPECT_EQ(s.bgr.size(), cv::Size(32, 18));
     EXPECT_EQ(s.labels.type(), CV_8UC1);
   }
+}
+
+TEST(DatasetSampler, CloseViewsLookStraightAtTheVesselFromTheConfiguredDistance) {
+  auto config = app::load_app_config(
+      SEMEX_SOURCE_DIR "/config/default.yaml",
+      {"camera.width=64", "camera.height=36", "domain_randomization.close_view_probability=1",
+       "domain_randomization.close_view_distance_min=2.5",
+       "domain_randomization.close_view_distance_max=4"});
+  // Not randomised, so that the scene rendered is the configured one, which we cast into.
+  const DatasetSampler sampler(config.document, config.classes, config.camera, config.randomization,
+                               false, DatasetSplit::kTest, 3);
+  const int vessel = *config.classes.find("vessel");
+  const auto& r = config.randomization;
+  for (int i = 0; i < 10; ++i) {
+    const DatasetSample s = sampler.render(i);
+    const Eigen::Vector3d axis(std::cos(s.pose.pitch) * std::cos(s.pose.yaw),
+                               std::cos(s.pose.pitch) * std::sin(s.pose.yaw),
+                               -std::sin(s.pose.pitch));
+    const auto hit = config.scene.geometry().bvh.raycast(s.pose.position.cast<float>(),
+                                                         axis.cast<float>(), 0.0f, 100.0f);
+    ASSERT_TRUE(hit.has_value()) << i;
+    EXPECT_EQ(config.scene.objects[config.scene.object_of_triangle(hit->triangle)].class_id, vessel)
+        << i;
+    EXPECT_GE(hit->t, 2.5f - 1e-3f) << i;
+    EXPECT_LE(hit->t, 4.0f + 1e-3f) << i;
+    EXPECT_GE(s.pose.position.z(), r.camera_height_min - 1e-9);
+    EXPECT_LE(s.pose.position.z(), r.camera_height_max + 1e-9);
+    EXPECT_GE(s.pose.pitch * 180.0 / M_PI, r.camera_pitch_min_deg - 1e-6);
+    EXPECT_LE(s.pose.pitch * 180.0 / M_PI, r.camera_pitch_max_deg + 1e-6);
+    // The image's centre is the surface looked at, so it is labelled vessel.
+    EXPECT_EQ(s.labels.at<std::uint8_t>(18, 32), vessel) << i;
+  }
+}
+
+TEST(DatasetSampler, RejectsACloseViewRangeOutOfOrder) {
+  EXPECT_THROW((void)app::load_app_config(SEMEX_SOURCE_DIR "/config/default.yaml",
+                                          {"domain_randomization.close_view_distance_min=5",
+                                           "domain_randomization.close_view_distance_max=3"}),
+               Error);
+  EXPECT_THROW((void)app::load_app_config(SEMEX_SOURCE_DIR "/config/default.yaml",
+                                          {"domain_randomization.close_view_probability=1.5"}),
+               Error);
 }
 
 TEST(DatasetSampler, ParsesSplitNames) {
