@@ -2,7 +2,7 @@
 errors lie from class boundaries, and what the head's 1/8 resolution alone would cost.
 
   /usr/bin/python3 tools/seg_diagnostics.py --checkpoint RUN/epoch_01.pt \
-      --data DATA/val DATA/train4:0:200 [--threads 2]
+      --data DATA/val DATA/train4:0:200 [--threads 2] [--scale 0.5]
 
 For each --data set (a `semex dataset` directory, DIR:START:END for samples START to END-1):
   * mIoU and pixel accuracy of the checkpoint (PyTorch, argmax of the logits at input size;
@@ -15,6 +15,8 @@ For each --data set (a `semex dataset` directory, DIR:START:END for samples STAR
   * the resolution ceiling: the ground truth's one-hot labels averaged over 8 x 8 (and 4 x 4)
     cells, upsampled bilinearly as the head's logits are, and scored against itself: what a
     head that is right in every cell would still lose at that resolution.
+--scale S scores the network on the images shrunk by S as `train_bisenet.py --scale` trains
+(area averaging), its logits upsampled back bilinearly and scored against the full labels.
 """
 
 import argparse
@@ -59,7 +61,16 @@ def resolution_ceiling(labels, k, cell):
     return confusion(up.argmax(1), labels, k)
 
 
-def diagnose(net, spec, split, batch):
+def predict(net, x, scale):
+    """Argmax of the network's logits on x, shrunk by `scale` first (1: as given)."""
+    if scale == 1.0:
+        return net(normalise(x)).argmax(1)
+    h, w = x.shape[2:]
+    small = F.interpolate(x, size=(max(8, round(h * scale)), max(8, round(w * scale))), mode="area")
+    return F.interpolate(net(normalise(small)), size=(h, w), mode="bilinear", align_corners=False).argmax(1)
+
+
+def diagnose(net, spec, split, batch, scale=1.0):
     k = len(split.classes)
     nb = len(BANDS)
     cm = torch.zeros(k, k, dtype=torch.long)
@@ -70,7 +81,7 @@ def diagnose(net, spec, split, batch):
     with torch.no_grad():
         for start in range(0, split.count, batch):
             x, y = split.batch(list(range(start, min(start + batch, split.count))))
-            pred = net(normalise(x)).argmax(1)
+            pred = predict(net, x, scale)
             cm += confusion(pred, y, k)
             for cell in ceilings:
                 ceilings[cell] += resolution_ceiling(y, k, cell)
@@ -79,8 +90,8 @@ def diagnose(net, spec, split, batch):
             total += torch.bincount(index, minlength=k * nb).view(k, nb)
             wrong += torch.bincount(index[(pred != y).flatten()], minlength=k * nb).view(k, nb)
     m = scores(cm)
-    print("%s: %d images, pixel accuracy %.4f, mIoU %.4f, per class %s" %
-          (spec, split.count, m["overall_acc"], m["miou"],
+    print("%s%s: %d images, pixel accuracy %.4f, mIoU %.4f, per class %s" %
+          (spec, "" if scale == 1.0 else " at scale %g" % scale, split.count, m["overall_acc"], m["miou"],
            " ".join("%s %.3f" % (c, v) for c, v in zip(split.classes, m["per_class_iou"]))))
     for cell, c in ceilings.items():
         mc = scores(c)
@@ -103,7 +114,10 @@ def main():
     p.add_argument("--data", nargs="+", required=True, help="`semex dataset` directories (DIR:START:END)")
     p.add_argument("--threads", type=int, default=2)
     p.add_argument("--batch", type=int, default=8)
+    p.add_argument("--scale", type=float, default=1.0, help="shrink the images by this factor first (0 < S <= 1)")
     args = p.parse_args()
+    if not 0.0 < args.scale <= 1.0:
+        p.error("--scale must be in (0, 1], not %g" % args.scale)
     torch.set_num_threads(args.threads)
     ckpt = torch.load(args.checkpoint)
     splits = [RenderedSplit(spec) for spec in args.data]
@@ -115,7 +129,7 @@ def main():
     net.load_state_dict(ckpt["model"])
     net.eval()
     for spec, split in zip(args.data, splits):
-        diagnose(net, spec, split, args.batch)
+        diagnose(net, spec, split, args.batch, args.scale)
 
 
 if __name__ == "__main__":
