@@ -32,7 +32,7 @@ bool clear_of_solids(const Scene& scene, const Eigen::Vector3d& p) {
   return true;
 }
 
-// Moves `pose` along its line of sight to a random point of one of `targets` until it is
+// Moves the pose `from` along its line of sight to a random point of one of `targets` until it is
 // close_view_distance_min..max from the surface hit there, looking straight at it. Nothing
 // when that line first meets another class or the surface is already nearer than the
 // minimum, or the pose would leave the allowed heights or pitches (the caller draws again).
@@ -83,6 +83,10 @@ DatasetPose sample_pose(const Scene& scene, const DomainRandomizationConfig& c,
   // Without the camera switch, poses keep the configured mount pitch and fly at mid height.
   const double h_lo = c.camera_pose ? c.camera_height_min : 0.5 * (ws.max.z() - ws.min.z());
   const double h_hi = c.camera_pose ? c.camera_height_max : h_lo;
+  std::vector<const SceneObject*> targets;  // objects of the class looked at (none for -1)
+  for (const auto& o : scene.objects) {
+    if (o.class_id == look_at_class) targets.push_back(&o);
+  }
   for (int attempt = 0; attempt < kMaxPoseDraws; ++attempt) {
     DatasetPose pose;
     pose.position = {uniform(ws.min.x() + kClearance, ws.max.x() - kClearance),
@@ -90,26 +94,19 @@ DatasetPose sample_pose(const Scene& scene, const DomainRandomizationConfig& c,
                      floor_z + uniform(h_lo, h_hi)};
     pose.yaw = uniform(-M_PI, M_PI);
     const double look = uniform(0.0, 1.0);
-    std::vector<const SceneObject*> targets;
-    for (const auto& o : scene.objects) {
-      if (o.class_id == look_at_class) targets.push_back(&o);
-    }
     // Drawn only when asked for, so that renders without close views keep their poses.
     if (c.close_view_probability > 0.0f && !targets.empty() &&
         uniform(0.0, 1.0) < c.close_view_probability) {
-      pose.pitch = 0.0;
       const auto close = close_view(scene, c, targets, pose, floor_z + h_lo, floor_z + h_hi, rng);
       if (close && clear_of_solids(scene, close->position)) return *close;
       continue;
     }
-    if (look_at_class >= 0 && look < c.look_at_probability) {
-      if (!targets.empty()) {
-        const SceneObject& o =
-            *targets[std::uniform_int_distribution<std::size_t>(0, targets.size() - 1)(rng)];
-        const Eigen::Vector3d target(uniform(o.bounds.min.x(), o.bounds.max.x()),
-                                     uniform(o.bounds.min.y(), o.bounds.max.y()), 0.0);
-        pose.yaw = std::atan2(target.y() - pose.position.y(), target.x() - pose.position.x());
-      }
+    if (!targets.empty() && look < c.look_at_probability) {
+      const SceneObject& o =
+          *targets[std::uniform_int_distribution<std::size_t>(0, targets.size() - 1)(rng)];
+      const Eigen::Vector3d target(uniform(o.bounds.min.x(), o.bounds.max.x()),
+                                   uniform(o.bounds.min.y(), o.bounds.max.y()), 0.0);
+      pose.yaw = std::atan2(target.y() - pose.position.y(), target.x() - pose.position.x());
     }
     pose.pitch = c.camera_pose ? uniform(c.camera_pitch_min_deg, c.camera_pitch_max_deg) * kDeg
                                : camera.mount_rpy_deg.y() * kDeg;
