@@ -29,7 +29,7 @@ import torch.nn.functional as F
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from bisenet import build, normalise  # noqa: E402
-from train_bisenet import RenderedSplit, confusion, scores  # noqa: E402
+from train_bisenet import RenderedSplit, confusion, scores, shrunk_size  # noqa: E402
 
 BANDS = (0, 2, 4, 8, 16)  # lower edges, pixels; the last band is open
 
@@ -65,9 +65,8 @@ def predict(net, x, scale):
     """Argmax of the network's logits on x, shrunk by `scale` first (1: as given)."""
     if scale == 1.0:
         return net(normalise(x)).argmax(1)
-    h, w = x.shape[2:]
-    small = F.interpolate(x, size=(max(8, round(h * scale)), max(8, round(w * scale))), mode="area")
-    return F.interpolate(net(normalise(small)), size=(h, w), mode="bilinear", align_corners=False).argmax(1)
+    small = F.interpolate(x, size=shrunk_size(x, scale), mode="area")
+    return F.interpolate(net(normalise(small)), size=x.shape[2:], mode="bilinear", align_corners=False).argmax(1)
 
 
 def diagnose(net, spec, split, batch, scale=1.0):

@@ -132,6 +132,11 @@ class ConcatenatedSplits:
         return torch.cat(xs), torch.cat(ys)
 
 
+def shrunk_size(x, scale):
+    """(H, W) of the batch x (N x C x H x W) shrunk by `scale` (--scale), at least 8 x 8."""
+    return max(8, round(x.shape[2] * scale)), max(8, round(x.shape[3] * scale))
+
+
 def photometric(x, rng):
     """Augments one BGR 0-255 image (3 x H x W float tensor) in place of the renderer's
     limits: its colours, haze and contrast, never its geometry (labels stay true)."""
@@ -304,8 +309,9 @@ def train(args):
                 x, y = torch.cat(xs), torch.cat(ys)
             if args.scale != 1.0:
                 # Smaller images: the same scenes and context for a quarter of the work at 0.5.
-                # Objects look smaller than at 512 x 288, so a short run at full scale follows.
-                size = (max(8, round(x.shape[2] * args.scale)), max(8, round(x.shape[3] * args.scale)))
+                # Objects look smaller than at 512 x 288; an epoch at 0.5 cost 0.09 of full-scale
+                # mIoU (run 12a, MODEL_CARD.md), so a run at full scale must follow.
+                size = shrunk_size(x, args.scale)
                 x = F.interpolate(x, size=size, mode="area")
                 y = F.interpolate(y[:, None].float(), size=size, mode="nearest")[:, 0].long()
             for g in opt.param_groups:
