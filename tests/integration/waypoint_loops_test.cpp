@@ -34,7 +34,7 @@ TEST_P(WaypointLoopTest, FliesClearOfEverySolidAndInsideTheBounds) {
       config, std::string(SEMEX_SOURCE_DIR) + "/config/waypoints/" + loop.waypoints);
   ASSERT_TRUE(flown.flight.done);
   ASSERT_GT(flown.flight.poses.size(), 100u);
-  EXPECT_GT(flown.path_length, 200.0);  // a loop round an 80 m (or longer) vessel
+  EXPECT_GT(flown.path_length, 150.0);  // a loop round a 62 m (or longer) vessel
   const Eigen::Vector3d lo = config.planner.bounds_min;
   const Eigen::Vector3d hi = config.planner.bounds_max;
   for (std::size_t i = 0; i < flown.flight.poses.size(); ++i) {
@@ -50,8 +50,9 @@ INSTANTIATE_TEST_SUITE_P(
     ShippedLoops, WaypointLoopTest,
     ::testing::Values(WaypointLoop{"default.yaml", "vessel_loop.txt", "shipyard"},
                       WaypointLoop{"test_dock.yaml", "test_dock_loop.txt", "shipyard_test"},
-                      WaypointLoop{"validation_tanker.yaml", "tanker_dock_loop.txt",
-                                   "dock_tanker"}),
+                      WaypointLoop{"validation_tanker.yaml", "tanker_dock_loop.txt", "dock_tanker"},
+                      WaypointLoop{"validation_trawler.yaml", "trawler_dock_loop.txt",
+                                   "dock_trawler"}),
     [](const ::testing::TestParamInfo<WaypointLoop>& info) { return info.param.scene_name; });
 
 TEST(TestDockConfig, HasTheTestDocksBoundsInsideItsWorkspace) {
