@@ -5,7 +5,7 @@
       --out RUN [--epochs 12] [--batch 8] [--lr 0.004] [--threads 2] [--seed 0] [--resume] \
       [--init OTHER_RUN/best.pt | --init models/bisenet_shipyard.onnx] [--augment] \
       [--crop-width 256] [--scale 0.5] [--aux-warmup 300] [--arch v1|deep|deeper|deepest] \
-      [--keep-epochs]
+      [--keep-epochs] [--ohem 0.7]
   /usr/bin/python3 tools/train_bisenet.py --export models/bisenet_shipyard.onnx --out RUN \
       [--export-from epoch_07.pt]
 
@@ -26,7 +26,9 @@ trains on a random window of each image (drawn the same way), at full scale; --s
 on the images shrunk by S (area averaging; labels by nearest neighbour), for more images per
 second (0.5: 3.4 times, 0.29 against 0.98 s per batch of 8 for `deepest` on two cores), the
 validation stays at full scale; --aux-warmup N
-trains only the auxiliary heads for the first N iterations (for an --init without them).
+trains only the auxiliary heads for the first N iterations (for an --init without them);
+--ohem P keeps only the pixels whose true class has a probability below P in every head's
+loss (at least a sixteenth of them: online hard example mining, as BiSeNet trains).
 --arch picks the network's size (bisenet.ARCHITECTURES); it is kept in the checkpoints and
 the exported sidecar: --resume refuses one of another size, --init accepts a smaller one
 only where the larger adds backbone blocks (they start as the identity, bisenet.grow_from),
@@ -135,6 +137,23 @@ class ConcatenatedSplits:
 def shrunk_size(x, scale):
     """(H, W) of the batch x (N x C x H x W) shrunk by `scale` (--scale), at least 8 x 8."""
     return max(8, round(x.shape[2] * scale)), max(8, round(x.shape[3] * scale))
+
+
+def segmentation_loss(logits, y, weights, ohem=0.0):
+    """Class-weighted cross-entropy over the pixels; with --ohem P (0 < P < 1) only over the hard
+    ones (BiSeNet's online hard example mining): those whose true class has a probability below
+    P, and at least the sixteenth of the pixels with the largest loss when fewer are. The mean is
+    weighted as F.cross_entropy's (the kept pixels' class weights), so P near 1 is the plain loss."""
+    if not ohem:
+        return F.cross_entropy(logits, y, weight=weights)
+    per_pixel = F.cross_entropy(logits, y, reduction="none").reshape(-1)
+    w = weights[y].reshape(-1)
+    hard = per_pixel > -np.log(ohem)
+    fewest = max(1, per_pixel.numel() // 16)
+    if int(hard.sum()) < fewest:
+        hard = torch.zeros_like(hard)
+        hard[torch.topk(per_pixel.detach(), fewest).indices] = True
+    return (per_pixel[hard] * w[hard]).sum() / w[hard].sum()
 
 
 def photometric(x, rng):
@@ -322,8 +341,8 @@ def train(args):
             warming = state["iteration"] < args.aux_warmup
             net.detach_aux = warming
             logits, aux16, aux32 = net(normalise(x))
-            loss_main = F.cross_entropy(logits, y, weight=weights)
-            loss_aux = F.cross_entropy(aux16, y, weight=weights) + F.cross_entropy(aux32, y, weight=weights)
+            loss_main = segmentation_loss(logits, y, weights, args.ohem)
+            loss_aux = segmentation_loss(aux16, y, weights, args.ohem) + segmentation_loss(aux32, y, weights, args.ohem)
             loss = loss_aux if warming else loss_main + loss_aux
             opt.zero_grad(set_to_none=True)
             loss.backward()
@@ -386,6 +405,8 @@ def main():
                    help="train on a random window of this width of each image (0: whole image)")
     p.add_argument("--scale", type=float, default=1.0,
                    help="train on the images shrunk by this factor (0 < S <= 1; validation stays at full scale)")
+    p.add_argument("--ohem", type=float, default=0.0,
+                   help="train on the hard pixels only: true class below this probability (0: every pixel)")
     p.add_argument("--arch", default="v1", help="network size: %s" % ", ".join(ARCHITECTURES))
     p.add_argument("--keep-epochs", action="store_true",
                    help="also keep each epoch's weights as RUN/epoch_NN.pt")
@@ -400,6 +421,8 @@ def main():
         p.error("--train and --val are required for training")
     if not 0.0 < args.scale <= 1.0:
         p.error("--scale must be in (0, 1], not %g" % args.scale)
+    if not 0.0 <= args.ohem < 1.0:
+        p.error("--ohem must be in [0, 1) (0: every pixel), not %g" % args.ohem)
     train(args)
 
 
