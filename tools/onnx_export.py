@@ -89,7 +89,7 @@ def export(checkpoint_path, onnx_path):
     net = build(arch, len(classes))
     net.load_state_dict(ckpt["model"])
     provenance = {
-        "source_checkpoint": os.path.basename(checkpoint_path),
+        "source_checkpoint": run_and_file(checkpoint_path),
         "epoch": ckpt.get("epoch", ckpt.get("state", {}).get("epoch")),
         "validation": ckpt.get("val"),
     }
@@ -102,8 +102,15 @@ def export(checkpoint_path, onnx_path):
         provenance["validation_set"] = {"data": os.path.basename(os.path.normpath(args["val"])),
                                         "images": args.get("val_count")}
     if args.get("init"):
-        provenance["initialised_from"] = os.path.basename(args["init"])
+        provenance["initialised_from"] = run_and_file(args["init"])
     write_model(net, classes, arch, provenance, onnx_path)
+
+
+def run_and_file(path):
+    """RUN/FILE of a checkpoint's path: every run names its checkpoints alike (epoch_01.pt),
+    so the file alone does not say which run it came from."""
+    path = os.path.normpath(path)
+    return os.path.join(os.path.basename(os.path.dirname(path)), os.path.basename(path))
 
 
 def reexport(old_onnx_path, onnx_path, softmax_at="quarter"):
