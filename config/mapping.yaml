@@ -10,4 +10,11 @@ mapping:
   clamp_min: 0.12               # occupancy probability clamping (paper)
   clamp_max: 0.97
   occupied_threshold: 0.7       # P_occ: occupied above it (paper)
-  class_probability_floor: 0.001 # stored class probabilities never drop below it
+  # Stored class probabilities never drop below it (DESIGN: 1e-3; 1e-4 remembers more of a
+  # flight, chosen with the mixing below on the validation flights, models/MODEL_CARD.md).
+  class_probability_floor: 0.0001
+  # Each frame's class measurement of a voxel is (1 - a) q + a / K, q the network's: the
+  # frames of a flight repeat each other's mistakes, and a bounds what one says (0 = the
+  # paper's Bayes product of q). At 0.6 and 0.9 the planner, whose semantic gain reads the
+  # classes' entropy, revisits seen hull instead of exploring (the card, "In the map").
+  class_measurement_mixing: 0.3

@@ -139,7 +139,14 @@ using map_fuser_scratch::Endpoint;
 using map_fuser_scratch::FrameKeyBox;
 using map_fuser_scratch::Run;
 
-constexpr int kFlushEvery = 32;
+// How many factors a class product takes before its logarithm: each factor is >= the
+// pixel floor f, so n of them stay >= f^n, which must stay a normal double (1e-300 keeps a
+// margin above DBL_MIN, 2.2e-308; below it fast_log is wrong). 32 at the default f = 1e-6
+// (50 would do), 25 at 1e-12; MappingConfig bounds f below by 1e-24.
+int flush_every(float prob_floor) {
+  const double n = std::floor(-300.0 / std::log10(static_cast<double>(prob_floor)));
+  return static_cast<int>(std::clamp(n, 1.0, 32.0));
+}
 
 // The voxels of points [begin, end) of a cloud (see prepare, step 1), in first-seen order.
 // K is a template parameter so the class loops unroll; K = 0: no classes.
@@ -154,6 +161,7 @@ void collect_voxels_k(const SemanticCloud& cloud, const VoxelGrid& grid, std::si
   table.in_product.clear();
   std::uint64_t previous = ChunkTable::kEmpty;
   std::uint32_t record = 0;
+  const int flush_at = flush_every(prob_floor);
   auto flush = [&](std::uint32_t r) {
     double* product = table.products.data() + static_cast<std::size_t>(r) * K;
     float* sum = out.log_sums.data() + static_cast<std::size_t>(r) * K;
@@ -204,7 +212,7 @@ void collect_voxels_k(const SemanticCloud& cloud, const VoxelGrid& grid, std::si
       for (int j = 0; j < K; ++j) {
         product[j] *= static_cast<double>(probs[j] > prob_floor ? probs[j] : prob_floor);
       }
-      if (++table.in_product[record] == kFlushEvery) flush(record);
+      if (++table.in_product[record] == flush_at) flush(record);
     }
   }
   if constexpr (K > 0) {
@@ -214,6 +222,26 @@ void collect_voxels_k(const SemanticCloud& cloud, const VoxelGrid& grid, std::si
   }
   for (const std::uint32_t h : table.used) table.keys[h] = ChunkTable::kEmpty;
   table.used.clear();
+}
+
+// One endpoint's class row: the log of the normalised geometric mean of its returns'
+// distributions (sum = the K sums of logs, inv = 1 / returns), mixed with the uniform by
+// `mixing` (MappingConfig::class_measurement_mixing). Unmixed, the row stays unnormalised:
+// the tree normalises the product anyway.
+void push_class_row(const float* sum, float inv, std::size_t K, float mixing,
+                    std::vector<float>& rows) {
+  if (mixing <= 0.0f) {
+    for (std::size_t k = 0; k < K; ++k) rows.push_back(sum[k] * inv);
+    return;
+  }
+  float max_l = -std::numeric_limits<float>::infinity();
+  for (std::size_t k = 0; k < K; ++k) max_l = std::max(max_l, sum[k] * inv);
+  ClassArray q{};
+  float total = 0.0f;
+  for (std::size_t k = 0; k < K; ++k) total += q[k] = std::exp(sum[k] * inv - max_l);
+  const float keep = (1.0f - mixing) / total;
+  const float uniform = mixing / static_cast<float>(K);
+  for (std::size_t k = 0; k < K; ++k) rows.push_back(std::log(q[k] * keep + uniform));
 }
 
 void collect_voxels(int num_classes, const SemanticCloud& cloud, const VoxelGrid& grid,
@@ -311,8 +339,7 @@ FusionResult MapFuser::prepare(const SemanticCloud& cloud) {
   // (neighbouring pixels of a row) mostly share a voxel: a chunk merges each run of equal
   // keys into one record, so the serial merge below sees runs, not points. In a run the
   // class probabilities are multiplied (in double) and their logarithm taken at the run's
-  // end or every kFlushEvery points: each factor is >= floor^2 = 1e-6, so 32 of them
-  // (>= 1e-192) stay a normal double.
+  // end or every flush_every(floor^2) points, so the product stays a normal double.
   auto t = Clock::now();
   const std::size_t num_chunks = (num_points + kPointChunk - 1) / kPointChunk;
   if (s.chunks.size() < num_chunks) s.chunks.resize(num_chunks);
@@ -449,6 +476,7 @@ FusionResult MapFuser::prepare(const SemanticCloud& cloud) {
   const bool octomap_mode = config_.mode == FusionMode::kOctomap;
   const float miss = log_odds(octomap_mode ? config_.octomap_prob_miss : config_.p_free);
   const float octomap_hit = log_odds(config_.octomap_prob_hit);
+  const auto mixing = static_cast<float>(config_.class_measurement_mixing);
   s.updates.reserve(s.endpoints.size() * 4);
   for (const auto& [morton, block] : s.block_order) {
     for (int w = 0; w < detail::kBlockWords; ++w) {
@@ -481,8 +509,7 @@ FusionResult MapFuser::prepare(const SemanticCloud& cloud) {
         if (semantic) {
           row = static_cast<std::int32_t>(s.class_rows.size() / K);
           const float* sum = s.log_sums.data() + static_cast<std::size_t>(ep_slot) * K;
-          const float inv = 1.0f / static_cast<float>(ep.count);
-          for (std::size_t k = 0; k < K; ++k) s.class_rows.push_back(sum[k] * inv);
+          push_class_row(sum, 1.0f / static_cast<float>(ep.count), K, mixing, s.class_rows);
           ++stats.class_updates;
         }
         s.updates.push_back(VoxelUpdate{code, log_odds(p_hit), row});

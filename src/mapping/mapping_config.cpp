@@ -45,10 +45,15 @@ void MappingConfig::validate() const {
   check_field(std::isfinite(occupied_threshold) && occupied_threshold > clamp_min &&
                   occupied_threshold < clamp_max,
               "occupied_threshold", "must lie strictly between clamp_min and clamp_max");
-  // The floor must be below 1/K for every K <= 8 the tree allows.
-  check_field(std::isfinite(class_probability_floor) && class_probability_floor > 0.0 &&
+  // The floor must be below 1/K for every K <= 8 the tree allows; the fusion floors each
+  // pixel's probabilities at its square, which must be a normal float.
+  check_field(std::isfinite(class_probability_floor) && class_probability_floor >= 1e-12 &&
                   class_probability_floor < 0.1,
-              "class_probability_floor", "must be in (0, 0.1)");
+              "class_probability_floor", "must be in [1e-12, 0.1)");
+  check_field(std::isfinite(class_measurement_mixing) && class_measurement_mixing >= 0.0 &&
+                  class_measurement_mixing < 1.0,
+              "class_measurement_mixing",
+              "must be in [0, 1): at 1 a frame would say nothing about classes");
 }
 
 MappingConfig MappingConfig::from_config(const ConfigReader& root,
@@ -66,7 +71,8 @@ MappingConfig MappingConfig::from_config(const ConfigReader& root,
       .get("clamp_min", c.clamp_min)
       .get("clamp_max", c.clamp_max)
       .get("occupied_threshold", c.occupied_threshold)
-      .get("class_probability_floor", c.class_probability_floor);
+      .get("class_probability_floor", c.class_probability_floor)
+      .get("class_measurement_mixing", c.class_measurement_mixing);
   if (mode == "octomap") {
     c.mode = FusionMode::kOctomap;
   } else if (mode == "geometric") {

@@ -7,7 +7,8 @@
 //   the voxel (the largest p_hit, as DESIGN §4 asks); p_hit <= 0.5 gives no update.
 //   `semantic` also fuses the normalised geometric mean of the voxel's class distributions
 //   into the voxel (only with a hit update: a return too uncertain to place in its voxel
-//   says nothing about that voxel's class either).
+//   says nothing about that voxel's class either), mixed with the uniform by
+//   class_measurement_mixing (MappingConfig) before the Bayes product.
 // - voxels the rays traverse: a miss (OctoMap's prob_miss, or p_free). Endpoint voxels are
 //   never cleared in the frame that holds their return, even when the hit carries no
 //   information (occupied wins).

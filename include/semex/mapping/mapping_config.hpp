@@ -38,6 +38,14 @@ struct MappingConfig {
   double occupied_threshold = 0.7;  // P_occ: "occupied" above it (paper)
   // Lower bound of every stored class probability, so the map can change its mind.
   double class_probability_floor = 1e-3;
+  // Weight a of the uniform distribution in each frame's class measurement of a voxel:
+  // the product multiplies in (1 - a) q + a / K instead of the network's q. 0 is the
+  // paper's Bayes product. The frames of a flight are not independent (the same view, ten
+  // times a second, makes the same mistake), so a product of raw network outputs lets a run
+  // of confident wrong frames outvote many right ones; a > 0 bounds what one frame can say
+  // (a likelihood ratio of at most (1 - a + a / K) / (a / K)) and tends to a sum of the
+  // frames' probabilities (soft voting) as a -> 1.
+  double class_measurement_mixing = 0.0;
 
   void validate() const;  // throws InvalidField
   // Reads the `mapping` map of the document root; depth_noise_lambda_a comes from the

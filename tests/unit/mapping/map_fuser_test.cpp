@@ -162,6 +162,60 @@ TEST(MapFuser, FusesClassesByNormalisedGeometricMeanThenBayesProduct) {
   EXPECT_FALSE(row_voxel(*tree, 3)->observed());
 }
 
+TEST(MapFuser, MixingEachFrameWithTheUniformBoundsWhatOneFrameSays) {
+  MappingConfig config = config_for(FusionMode::kSemantic);
+  config.class_measurement_mixing = 0.3;
+  MapFuser fuser(config, 3);
+  auto tree = make_semantic_octree(fuser.config(), 3);
+  const Eigen::Vector3f origin(0.1f, 0.2f, 0.2f);
+  // q = [.7 .2 .1] -> 0.7 q + 0.1 = [0.59 0.24 0.17], the posterior from a uniform prior.
+  ASSERT_TRUE(fuser.fuse(cloud_of(origin, {{3.3f, 0.2f, 0.2f}}, {{0.7f, 0.2f, 0.1f}}), *tree).ok());
+  ClassArray p = row_voxel(*tree, 8)->probabilities(3);
+  EXPECT_NEAR(p[0], 0.59f, 2e-6f);
+  EXPECT_NEAR(p[1], 0.24f, 2e-6f);
+  EXPECT_NEAR(p[2], 0.17f, 2e-6f);
+  // [.2 .6 .2] -> [0.24 0.52 0.24]; product [0.1416 0.1248 0.0408] / 0.3072. Unmixed the
+  // second frame wins (FusesClassesByNormalisedGeometricMeanThenBayesProduct: 0.50 for 1).
+  ASSERT_TRUE(fuser.fuse(cloud_of(origin, {{3.3f, 0.2f, 0.2f}}, {{0.2f, 0.6f, 0.2f}}), *tree).ok());
+  p = row_voxel(*tree, 8)->probabilities(3);
+  EXPECT_NEAR(p[0], 0.4609375f, 2e-6f);
+  EXPECT_NEAR(p[1], 0.40625f, 2e-6f);
+  EXPECT_NEAR(p[2], 0.1328125f, 2e-6f);
+  EXPECT_EQ(row_voxel(*tree, 8)->most_likely(3), 0);
+  // A certain frame says at most (0.7 + 0.1) / 0.1 = 8 for its class, however sure it is.
+  ASSERT_TRUE(fuser.fuse(cloud_of(origin, {{5.3f, 0.2f, 0.2f}}, {{1.0f, 0.0f, 0.0f}}), *tree).ok());
+  p = row_voxel(*tree, 13)->probabilities(3);
+  EXPECT_NEAR(p[0], 0.8f, 2e-6f);
+  EXPECT_NEAR(p[1], 0.1f, 2e-6f);
+  EXPECT_NEAR(p[2], 0.1f, 2e-6f);
+  // The frame's own row, which the vote tally reads, keeps its most likely class.
+  const auto rows = fuser.last_applied_class_rows();
+  ASSERT_EQ(rows.size(), 3u);
+  EXPECT_NEAR(rows[0], std::log(0.8f), 1e-5f);  // the pixel floor 1e-6 and fast_log
+  EXPECT_NEAR(rows[1], std::log(0.1f), 1e-5f);
+}
+
+TEST(MapFuser, ManyReturnsAtASmallFloorKeepTheirExactMean) {
+  // Floor 1e-8: each pixel's zero counts as 1e-16, and 40 such factors (1e-640) would
+  // underflow a double; the product's logarithm is taken often enough that the row is the
+  // exact geometric mean, log 1e-16 = -36.84 below the certain class.
+  MappingConfig config = config_for(FusionMode::kSemantic);
+  config.class_probability_floor = 1e-8;
+  MapFuser fuser(config, 2);
+  auto tree = make_semantic_octree(fuser.config(), 2);
+  const Eigen::Vector3f origin(0.1f, 0.2f, 0.2f);
+  std::vector<Eigen::Vector3f> points;
+  std::vector<std::vector<float>> probs;
+  for (int i = 0; i < 40; ++i) {
+    points.emplace_back(3.3f, 0.05f + 0.005f * static_cast<float>(i), 0.2f);
+    probs.push_back({1.0f, 0.0f});
+  }
+  ASSERT_TRUE(fuser.fuse(cloud_of(origin, points, probs), *tree).ok());
+  const auto rows = fuser.last_applied_class_rows();
+  ASSERT_EQ(rows.size(), 2u);
+  EXPECT_NEAR(rows[1] - rows[0], std::log(1e-16f), 1e-3f);
+}
+
 TEST(MapFuser, ClassFloorLetsTheMapChangeItsMind) {
   MapFuser fuser(config_for(FusionMode::kSemantic), 3);
   auto tree = make_semantic_octree(fuser.config(), 3);

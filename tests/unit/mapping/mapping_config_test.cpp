@@ -30,13 +30,15 @@ TEST(MappingConfigTest, DefaultsAreThePapers) {
   EXPECT_DOUBLE_EQ(c.clamp_max, 0.97);
   EXPECT_DOUBLE_EQ(c.occupied_threshold, 0.7);
   EXPECT_DOUBLE_EQ(c.p_free, 0.4);
+  EXPECT_DOUBLE_EQ(c.class_measurement_mixing, 0.0);  // the paper's Bayes product
 }
 
 TEST(MappingConfigTest, ReadsEveryKeyAndTheCameraNoise) {
   const MappingConfig c = load(
       "mapping:\n  resolution: 0.2\n  fusion_mode: geometric\n  p_free: 0.3\n  p_hit_max: 0.8\n"
       "  octomap_prob_hit: 0.75\n  octomap_prob_miss: 0.35\n  clamp_min: 0.1\n  clamp_max: 0.95\n"
-      "  occupied_threshold: 0.6\n  class_probability_floor: 0.01\n",
+      "  occupied_threshold: 0.6\n  class_probability_floor: 0.01\n"
+      "  class_measurement_mixing: 0.25\n",
       0.01);
   EXPECT_DOUBLE_EQ(c.resolution, 0.2);
   EXPECT_EQ(c.mode, FusionMode::kGeometric);
@@ -48,6 +50,7 @@ TEST(MappingConfigTest, ReadsEveryKeyAndTheCameraNoise) {
   EXPECT_DOUBLE_EQ(c.clamp_max, 0.95);
   EXPECT_DOUBLE_EQ(c.occupied_threshold, 0.6);
   EXPECT_DOUBLE_EQ(c.class_probability_floor, 0.01);
+  EXPECT_DOUBLE_EQ(c.class_measurement_mixing, 0.25);
   EXPECT_DOUBLE_EQ(c.depth_noise_lambda_a, 0.01);
   EXPECT_EQ(load("mapping:\n  fusion_mode: octomap\n").mode, FusionMode::kOctomap);
   EXPECT_EQ(to_string(FusionMode::kSemantic), "semantic");
@@ -68,6 +71,14 @@ TEST(MappingConfigTest, RejectsUnknownKeysModesAndOutOfRangeValues) {
                                   {"mapping.occupied_threshold"}));
   EXPECT_TRUE(throws_config_error([] { (void)load("mapping:\n  class_probability_floor: 0\n"); },
                                   {"mapping.class_probability_floor"}));
+  EXPECT_TRUE(
+      throws_config_error([] { (void)load("mapping:\n  class_probability_floor: 1e-13\n"); },
+                          {"mapping.class_probability_floor", "[1e-12, 0.1)"}));
+  EXPECT_TRUE(throws_config_error([] { (void)load("mapping:\n  class_measurement_mixing: 1\n"); },
+                                  {"mapping.class_measurement_mixing", "[0, 1)"}));
+  EXPECT_TRUE(
+      throws_config_error([] { (void)load("mapping:\n  class_measurement_mixing: -0.1\n"); },
+                          {"mapping.class_measurement_mixing"}));
   EXPECT_TRUE(throws_config_error([] { (void)load("mapping:\n  clamp_max: .nan\n"); },
                                   {"mapping.clamp_max"}));
   EXPECT_TRUE(
