@@ -141,8 +141,8 @@ using map_fuser_scratch::Run;
 
 // How many factors a class product takes before its logarithm: each factor is >= the
 // pixel floor f, so n of them stay >= f^n, which must stay a normal double (1e-300 keeps a
-// margin above DBL_MIN, 2.2e-308; below it fast_log is wrong). 32 at the default f = 1e-6
-// (50 would do), 25 at 1e-12; MappingConfig bounds f below by 1e-24.
+// margin above DBL_MIN, 2.2e-308; below it fast_log is wrong). 32 at f = 1e-6 and 1e-8
+// (floors 1e-3 and 1e-4), 25 at 1e-12; MappingConfig bounds f below by 1e-24.
 int flush_every(float prob_floor) {
   const double n = std::floor(-300.0 / std::log10(static_cast<double>(prob_floor)));
   return static_cast<int>(std::clamp(n, 1.0, 32.0));
