@@ -44,6 +44,12 @@ domain_randomization:
   hull_shape: true           # hulls: length, beam, depth scaled, bow/bilge/sheer drawn anew
   hull_scale: 0.15           # up to +-15 % on length, beam and depth
   texture_swap_probability: 0.4  # per material: another texture kind (paint, rust, ...)
+  # Vessel and harbour walls painted alike (one takes the other's largest material's colours
+  # and texture) in this share of the images: only shape and context then tell them apart.
+  # Off here, as close views; a render asks for it with
+  # --set domain_randomization.shared_appearance_probability=0.5
+  shared_appearance_probability: 0.0
+  shared_appearance_class: harbor_wall
   clutter: true              # extra boxes and cylinders of class unknown on the floor
   clutter_count_max: 12      # 0..max per image
   clutter_size_min: 0.3      # m, each edge

@@ -96,6 +96,13 @@ def export(checkpoint_path, onnx_path):
     # Which sets the run trained and was validated on, so that "validation" can be read:
     # runs are validated on different sets (model card, "Choosing between runs").
     args = ckpt.get("args") or {}
+    if ckpt.get("averaged_from"):
+        # An average of checkpoints (average_checkpoints.py): its args are its first input's,
+        # so its lineage is the inputs, not that run's training sets.
+        provenance["averaged_from"] = ckpt["averaged_from"]
+        if ckpt.get("recalibrated_on"):
+            provenance["batchnorm_recalibrated_on"] = ckpt["recalibrated_on"]
+        args = {k: v for k, v in args.items() if k not in ("train", "init", "val")}
     if args.get("train"):
         provenance["trained_on"] = [os.path.basename(os.path.normpath(d)) for d in args["train"]]
     if args.get("val"):
@@ -124,7 +131,8 @@ def reexport(old_onnx_path, onnx_path, softmax_at="quarter"):
     worst = check_against_reference(net, old_onnx_path)
     net.eval()
     provenance = {k: old[k] for k in ("source_checkpoint", "epoch", "validation", "trained_on",
-                                      "validation_set", "initialised_from") if k in old}
+                                      "validation_set", "initialised_from", "averaged_from",
+                                      "batchnorm_recalibrated_on") if k in old}
     provenance["reexported_from"] = "%s (softmax_at %s; imported to %.1e of its reference)" % (
         os.path.basename(old_onnx_path), exported_softmax_at(old_onnx_path), worst)
     write_model(net, old["classes"], old.get("architecture", "v1"), provenance, onnx_path, softmax_at)

@@ -150,6 +150,19 @@ DatasetSampler::DatasetSampler(ConfigDocument scene_source, ClassSet classes, Ca
   const auto sky = classes_.find("sky");
   if (!sky) throw ConfigError("dataset: a class named 'sky' is needed for pixels that hit nothing");
   sky_class_ = *sky;
+  if (randomize_ && randomization_.shared_appearance_probability > 0.0f) {
+    const auto vessel = classes_.find(randomization_.look_at_class);
+    const auto other = classes_.find(randomization_.shared_appearance_class);
+    if (!vessel)
+      throw ConfigError("domain_randomization.look_at_class: no class named '" +
+                        randomization_.look_at_class +
+                        "' (shared_appearance_probability paints it alike with another)");
+    if (!other)
+      throw ConfigError("domain_randomization.shared_appearance_class: no class named '" +
+                        randomization_.shared_appearance_class + "'");
+    vessel_class_ = *vessel;
+    shared_class_ = *other;
+  }
   if (!randomize_) fixed_scene_ = load_scene(scene_source_.reader(), classes_);
 }
 
@@ -162,11 +175,14 @@ std::uint64_t DatasetSampler::sample_seed(int index) const {
 DatasetSample DatasetSampler::render(int index) const {
   DatasetSample sample;
   sample.seed = sample_seed(index);
-  const Scene scene =
-      fixed_scene_ ? *fixed_scene_
-                   : randomize_appearance(load_scene(scene_source_.reader(), classes_,
-                                                     scene_variation(randomization_, sample.seed)),
-                                          randomization_, splitmix64(sample.seed ^ 1));
+  Scene scene = fixed_scene_
+                    ? *fixed_scene_
+                    : randomize_appearance(load_scene(scene_source_.reader(), classes_,
+                                                      scene_variation(randomization_, sample.seed)),
+                                           randomization_, splitmix64(sample.seed ^ 1));
+  if (!fixed_scene_ && randomization_.shared_appearance_probability > 0.0f)
+    paint_alike(scene, vessel_class_, shared_class_, randomization_.shared_appearance_probability,
+                splitmix64(sample.seed ^ 4));
   std::mt19937_64 rng(splitmix64(sample.seed ^ 2));
   const auto look_at = classes_.find(randomization_.look_at_class);
   sample.pose = sample_pose(scene, randomization_, camera_, look_at ? *look_at : -1, rng);

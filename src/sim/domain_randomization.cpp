@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <random>
+#include <vector>
 
 #include "semex/core/config/config_reader.hpp"
 #include "semex/core/errors.hpp"
@@ -90,6 +91,9 @@ void DomainRandomizationConfig::validate() const {
   check_field(clutter_count_max >= 0 && clutter_count_max <= 1000, "clutter_count_max",
               "must be in [0, 1000]");
   check_range(clutter_size_min, clutter_size_max, "clutter_size_min", 0.01f, 100.0f);
+  check_field(shared_appearance_probability >= 0.0f && shared_appearance_probability <= 1.0f,
+              "shared_appearance_probability", "must be in [0, 1]");
+  check_field(!shared_appearance_class.empty(), "shared_appearance_class", "must name a class");
 }
 
 DomainRandomizationConfig DomainRandomizationConfig::from_config(const ConfigReader& root) {
@@ -136,7 +140,9 @@ DomainRandomizationConfig DomainRandomizationConfig::from_config(const ConfigRea
       .get("clutter", c.clutter)
       .get("clutter_count_max", c.clutter_count_max)
       .get("clutter_size_min", c.clutter_size_min)
-      .get("clutter_size_max", c.clutter_size_max);
+      .get("clutter_size_max", c.clutter_size_max)
+      .get("shared_appearance_probability", c.shared_appearance_probability)
+      .get("shared_appearance_class", c.shared_appearance_class);
   r.finish();
   r.validate(c);
   return c;
@@ -221,6 +227,60 @@ Scene randomize_appearance(const Scene& base, const DomainRandomizationConfig& c
     l.sun_colour = {1.0f, 1.0f - 0.35f * warmth, 1.0f - 0.7f * warmth};
   }
   return scene;
+}
+
+namespace {
+
+// The material covering the most surface among the objects of `class_id` (-1: none).
+int largest_material(const Scene& scene, int class_id) {
+  std::vector<double> area(scene.materials.size(), 0.0);
+  const SceneGeometry& g = scene.geometry();
+  for (const SceneObject& o : scene.objects) {
+    if (o.class_id != class_id) continue;
+    for (int t = o.first_triangle; t < o.first_triangle + o.triangle_count; ++t) {
+      const Eigen::Vector3i& tri = g.triangles[static_cast<std::size_t>(t)];
+      const Eigen::Vector3f& a = g.vertices[static_cast<std::size_t>(tri[0])];
+      area[static_cast<std::size_t>(o.material)] +=
+          0.5 * (g.vertices[static_cast<std::size_t>(tri[1])] - a)
+                    .cross(g.vertices[static_cast<std::size_t>(tri[2])] - a)
+                    .norm();
+    }
+  }
+  int best = -1;
+  for (std::size_t m = 0; m < area.size(); ++m)
+    if (area[m] > 0.0 && (best < 0 || area[m] > area[static_cast<std::size_t>(best)]))
+      best = static_cast<int>(m);
+  return best;
+}
+
+}  // namespace
+
+int paint_alike(Scene& scene, int first_class, int second_class, float probability,
+                std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<float> unit(0.0f, 1.0f);
+  const bool paint = unit(rng) < probability;
+  const bool repaint_second = unit(rng) < 0.5f;
+  if (!paint) return -1;
+  const int first_source = largest_material(scene, first_class);
+  const int second_source = largest_material(scene, second_class);
+  if (first_source < 0 || second_source < 0) return -1;
+  const int repainted = repaint_second ? second_class : first_class;
+  const Material source =
+      scene.materials[static_cast<std::size_t>(repaint_second ? first_source : second_source)];
+  std::vector<bool> done(scene.materials.size(), false);
+  for (const SceneObject& o : scene.objects) {
+    if (o.class_id != repainted || done[static_cast<std::size_t>(o.material)]) continue;
+    done[static_cast<std::size_t>(o.material)] = true;
+    Material& m = scene.materials[static_cast<std::size_t>(o.material)];
+    m.base_colour = source.base_colour;
+    m.secondary_colour = source.secondary_colour;
+    m.band_colour = source.band_colour;
+    m.texture = source.texture;
+    m.texture_scale = source.texture_scale;
+    m.roughness = source.roughness;
+  }
+  return repainted;
 }
 
 SceneVariation scene_variation(const DomainRandomizationConfig& c, std::uint64_t seed) {

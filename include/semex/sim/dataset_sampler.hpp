@@ -61,6 +61,8 @@ class DatasetSampler {
   DatasetSplit split_;
   std::uint64_t seed_;
   int sky_class_ = 0;
+  int vessel_class_ = -1;  // look_at_class and shared_appearance_class, where painted alike
+  int shared_class_ = -1;
 };
 
 }  // namespace semex

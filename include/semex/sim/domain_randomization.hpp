@@ -73,6 +73,15 @@ struct DomainRandomizationConfig {
   float hull_scale = 0.15f;
   // Per material, with this probability (and texture_scales on): another texture kind.
   float texture_swap_probability = 0.4f;
+  // With this probability per image, the vessel and the class `shared_appearance_class`
+  // (the harbour walls) are painted alike: either every material of that class's objects
+  // takes the colours and texture of the vessel's largest material (its hull), or the hull's
+  // takes those of the class's largest material, each way half the time. The network's
+  // largest errors are walls taken for vessel and the reverse where their paint is alike
+  // (a grey hull against cream stone, a dark red hull against brick); these images leave it
+  // only shape and context to tell them apart. 0 keeps every earlier render as it was.
+  float shared_appearance_probability = 0.0f;
+  std::string shared_appearance_class = "harbor_wall";
   // Extra boxes and cylinders of class `unknown` on the floor, in scene materials.
   bool clutter = true;
   int clutter_count_max = 12;
@@ -84,6 +93,13 @@ struct DomainRandomizationConfig {
 };
 
 struct SceneVariation;
+
+// Paints `first_class` and `second_class` alike in `scene` (see shared_appearance_probability)
+// with `probability`, drawing from `seed` alone. Returns the class whose materials were
+// repainted, or -1 when nothing was (the draw said no, or a class has no object). Only
+// colours and texture kind and scale change: geometry, labels and the band height stay.
+int paint_alike(Scene& scene, int first_class, int second_class, float probability,
+                std::uint64_t seed);
 
 // A copy of `base` (sharing its geometry) with randomised materials and lighting.
 [[nodiscard]] Scene randomize_appearance(const Scene& base, const DomainRandomizationConfig& config,

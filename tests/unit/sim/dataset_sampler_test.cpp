@@ -103,6 +103,38 @@ TEST(DatasetSampler, RejectsACloseViewRangeOutOfOrder) {
                Error);
 }
 
+TEST(DatasetSampler, PaintingAlikeChangesAppearanceOnlyAndNeedsKnownClasses) {
+  const auto plain = app::load_app_config(SEMEX_SOURCE_DIR "/config/default.yaml",
+                                          {"camera.width=64", "camera.height=36"});
+  const auto alike = app::load_app_config(SEMEX_SOURCE_DIR "/config/default.yaml",
+                                          {"camera.width=64", "camera.height=36",
+                                           "domain_randomization.shared_appearance_probability=1"});
+  const DatasetSampler a(plain.document, plain.classes, plain.camera, plain.randomization, true,
+                         DatasetSplit::kTrain, 5);
+  const DatasetSampler b(alike.document, alike.classes, alike.camera, alike.randomization, true,
+                         DatasetSplit::kTrain, 5);
+  int images_differ = 0;
+  for (int i = 0; i < 4; ++i) {
+    const DatasetSample s1 = a.render(i), s2 = b.render(i);
+    // Same pose and labels: only paint changed.
+    EXPECT_EQ(s1.pose.position, s2.pose.position) << i;
+    EXPECT_EQ(cv::countNonZero(s1.labels != s2.labels), 0) << i;
+    cv::Mat diff;
+    cv::absdiff(s1.bgr, s2.bgr, diff);
+    images_differ += cv::countNonZero(diff.reshape(1)) > 0;
+  }
+  EXPECT_GT(images_differ, 0);
+  auto bad = alike.randomization;
+  bad.shared_appearance_class = "quay";
+  EXPECT_THROW(DatasetSampler(alike.document, alike.classes, alike.camera, bad, true,
+                              DatasetSplit::kTrain, 5),
+               ConfigError);
+  EXPECT_THROW(
+      (void)app::load_app_config(SEMEX_SOURCE_DIR "/config/default.yaml",
+                                 {"domain_randomization.shared_appearance_probability=-0.1"}),
+      Error);
+}
+
 TEST(DatasetSampler, ParsesSplitNames) {
   EXPECT_EQ(parse_dataset_split("test"), DatasetSplit::kTest);
   EXPECT_EQ(to_string(DatasetSplit::kVal), "val");

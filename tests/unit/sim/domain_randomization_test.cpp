@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "pipeline/app/app_config.hpp"
+#include "test_scenes.hpp"
 
 namespace semex {
 namespace {
@@ -109,6 +110,86 @@ TEST(DomainRandomization, ColourSwapsCoverGreysAndStrongColours) {
   // Saturation is uniform: about 15 % below 0.15 and 30 % above 0.7.
   EXPECT_GT(greys, total / 12);
   EXPECT_GT(strong, total / 6);
+}
+
+// A vessel of two materials (a large hull, 1, and a small house, 2), two walls (a long one,
+// 3, and a short one, 4) and a floor in material 0: painting alike copies the other class's
+// largest material into every material of the repainted class and leaves the floor alone.
+Scene two_class_scene() {
+  using test::plain_material;
+  Scene s = test::empty_scene();
+  Material hull = plain_material({0.6f, 0.1f, 0.1f});
+  hull.texture = TextureKind::kRust;
+  hull.texture_scale = 0.8f;
+  hull.band_below_z = 0.5f;
+  hull.band_colour = {0.1f, 0.1f, 0.1f};
+  Material stone = plain_material({0.8f, 0.75f, 0.6f});
+  stone.texture = TextureKind::kBrick;
+  stone.texture_scale = 1.3f;
+  s.materials = {plain_material(), hull, plain_material({0.9f, 0.9f, 0.9f}), stone,
+                 plain_material({0.3f, 0.3f, 0.35f})};
+  test::add_floor(s);
+  test::add_box(s, "hull", test::kVessel, {0.0, 0.0, 1.5}, {6.0, 2.0, 1.5}, 0.0, 1);
+  test::add_box(s, "house", test::kVessel, {-3.0, 0.0, 3.5}, {1.0, 1.0, 0.5}, 0.0, 2);
+  test::add_box(s, "long wall", test::kHarborWall, {0.0, 8.0, 2.0}, {10.0, 0.5, 2.0}, 0.0, 3);
+  test::add_box(s, "short wall", test::kHarborWall, {0.0, -8.0, 1.0}, {2.0, 0.5, 1.0}, 0.0, 4);
+  s.build();
+  return s;
+}
+
+bool same_paint(const Material& a, const Material& b) {
+  return a.base_colour == b.base_colour && a.secondary_colour == b.secondary_colour &&
+         a.band_colour == b.band_colour && a.texture == b.texture &&
+         a.texture_scale == b.texture_scale && a.roughness == b.roughness;
+}
+
+TEST(DomainRandomization, PaintAlikeGivesOneClassTheOthersLargestMaterial) {
+  const Scene base = two_class_scene();
+  int walls_repainted = 0, vessel_repainted = 0;
+  for (std::uint64_t seed = 0; seed < 40; ++seed) {
+    Scene s = base;
+    const int repainted = paint_alike(s, test::kVessel, test::kHarborWall, 1.0f, seed);
+    EXPECT_TRUE(same_paint(s.materials[0], base.materials[0])) << seed;  // the floor's
+    if (repainted == test::kHarborWall) {
+      ++walls_repainted;
+      // Both walls now wear the hull's paint; the vessel keeps its own.
+      EXPECT_TRUE(same_paint(s.materials[3], base.materials[1])) << seed;
+      EXPECT_TRUE(same_paint(s.materials[4], base.materials[1])) << seed;
+      EXPECT_TRUE(same_paint(s.materials[1], base.materials[1])) << seed;
+      EXPECT_TRUE(same_paint(s.materials[2], base.materials[2])) << seed;
+    } else {
+      ASSERT_EQ(repainted, test::kVessel) << seed;
+      ++vessel_repainted;
+      // Hull and house wear the long wall's stone (the larger wall material), walls keep theirs.
+      EXPECT_TRUE(same_paint(s.materials[1], base.materials[3])) << seed;
+      EXPECT_TRUE(same_paint(s.materials[2], base.materials[3])) << seed;
+      EXPECT_TRUE(same_paint(s.materials[4], base.materials[4])) << seed;
+    }
+    // Where the band starts is the hull's shape, not its paint: it stays.
+    EXPECT_EQ(s.materials[1].band_below_z, 0.5f) << seed;
+    // The same seed paints the same way.
+    Scene again = base;
+    EXPECT_EQ(paint_alike(again, test::kVessel, test::kHarborWall, 1.0f, seed), repainted);
+  }
+  EXPECT_GT(walls_repainted, 10);  // each way about half the time (binomial 40, 1/2)
+  EXPECT_GT(vessel_repainted, 10);
+}
+
+TEST(DomainRandomization, PaintAlikeAtZeroOrWithoutTheClassChangesNothing) {
+  const Scene base = two_class_scene();
+  int painted = 0;
+  for (std::uint64_t seed = 0; seed < 200; ++seed) {
+    Scene s = base;
+    EXPECT_EQ(paint_alike(s, test::kVessel, test::kHarborWall, 0.0f, seed), -1);
+    for (std::size_t m = 0; m < base.materials.size(); ++m)
+      EXPECT_TRUE(same_paint(s.materials[m], base.materials[m]));
+    Scene absent = base;  // no object of class unknown in the scene
+    EXPECT_EQ(paint_alike(absent, test::kVessel, test::kUnknown, 1.0f, seed), -1);
+    Scene quarter = base;
+    painted += paint_alike(quarter, test::kVessel, test::kHarborWall, 0.25f, seed) >= 0;
+  }
+  EXPECT_GT(painted, 30);  // binomial(200, 1/4): mean 50, sd 6.1
+  EXPECT_LT(painted, 70);
 }
 
 }  // namespace
