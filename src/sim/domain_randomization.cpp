@@ -57,6 +57,28 @@ Eigen::Vector3f random_paint(std::mt19937_64& rng) {
   return colour_from_hsv(hue, saturation, value);
 }
 
+// The material covering the most surface among the objects of `class_id` (-1: none).
+int largest_material(const Scene& scene, int class_id) {
+  std::vector<double> area(scene.materials.size(), 0.0);
+  const SceneGeometry& g = scene.geometry();
+  for (const SceneObject& o : scene.objects) {
+    if (o.class_id != class_id) continue;
+    for (int t = o.first_triangle; t < o.first_triangle + o.triangle_count; ++t) {
+      const Eigen::Vector3i& tri = g.triangles[static_cast<std::size_t>(t)];
+      const Eigen::Vector3f& a = g.vertices[static_cast<std::size_t>(tri[0])];
+      area[static_cast<std::size_t>(o.material)] +=
+          0.5 * (g.vertices[static_cast<std::size_t>(tri[1])] - a)
+                    .cross(g.vertices[static_cast<std::size_t>(tri[2])] - a)
+                    .norm();
+    }
+  }
+  int best = -1;
+  for (std::size_t m = 0; m < area.size(); ++m)
+    if (area[m] > 0.0 && (best < 0 || area[m] > area[static_cast<std::size_t>(best)]))
+      best = static_cast<int>(m);
+  return best;
+}
+
 }  // namespace
 
 void DomainRandomizationConfig::validate() const {
@@ -228,32 +250,6 @@ Scene randomize_appearance(const Scene& base, const DomainRandomizationConfig& c
   }
   return scene;
 }
-
-namespace {
-
-// The material covering the most surface among the objects of `class_id` (-1: none).
-int largest_material(const Scene& scene, int class_id) {
-  std::vector<double> area(scene.materials.size(), 0.0);
-  const SceneGeometry& g = scene.geometry();
-  for (const SceneObject& o : scene.objects) {
-    if (o.class_id != class_id) continue;
-    for (int t = o.first_triangle; t < o.first_triangle + o.triangle_count; ++t) {
-      const Eigen::Vector3i& tri = g.triangles[static_cast<std::size_t>(t)];
-      const Eigen::Vector3f& a = g.vertices[static_cast<std::size_t>(tri[0])];
-      area[static_cast<std::size_t>(o.material)] +=
-          0.5 * (g.vertices[static_cast<std::size_t>(tri[1])] - a)
-                    .cross(g.vertices[static_cast<std::size_t>(tri[2])] - a)
-                    .norm();
-    }
-  }
-  int best = -1;
-  for (std::size_t m = 0; m < area.size(); ++m)
-    if (area[m] > 0.0 && (best < 0 || area[m] > area[static_cast<std::size_t>(best)]))
-      best = static_cast<int>(m);
-  return best;
-}
-
-}  // namespace
 
 int paint_alike(Scene& scene, int first_class, int second_class, float probability,
                 std::uint64_t seed) {

@@ -97,7 +97,8 @@ struct SceneVariation;
 // Paints `first_class` and `second_class` alike in `scene` (see shared_appearance_probability)
 // with `probability`, drawing from `seed` alone. Returns the class whose materials were
 // repainted, or -1 when nothing was (the draw said no, or a class has no object). Only
-// colours and texture kind and scale change: geometry, labels and the band height stay.
+// colours, texture kind and scale and roughness change: geometry, labels and where a band
+// starts stay.
 int paint_alike(Scene& scene, int first_class, int second_class, float probability,
                 std::uint64_t seed);
 
