@@ -84,6 +84,7 @@ def average(inputs):
 def recalibrate(net, split, batch):
     """Re-estimates every BatchNorm's running statistics on `split` (cumulative average)."""
     norms = [m for m in net.modules() if isinstance(m, torch.nn.modules.batchnorm._BatchNorm)]
+    momenta = [m.momentum for m in norms]
     for m in norms:
         m.reset_running_stats()
         m.momentum = None  # cumulative moving average: every batch counts the same
@@ -92,8 +93,8 @@ def recalibrate(net, split, batch):
         for start in range(0, split.count, batch):
             x, _ = split.batch(list(range(start, min(start + batch, split.count))))
             net(normalise(x))
-    for m in norms:
-        m.momentum = 0.1
+    for m, momentum in zip(norms, momenta):
+        m.momentum = momentum
     net.eval()
     return len(norms)
 

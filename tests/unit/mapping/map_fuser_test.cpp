@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <limits>
 #include <vector>
@@ -43,6 +44,16 @@ SemanticCloud cloud_of(const Eigen::Vector3f& origin, const std::vector<Eigen::V
 const SemanticOcTreeNode* row_voxel(const SemanticOcTree& tree, int i) {
   return tree.search(
       octomap::OcTreeKey(static_cast<octomap::key_type>(kKeyOffset + i), kKeyOffset, kKeyOffset));
+}
+
+// The class probabilities of row voxel i against hand-computed values (three classes).
+void expect_class_probabilities(const SemanticOcTree& tree, int i,
+                                const std::array<float, 3>& expected) {
+  const SemanticOcTreeNode* voxel = row_voxel(tree, i);
+  ASSERT_NE(voxel, nullptr) << i;
+  const ClassArray p = voxel->probabilities(3);
+  for (int c = 0; c < 3; ++c)
+    EXPECT_NEAR(p[c], expected[c], 2e-6f) << "voxel " << i << " class " << c;
 }
 
 TEST(MapFuser, FusesEndpointWithCdfModel) {
@@ -147,16 +158,10 @@ TEST(MapFuser, FusesClassesByNormalisedGeometricMeanThenBayesProduct) {
                                     *tree);
   ASSERT_TRUE(r.ok()) << r.detail;
   EXPECT_EQ(r.stats.class_updates, 1u);
-  ClassArray p = row_voxel(*tree, 8)->probabilities(3);
-  EXPECT_NEAR(p[0], 0.6049296f, 2e-6f);
-  EXPECT_NEAR(p[1], 0.2504646f, 2e-6f);
-  EXPECT_NEAR(p[2], 0.1446058f, 2e-6f);
+  expect_class_probabilities(*tree, 8, {0.6049296f, 0.2504646f, 0.1446058f});
   // Next frame, [.2 .6 .2]: posterior = normalised product = [0.4030367, 0.5006191, 0.0963442].
   ASSERT_TRUE(fuser.fuse(cloud_of(origin, {{3.3f, 0.2f, 0.2f}}, {{0.2f, 0.6f, 0.2f}}), *tree).ok());
-  p = row_voxel(*tree, 8)->probabilities(3);
-  EXPECT_NEAR(p[0], 0.4030367f, 2e-6f);
-  EXPECT_NEAR(p[1], 0.5006191f, 2e-6f);
-  EXPECT_NEAR(p[2], 0.0963442f, 2e-6f);
+  expect_class_probabilities(*tree, 8, {0.4030367f, 0.5006191f, 0.0963442f});
   EXPECT_EQ(row_voxel(*tree, 8)->most_likely(3), 1);
   // Traversed voxels get no class update.
   EXPECT_FALSE(row_voxel(*tree, 3)->observed());
@@ -170,24 +175,15 @@ TEST(MapFuser, MixingEachFrameWithTheUniformBoundsWhatOneFrameSays) {
   const Eigen::Vector3f origin(0.1f, 0.2f, 0.2f);
   // q = [.7 .2 .1] -> 0.7 q + 0.1 = [0.59 0.24 0.17], the posterior from a uniform prior.
   ASSERT_TRUE(fuser.fuse(cloud_of(origin, {{3.3f, 0.2f, 0.2f}}, {{0.7f, 0.2f, 0.1f}}), *tree).ok());
-  ClassArray p = row_voxel(*tree, 8)->probabilities(3);
-  EXPECT_NEAR(p[0], 0.59f, 2e-6f);
-  EXPECT_NEAR(p[1], 0.24f, 2e-6f);
-  EXPECT_NEAR(p[2], 0.17f, 2e-6f);
+  expect_class_probabilities(*tree, 8, {0.59f, 0.24f, 0.17f});
   // [.2 .6 .2] -> [0.24 0.52 0.24]; product [0.1416 0.1248 0.0408] / 0.3072. Unmixed the
   // second frame wins (FusesClassesByNormalisedGeometricMeanThenBayesProduct: 0.50 for 1).
   ASSERT_TRUE(fuser.fuse(cloud_of(origin, {{3.3f, 0.2f, 0.2f}}, {{0.2f, 0.6f, 0.2f}}), *tree).ok());
-  p = row_voxel(*tree, 8)->probabilities(3);
-  EXPECT_NEAR(p[0], 0.4609375f, 2e-6f);
-  EXPECT_NEAR(p[1], 0.40625f, 2e-6f);
-  EXPECT_NEAR(p[2], 0.1328125f, 2e-6f);
+  expect_class_probabilities(*tree, 8, {0.4609375f, 0.40625f, 0.1328125f});
   EXPECT_EQ(row_voxel(*tree, 8)->most_likely(3), 0);
   // A certain frame says at most (0.7 + 0.1) / 0.1 = 8 for its class, however sure it is.
   ASSERT_TRUE(fuser.fuse(cloud_of(origin, {{5.3f, 0.2f, 0.2f}}, {{1.0f, 0.0f, 0.0f}}), *tree).ok());
-  p = row_voxel(*tree, 13)->probabilities(3);
-  EXPECT_NEAR(p[0], 0.8f, 2e-6f);
-  EXPECT_NEAR(p[1], 0.1f, 2e-6f);
-  EXPECT_NEAR(p[2], 0.1f, 2e-6f);
+  expect_class_probabilities(*tree, 13, {0.8f, 0.1f, 0.1f});
   // The frame's own row, which the vote tally reads, keeps its most likely class.
   const auto rows = fuser.last_applied_class_rows();
   ASSERT_EQ(rows.size(), 3u);
