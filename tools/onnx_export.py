@@ -110,6 +110,12 @@ def export(checkpoint_path, onnx_path):
                                         "images": args.get("val_count")}
     if args.get("init"):
         provenance["initialised_from"] = run_and_file(args["init"])
+    if ckpt.get("class_logit_offsets"):
+        # fit_class_offsets.py: already added to the head's bias, recorded for the reader.
+        provenance["class_logit_offsets"] = ckpt["class_logit_offsets"]
+        provenance["offsets_fitted_on"] = ckpt.get("offsets_fitted_on")
+        if ckpt.get("offsets_keep_recall_of"):
+            provenance["offsets_keep_recall_of"] = ckpt["offsets_keep_recall_of"]
     write_model(net, classes, arch, provenance, onnx_path)
 
 
@@ -132,7 +138,8 @@ def reexport(old_onnx_path, onnx_path, softmax_at="quarter"):
     net.eval()
     provenance = {k: old[k] for k in ("source_checkpoint", "epoch", "validation", "trained_on",
                                       "validation_set", "initialised_from", "averaged_from",
-                                      "batchnorm_recalibrated_on") if k in old}
+                                      "batchnorm_recalibrated_on", "class_logit_offsets",
+                                      "offsets_fitted_on", "offsets_keep_recall_of") if k in old}
     provenance["reexported_from"] = "%s (softmax_at %s; imported to %.1e of its reference)" % (
         os.path.basename(old_onnx_path), exported_softmax_at(old_onnx_path), worst)
     write_model(net, old["classes"], old.get("architecture", "v1"), provenance, onnx_path, softmax_at)
