@@ -38,7 +38,7 @@ import torch
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from bisenet import build, normalise  # noqa: E402
 from onnx_export import run_and_file  # noqa: E402
-from train_bisenet import ConcatenatedSplits, save_atomically  # noqa: E402
+from train_bisenet import ConcatenatedSplits, save_atomically, set_label  # noqa: E402
 
 
 def parse_input(spec):
@@ -128,8 +128,7 @@ def main():
         net.load_state_dict(soup["model"])
         n = recalibrate(net, split, args.batch)
         soup["model"] = net.state_dict()
-        soup["recalibrated_on"] = [os.path.basename(os.path.normpath(s.split(":")[0])) + s[len(s.split(":")[0]):]
-                                   for s in args.recalibrate]
+        soup["recalibrated_on"] = [set_label(s) for s in args.recalibrate]
         print("recalibrated %d BatchNorms on %d images" % (n, split.count), flush=True)
     save_atomically(soup, args.out)
     print("wrote %s: %s" % (args.out, ", ".join("%s x %.3f" % (d["checkpoint"], d["weight"])

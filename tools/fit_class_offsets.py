@@ -47,7 +47,7 @@ import torch.nn.functional as F
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from bisenet import build, normalise  # noqa: E402
-from train_bisenet import RenderedSplit, save_atomically, scores  # noqa: E402
+from train_bisenet import RenderedSplit, save_atomically, scores, set_label  # noqa: E402
 
 CELL = 4  # the deployed softmax's resolution: 1/4 of the input
 
@@ -80,24 +80,30 @@ class QuarterScores:
             cm[t] = torch.bincount(pred, weights=self.counts[:, t].flatten().double(), minlength=k)
         return cm
 
-    def miou(self, offsets):
-        return scores(self.confusion(offsets))["miou"]
 
-    def recall(self, offsets, c):
-        cm = self.confusion(offsets)
-        return float(cm[c, c] / cm[c].sum().clamp(min=1))
+def miou(cm):
+    return scores(cm)["miou"]
 
 
-def mean_miou(sets, offsets):
-    return sum(s.miou(offsets) for s in sets) / len(sets)
+def recall(cm, c):
+    return float(cm[c, c] / cm[c].sum().clamp(min=1))
+
+
+def mean_miou(cms):
+    return sum(miou(cm) for cm in cms) / len(cms)
+
+
+def confusions(sets, offsets):
+    return [s.confusion(offsets) for s in sets]
 
 
 def coordinate_descent(sets, k, center, limit, step, admissible):
     """Best admissible offsets on the grid center +- limit (step), one class at a time, every
     class in turn (under a --keep-recall constraint, lowering one class alone can be the only
-    admissible move), returned with class 0's offset subtracted from all."""
+    admissible move), returned with class 0's offset subtracted from all. `admissible` reads
+    the sets' confusion matrices."""
     best = center.clone()
-    best_score = mean_miou(sets, best)
+    best_score = mean_miou(confusions(sets, best))
     grid = torch.arange(-limit, limit + 1e-9, step, dtype=torch.float64)
     improved = True
     while improved:
@@ -106,8 +112,9 @@ def coordinate_descent(sets, k, center, limit, step, admissible):
             for value in center[c] + grid:
                 trial = best.clone()
                 trial[c] = float(value)
-                score = mean_miou(sets, trial)
-                if score > best_score + 1e-9 and admissible(trial):
+                cms = confusions(sets, trial)
+                score = mean_miou(cms)
+                if score > best_score + 1e-9 and admissible(cms):
                     best, best_score, improved = trial, score, True
     return best - best[0], best_score
 
@@ -136,6 +143,8 @@ def main():
         sys.exit("%s: already has class offsets; fit them on the checkpoint without" % args.checkpoint)
     classes = ckpt["classes"]
     k = len(classes)
+    if args.keep_recall is not None and args.keep_recall not in classes:
+        sys.exit("--keep-recall %s: not one of the classes %s" % (args.keep_recall, classes))
     net = build(ckpt.get("arch", "v1"), k)
     net.load_state_dict(ckpt["model"])
     net.eval()
@@ -153,23 +162,23 @@ def main():
         def admissible(_):
             return True
     else:
-        if args.keep_recall not in classes:
-            sys.exit("--keep-recall %s: not one of the classes %s" % (args.keep_recall, classes))
         kept = classes.index(args.keep_recall)
-        floors = [s.recall(zero, kept) for s in fit]
+        floors = [recall(cm, kept) for cm in confusions(fit, zero)]
 
-        def admissible(offsets):
-            return all(s.recall(offsets, kept) >= f - 1e-12 for s, f in zip(fit, floors))
+        def admissible(cms):
+            return all(recall(cm, kept) >= f - 1e-12 for cm, f in zip(cms, floors))
     coarse, _ = coordinate_descent(fit, k, zero, args.range, 0.1, admissible)
     offsets, score = coordinate_descent(fit, k, coarse, 0.1, 0.02, admissible)
 
     def report(label, sets):
-        for s in sets:
-            print("%s %s: mIoU %.4f -> %.4f" % (label, s.name, s.miou(zero), s.miou(offsets)), flush=True)
+        before, after = confusions(sets, zero), confusions(sets, offsets)
+        for s, cm0, cm1 in zip(sets, before, after):
+            print("%s %s: mIoU %.4f -> %.4f" % (label, s.name, miou(cm0), miou(cm1)), flush=True)
             if args.keep_recall is not None:
-                print("  %s recall %.4f -> %.4f" % (args.keep_recall, s.recall(zero, kept), s.recall(offsets, kept)))
+                print("  %s recall %.4f -> %.4f" % (args.keep_recall, recall(cm0, kept), recall(cm1, kept)),
+                      flush=True)
         if sets:
-            print("%s mean: %.4f -> %.4f" % (label, mean_miou(sets, zero), mean_miou(sets, offsets)), flush=True)
+            print("%s mean: %.4f -> %.4f" % (label, mean_miou(before), mean_miou(after)), flush=True)
 
     print("offsets: %s" % ", ".join("%s %+.2f" % (c, float(b)) for c, b in zip(classes, offsets)), flush=True)
     report("fit", fit)
@@ -179,8 +188,7 @@ def main():
     ckpt["class_logit_offsets"] = {c: round(float(b), 4) for c, b in zip(classes, offsets)}
     if args.keep_recall is not None:
         ckpt["offsets_keep_recall_of"] = args.keep_recall
-    ckpt["offsets_fitted_on"] = [os.path.basename(os.path.normpath(s.split(":")[0])) + s[len(s.split(":")[0]):]
-                                 for s in args.fit]
+    ckpt["offsets_fitted_on"] = [set_label(s) for s in args.fit]
     # Not a point to resume training from, and its training-time validation scores were
     # measured without the offsets.
     for key in ("val", "optimizer", "state", "torch_rng"):

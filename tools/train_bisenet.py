@@ -65,6 +65,14 @@ def split_range(spec):
     return spec, None
 
 
+def set_label(spec):
+    """'PATH/DIR:START:END' -> 'DIR:START:END': how a checkpoint names the sets it was made
+    from (the machine's paths say nothing to a reader of the sidecar)."""
+    directory, window = split_range(spec)
+    name = os.path.basename(os.path.normpath(directory))
+    return name if window is None else "%s:%d:%d" % (name, window[0], window[1])
+
+
 class RenderedSplit:
     """A `semex dataset` directory, memory-mapped (dataset.json, rgb.u8, labels.u8); as
     DIR:START:END only its samples START to END-1 (a render's samples depend only on the seed
