@@ -21,10 +21,10 @@ Each --fit set is scored on its own and the objective is the mean of their mIoUs
 rule's part 1 averages the two validation docks). The search is deterministic coordinate
 descent: each class in turn takes the best value on a grid of step 0.1 within +-range of the
 others fixed, sweeps repeat until none improves, then the same with step 0.02 around the
-result; only differences matter, so class 0's offset is subtracted from all at the end. --keep-recall CLASS
-admits only offsets under which CLASS's recall (its pixels called CLASS) falls on no --fit
-set: the mIoU weighs every class alike and would otherwise buy the rarer classes with the
-hull, which the mission maps first.
+result; only differences matter, so class 0's offset is subtracted from all at the end.
+--keep-recall CLASS admits only offsets under which CLASS's recall (its pixels called CLASS)
+falls on no --fit set: the mIoU weighs every class alike and would otherwise buy the rarer
+classes with the hull, which the mission maps first.
 
 Scoring is on the deployed order (bisenet.DeployedBiSeNet, softmax_at "quarter") at 1/4 of
 the input: each 4 x 4 cell's prediction is the argmax of the 1/4 logits plus the offsets,
@@ -97,7 +97,7 @@ def confusions(sets, offsets):
     return [s.confusion(offsets) for s in sets]
 
 
-def coordinate_descent(sets, k, center, limit, step, admissible):
+def coordinate_descent(sets, center, limit, step, admissible):
     """Best admissible offsets on the grid center +- limit (step), one class at a time, every
     class in turn (under a --keep-recall constraint, lowering one class alone can be the only
     admissible move), returned with class 0's offset subtracted from all. `admissible` reads
@@ -108,7 +108,7 @@ def coordinate_descent(sets, k, center, limit, step, admissible):
     improved = True
     while improved:
         improved = False
-        for c in range(k):
+        for c in range(len(center)):
             for value in center[c] + grid:
                 trial = best.clone()
                 trial[c] = float(value)
@@ -167,8 +167,8 @@ def main():
 
         def admissible(cms):
             return all(recall(cm, kept) >= f - 1e-12 for cm, f in zip(cms, floors))
-    coarse, _ = coordinate_descent(fit, k, zero, args.range, 0.1, admissible)
-    offsets, score = coordinate_descent(fit, k, coarse, 0.1, 0.02, admissible)
+    coarse, _ = coordinate_descent(fit, zero, args.range, 0.1, admissible)
+    offsets, score = coordinate_descent(fit, coarse, 0.1, 0.02, admissible)
 
     def report(label, sets):
         before, after = confusions(sets, zero), confusions(sets, offsets)

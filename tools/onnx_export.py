@@ -110,12 +110,10 @@ def export(checkpoint_path, onnx_path):
                                         "images": args.get("val_count")}
     if args.get("init"):
         provenance["initialised_from"] = run_and_file(args["init"])
-    if ckpt.get("class_logit_offsets"):
-        # fit_class_offsets.py: already added to the head's bias, recorded for the reader.
-        provenance["class_logit_offsets"] = ckpt["class_logit_offsets"]
-        provenance["offsets_fitted_on"] = ckpt.get("offsets_fitted_on")
-        if ckpt.get("offsets_keep_recall_of"):
-            provenance["offsets_keep_recall_of"] = ckpt["offsets_keep_recall_of"]
+    # fit_class_offsets.py: the offsets are already in the head's bias, recorded for the reader.
+    for key in ("class_logit_offsets", "offsets_fitted_on", "offsets_keep_recall_of"):
+        if ckpt.get(key):
+            provenance[key] = ckpt[key]
     write_model(net, classes, arch, provenance, onnx_path)
 
 
