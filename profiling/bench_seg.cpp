@@ -4,12 +4,21 @@
 // (`median_ms`, `p95_ms`) and of the whole segment() call with the probability planes
 // (`segment_median_ms`), with the pixel accuracy against the rendered labels.
 //
-//   ./build/profiling/semex_bench_seg [--frames 100] [--threads 2] [--model FILE] [--config FILE]
+// --baseline OTHER.onnx times a second network on the same frames, frame by frame in turn
+// (which of the two goes first alternates): on these shared machines the speed drifts by up
+// to 2x within an hour, and pairing the two on each frame cancels the drift. The JSON then
+// also holds `baseline` (its figures), `ratio_of_medians`, `paired_ratio_median` (the median
+// over frames of model / baseline time) and `max_probability_difference` between the two
+// networks' outputs (zero up to float rounding when one is an exact rewrite of the other).
+//
+//   ./build/profiling/semex_bench_seg [--frames 100] [--threads 2] [--model FILE]
+//       [--baseline FILE] [--config FILE]
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <chrono>
 #include <iostream>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <vector>
 
@@ -20,15 +29,72 @@
 #include "semex/segmentation/onnx_segmenter.hpp"
 #include "semex/sim/renderer.hpp"
 
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double ms_between(Clock::time_point a, Clock::time_point b) {
+  return std::chrono::duration<double, std::milli>(b - a).count();
+}
+
+// One network's timings and accuracy over the benchmark's frames.
+struct Timed {
+  Timed(const semex::OnnxConfig& onnx, const semex::ClassSet& classes)
+      : segmenter(onnx, classes), confusion(classes.size()) {}
+  semex::OnnxSegmenter segmenter;
+  std::vector<double> net_ms, segment_ms;
+  semex::ConfusionMatrix confusion;
+  std::vector<cv::Mat> last_planes;
+
+  void run(semex::Frame& frame, bool timed) {
+    const auto t0 = Clock::now();
+    last_planes = segmenter.infer(frame.bgr);
+    const auto t1 = Clock::now();
+    const semex::SegmentationResult result = segmenter.segment(frame);
+    const auto t2 = Clock::now();
+    if (!result.ok()) throw semex::Error("segment() rejected a rendered frame: " + result.detail);
+    if (!timed) return;
+    net_ms.push_back(ms_between(t0, t1));
+    segment_ms.push_back(ms_between(t1, t2));
+    confusion.add(frame.labels, semex::argmax_labels(last_planes));
+  }
+
+  [[nodiscard]] nlohmann::json figures() const {
+    std::vector<double> net = net_ms, seg = segment_ms;
+    std::sort(net.begin(), net.end());
+    std::sort(seg.begin(), seg.end());
+    nlohmann::json out;
+    out["median_ms"] = semex::bench::percentile(net, 0.5);
+    out["p95_ms"] = semex::bench::percentile(net, 0.95);
+    out["segment_median_ms"] = semex::bench::percentile(seg, 0.5);
+    out["segment_p95_ms"] = semex::bench::percentile(seg, 0.95);
+    out["pixel_accuracy"] = confusion.overall_accuracy();
+    out["miou"] = confusion.mean_iou();
+    return out;
+  }
+};
+
+double max_difference(const std::vector<cv::Mat>& a, const std::vector<cv::Mat>& b) {
+  if (a.size() != b.size()) throw semex::Error("the two networks output different class counts");
+  double worst = 0.0;
+  for (std::size_t k = 0; k < a.size(); ++k)
+    worst = std::max(worst, cv::norm(a[k], b[k], cv::NORM_INF));
+  return worst;
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
   CLI::App app{"Segmentation benchmark: ms per 512 x 288 frame of the ONNX network"};
   int frames = 100, warmup = 5, threads = 2;
-  std::string model;
+  std::string model, baseline;
   std::string config_file = semex::app::default_config_path().string();
   app.add_option("--frames", frames, "Timed frames")->check(CLI::PositiveNumber);
   app.add_option("--warmup", warmup, "Untimed frames first")->check(CLI::NonNegativeNumber);
   app.add_option("--threads", threads, "OpenCV threads")->check(CLI::PositiveNumber);
   app.add_option("--model", model, "ONNX model (default: segmentation.onnx.model)");
+  app.add_option("--baseline", baseline,
+                 "A second ONNX model timed on the same frames, in turn with the first");
   app.add_option("--config", config_file, "Root configuration file");
   CLI11_PARSE(app, argc, argv);
 
@@ -37,45 +103,58 @@ int main(int argc, char** argv) {
     semex::OnnxConfig onnx = config.segmentation.onnx;
     if (!model.empty()) onnx.model = model;
     onnx.threads = threads;
-    semex::OnnxSegmenter segmenter(onnx, config.classes);
+    Timed subject(onnx, config.classes);
+    std::unique_ptr<Timed> other;
+    if (!baseline.empty()) {
+      semex::OnnxConfig base = onnx;
+      base.model = baseline;
+      other = std::make_unique<Timed>(base, config.classes);
+      if (other->segmenter.input_width() != subject.segmenter.input_width() ||
+          other->segmenter.input_height() != subject.segmenter.input_height()) {
+        throw semex::Error("--baseline " + baseline + " takes another input size than " +
+                           onnx.model);
+      }
+    }
     semex::CameraConfig camera = config.camera;
-    camera.width = segmenter.input_width();
-    camera.height = segmenter.input_height();
+    camera.width = subject.segmenter.input_width();
+    camera.height = subject.segmenter.input_height();
     const semex::Renderer renderer(config.scene, camera, config.sky_class);
 
-    std::vector<double> net_ms, segment_ms;
-    semex::ConfusionMatrix confusion(config.classes.size());
+    double max_diff = 0.0;
+    std::vector<double> paired;
     for (int i = 0; i < warmup + frames; ++i) {
       semex::Frame frame;
       frame.id = static_cast<std::uint64_t>(i);
       renderer.render_frame(semex::bench::loop_pose(config.scene.workspace, i, warmup + frames), 1,
                             frame);
-      const auto t0 = std::chrono::steady_clock::now();
-      const std::vector<cv::Mat> planes = segmenter.infer(frame.bgr);
-      const auto t1 = std::chrono::steady_clock::now();
-      const semex::SegmentationResult result = segmenter.segment(frame);
-      const auto t2 = std::chrono::steady_clock::now();
-      if (!result.ok()) throw semex::Error("segment() rejected a rendered frame: " + result.detail);
-      if (i < warmup) continue;
-      net_ms.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
-      segment_ms.push_back(std::chrono::duration<double, std::milli>(t2 - t1).count());
-      confusion.add(frame.labels, semex::argmax_labels(planes));
+      const bool timed = i >= warmup;
+      if (other && i % 2 == 1) other->run(frame, timed);
+      subject.run(frame, timed);
+      if (other && i % 2 == 0) other->run(frame, timed);
+      if (other && timed) {
+        max_diff = std::max(max_diff, max_difference(subject.last_planes, other->last_planes));
+        paired.push_back(subject.net_ms.back() / other->net_ms.back());
+      }
     }
-    std::sort(net_ms.begin(), net_ms.end());
-    std::sort(segment_ms.begin(), segment_ms.end());
     nlohmann::json out;
     out["benchmark"] = "segmentation";
     out["model"] = onnx.model;
-    out["width"] = segmenter.input_width();
-    out["height"] = segmenter.input_height();
+    out["width"] = subject.segmenter.input_width();
+    out["height"] = subject.segmenter.input_height();
     out["threads"] = threads;
     out["frames"] = frames;
-    out["median_ms"] = semex::bench::percentile(net_ms, 0.5);
-    out["p95_ms"] = semex::bench::percentile(net_ms, 0.95);
-    out["segment_median_ms"] = semex::bench::percentile(segment_ms, 0.5);
-    out["segment_p95_ms"] = semex::bench::percentile(segment_ms, 0.95);
-    out["pixel_accuracy"] = confusion.overall_accuracy();
-    out["miou"] = confusion.mean_iou();
+    out.update(subject.figures());
+    if (other) {
+      nlohmann::json b = other->figures();
+      b["model"] = baseline;
+      out["ratio_of_medians"] = out["median_ms"].get<double>() / b["median_ms"].get<double>();
+      std::sort(paired.begin(), paired.end());
+      out["paired_ratio_median"] = semex::bench::percentile(paired, 0.5);
+      out["paired_ratio_p25"] = semex::bench::percentile(paired, 0.25);
+      out["paired_ratio_p75"] = semex::bench::percentile(paired, 0.75);
+      out["max_probability_difference"] = max_diff;
+      out["baseline"] = b;
+    }
     std::cout << out.dump(2) << std::endl;
   } catch (const std::exception& e) {
     std::cerr << "semex_bench_seg: " << e.what() << std::endl;

@@ -77,7 +77,14 @@ class Bottleneck(nn.Module):
 
 
 class SpatialPath(nn.Sequential):
-    def __init__(self, width=(16, 32, 64), out=64):
+    """Three stride-2 3x3 conv-BN-ReLU and a 1x1 projection, 1/8 of the input. from_stem (the
+    "_shared" sizes): the first two are the context backbone's stem, whose 1/4 output (stem
+    channels) this path reads; only the third conv and the projection are its own."""
+
+    def __init__(self, width=(16, 32, 64), out=64, from_stem=0):
+        if from_stem:
+            super().__init__(ConvBNReLU(from_stem, width[2], 3, 2), ConvBNReLU(width[2], out, 1, 1))
+            return
         super().__init__(
             ConvBNReLU(3, width[0], 3, 2),
             ConvBNReLU(width[0], width[1], 3, 2),
@@ -106,10 +113,13 @@ class Backbone(nn.Module):
             setattr(self, name, nn.Sequential(*[Bottleneck(c, c * 3 // 8) for _ in range(n)]))
 
     def forward(self, x):
-        x = self.stage8_more(self.stage8(self.stem(x)))
+        """-> the 1/16 and 1/32 features, and the stem's 1/4 output (a shared spatial path
+        reads it)."""
+        stem = self.stem(x)
+        x = self.stage8_more(self.stage8(stem))
         f16 = self.stage16_extra(self.stage16_more(self.stage16(x)))
         f32 = self.stage32_extra(self.stage32_more(self.stage32(f16)))
-        return f16, f32
+        return f16, f32, stem
 
 
 class AttentionRefinement(nn.Module):
@@ -134,8 +144,12 @@ class ContextPath(nn.Module):
         self.refine32 = ConvBNReLU(out, out, 3, 1)
         self.refine16 = ConvBNReLU(out, out, 3, 1)
 
-    def forward(self, x, size8):
-        f16, f32 = self.backbone(x)
+    def forward(self, x, size8, upsample_refines=None):
+        """-> the refined 1/8 and 1/16 context features, the 1/16 features before refinement and
+        the stem's output. upsample_refines: (refine32, refine16) that each do a nearest 2x
+        upsampling and its refine conv-BN-ReLU in one (the deployed graph's deconvolutions),
+        in their place."""
+        f16, f32, stem = self.backbone(x)
         h16, w16 = f16.shape[2:]
         h32, w32 = f32.shape[2:]
         # Global context broadcast by nearest upsampling to a fixed size: a plain Resize
@@ -143,10 +157,16 @@ class ContextPath(nn.Module):
         g = self.global_context(F.adaptive_avg_pool2d(f32, 1))
         g = F.interpolate(g, size=(int(h32), int(w32)), mode="nearest")
         c32 = self.arm32(f32) + g
-        c32_up = self.refine32(F.interpolate(c32, size=(int(h16), int(w16)), mode="nearest"))
+        if upsample_refines:
+            c32_up = upsample_refines[0](c32)
+        else:
+            c32_up = self.refine32(F.interpolate(c32, size=(int(h16), int(w16)), mode="nearest"))
         c16 = self.arm16(f16) + c32_up
-        c16_up = self.refine16(F.interpolate(c16, size=size8, mode="nearest"))
-        return c16_up, c32_up, c16
+        if upsample_refines:
+            c16_up = upsample_refines[1](c16)
+        else:
+            c16_up = self.refine16(F.interpolate(c16, size=size8, mode="nearest"))
+        return c16_up, c32_up, c16, stem
 
 
 class FeatureFusion(nn.Module):
@@ -184,7 +204,41 @@ ARCHITECTURES = {
     # the new blocks starting as the identity (grow_from): fine-tuning starts from its output.
     "deepest": dict(spatial=(16, 32, 64), context=(16, 32, 48, 128, 160), fused=64, blocks=(1, 2, 2),
                     bottlenecks=(2, 2)),
+    # "deepest" whose spatial path reads the context stem's 1/4 output instead of computing its
+    # own first two layers (SpatialPath from_stem): those convs at 1/2 and 1/4 on 3 and 16
+    # input channels run at a quarter to a half of the deeper 3x3 convs' speed in OpenCV DNN and
+    # took 3.8 of run 16's 36 ms (getPerfProfile, MODEL_CARD.md "Run 23"). Made from a trained
+    # "deepest" by share_stem_from, then distilled from it (train_bisenet.py --teacher).
+    "deepest_shared": dict(spatial=(16, 32, 64), context=(16, 32, 48, 128, 160), fused=64, blocks=(1, 2, 2),
+                           bottlenecks=(2, 2), spatial_from_stem=True),
 }
+
+
+def share_stem_from(net, state_dict):
+    """Loads a trained network of the same size with its own spatial path (state_dict) into
+    net, whose spatial path reads the stem (SpatialPath from_stem): every weight but the
+    spatial path's first two layers, which net has no more; the third layer and the
+    projection keep theirs (spatial.2 -> spatial.0, spatial.3 -> spatial.1: the same shapes,
+    since the stem's output has the width of those layers' input). Returns the names dropped."""
+    renamed, dropped = {}, []
+    for k, v in state_dict.items():
+        if k.startswith(("spatial.0.", "spatial.1.")):
+            dropped.append(k)
+        elif k.startswith("spatial.2."):
+            renamed["spatial.0." + k[len("spatial.2."):]] = v
+        elif k.startswith("spatial.3."):
+            renamed["spatial.1." + k[len("spatial.3."):]] = v
+        else:
+            renamed[k] = v
+    own = net.state_dict()
+    if set(renamed) != set(own):
+        raise ValueError("weights differ from the shared network's: %s" %
+                         ", ".join(sorted(set(renamed) ^ set(own))[:5]))
+    for k, v in renamed.items():
+        if own[k].shape != v.shape:
+            raise ValueError("%s: shape %s, the shared network's %s" % (k, tuple(v.shape), tuple(own[k].shape)))
+    net.load_state_dict(renamed)
+    return dropped
 
 
 def grow_from(net, state_dict):
@@ -223,9 +277,10 @@ def build(arch, num_classes):
 
 class BiSeNet(nn.Module):
     def __init__(self, num_classes, spatial=(16, 32, 64), context=(16, 32, 48, 96, 192), fused=64,
-                 blocks=(1, 1, 1), bottlenecks=(0, 0)):
+                 blocks=(1, 1, 1), bottlenecks=(0, 0), spatial_from_stem=False):
         super().__init__()
-        self.spatial = SpatialPath(spatial, fused)
+        self.spatial_from_stem = spatial_from_stem
+        self.spatial = SpatialPath(spatial, fused, context[1] if spatial_from_stem else 0)
         self.context = ContextPath(context, fused, blocks, bottlenecks)
         self.ffm = FeatureFusion(2 * fused, fused)
         self.head = Head(fused, 32, num_classes)
@@ -233,14 +288,18 @@ class BiSeNet(nn.Module):
         self.aux32 = Head(fused, 32, num_classes)
         self.detach_aux = False
 
-    def forward(self, x, at_eighth=False):
+    def forward(self, x, at_eighth=False, upsample_refines=None):
         """Normalised input -> logits at input size (and the two auxiliary logits in training);
         at_eighth (eval only): the main head's logits at 1/8 of the input size, not upsampled.
         (One forward for both, so that the export, which calls the network as a module,
         names its nodes /net/... either way: onnx_import.py maps those names to modules.)"""
         h, w = x.shape[2:]
-        sp = self.spatial(x)
-        c8, c16, _ = self.context(x, (int(sp.shape[2]), int(sp.shape[3])))
+        # Both paths end at 1/8: three stride-2 3x3 convs with padding 1 give ceil(n / 8).
+        size8 = (-(-int(h) // 8), -(-int(w) // 8))
+        # The context path first, so that a shared spatial path can read its stem (called
+        # inside the context path, the stem's nodes keep their names in the export).
+        c8, c16, _, stem = self.context(x, size8, upsample_refines)
+        sp = self.spatial(stem if self.spatial_from_stem else x)
         logits8 = self.head(self.ffm(sp, c8))
         if at_eighth and not self.training:
             return logits8
@@ -276,25 +335,80 @@ def normalise(bgr):
 # "eighth" loses 0.003 (mostly sky, whose logits have the largest margins).
 SOFTMAX_AT = ("quarter", "eighth", "input")
 
+# How the deployed graph computes the context path's two refinements (the sidecar's
+# "refine_upsampling"):
+#   "deconvolution" one ConvTranspose (4x4 kernel, stride 2, padding 1) from the coarse
+#                   features (upsample_as_deconvolution): exports from 2026-12-21 on;
+#   "resize"        a nearest 2x Resize, then the 3x3 conv: the training graph; earlier
+#                   exports, and a sidecar without the key.
+# The two are the same function; the first has no Resize and does 4/9 of the multiplies
+# (16 taps per input pixel against 9 per output pixel, four times as many): 4 % of the frame
+# in OpenCV DNN (MODEL_CARD.md "Latency").
+REFINE_UPSAMPLING = ("deconvolution", "resize")
+
+
+def folded(conv_bn):
+    """(weight, bias) of a Conv2d without bias followed by an eval-mode BatchNorm2d, as one conv."""
+    conv, bn = conv_bn[0], conv_bn[1]
+    scale = bn.weight / torch.sqrt(bn.running_var + bn.eps)
+    bias = bn.bias - bn.running_mean * scale
+    if conv.bias is not None:
+        bias = bias + conv.bias * scale
+    return (conv.weight * scale.view(-1, 1, 1, 1)).detach(), bias.detach()
+
+
+# Along one axis, nearest 2x upsampling then a 3-tap conv (padding 1) with taps w0 w1 w2 is
+# y[2i] = w0 x[i-1] + (w1 + w2) x[i] and y[2i+1] = (w0 + w1) x[i] + w2 x[i+1] (x is 0 outside,
+# as the padded upsampled row), which is a transposed conv y[2i + k - 1] += K[k] x[i] with
+# K = (w2, w1 + w2, w0 + w1, w0): rows of TAPS_TO_DECONV, [k, d]. A 3x3 kernel becomes
+# TAPS_TO_DECONV W TAPS_TO_DECONV^T, 4x4; DECONV_TO_TAPS takes it back (w0 = K3, w1 = K1 - K0,
+# w2 = K0; onnx_import.py).
+TAPS_TO_DECONV = ((0.0, 0.0, 1.0), (0.0, 1.0, 1.0), (1.0, 1.0, 0.0), (1.0, 0.0, 0.0))
+DECONV_TO_TAPS = ((0.0, 0.0, 0.0, 1.0), (-1.0, 1.0, 0.0, 0.0), (1.0, 0.0, 0.0, 0.0))
+
+
+def upsample_as_deconvolution(conv_bn_relu):
+    """A ConvTranspose2d + ReLU that computes conv_bn_relu(nearest 2x upsampling of x) exactly
+    (to float rounding): conv_bn_relu a 3x3, stride-1, padding-1 ConvBNReLU in eval mode."""
+    weight, bias = folded(conv_bn_relu)
+    if tuple(weight.shape[2:]) != (3, 3) or conv_bn_relu[0].stride != (1, 1) or conv_bn_relu[0].padding != (1, 1):
+        raise ValueError("only a 3x3 conv of stride 1 and padding 1 becomes a deconvolution")
+    m = torch.tensor(TAPS_TO_DECONV, dtype=weight.dtype)
+    kernel = torch.einsum("kd,le,oide->oikl", m, m, weight)  # out, in, 4, 4
+    deconv = nn.ConvTranspose2d(weight.shape[1], weight.shape[0], 4, stride=2, padding=1)
+    with torch.no_grad():
+        deconv.weight.copy_(kernel.transpose(0, 1))  # ConvTranspose2d keeps in, out, kh, kw
+        deconv.bias.copy_(bias)
+    return nn.Sequential(deconv, nn.ReLU(inplace=True))
+
 
 class DeployedBiSeNet(nn.Module):
     """Raw BGR 0-255 in, per-pixel class probabilities out (softmax over dim 1)."""
 
-    def __init__(self, net, softmax_at="quarter"):
+    def __init__(self, net, softmax_at="quarter", refine_upsampling="resize"):
         super().__init__()
         if softmax_at not in SOFTMAX_AT:
             raise ValueError("softmax_at %r: one of %s" % (softmax_at, ", ".join(SOFTMAX_AT)))
+        if refine_upsampling not in REFINE_UPSAMPLING:
+            raise ValueError("refine_upsampling %r: one of %s" % (refine_upsampling, ", ".join(REFINE_UPSAMPLING)))
         self.net = net
         self.softmax_at = softmax_at
+        self.refine_upsampling = refine_upsampling
+        # Built from the network's weights as they are now (eval-mode BatchNorms): for export.
+        self.refine32 = self.refine16 = None
+        if refine_upsampling == "deconvolution":
+            self.refine32 = upsample_as_deconvolution(net.context.refine32)
+            self.refine16 = upsample_as_deconvolution(net.context.refine16)
         self.register_buffer("scale", 1.0 / torch.tensor(BGR_STD).view(1, 3, 1, 1))
         self.register_buffer("shift", -torch.tensor(BGR_MEAN).view(1, 3, 1, 1) / torch.tensor(BGR_STD).view(1, 3, 1, 1))
 
     def forward(self, bgr):
         x = bgr * self.scale + self.shift
+        refines = (self.refine32, self.refine16) if self.refine32 is not None else None
         if self.softmax_at == "input":
-            return torch.softmax(self.net(x), dim=1)
+            return torch.softmax(self.net(x, upsample_refines=refines), dim=1)
         h, w = bgr.shape[2:]
-        logits = self.net(x, at_eighth=True)
+        logits = self.net(x, at_eighth=True, upsample_refines=refines)
         if self.softmax_at == "quarter":
             logits = F.interpolate(logits, size=(int(h) // 4, int(w) // 4), mode="bilinear",
                                    align_corners=False)

@@ -3,7 +3,9 @@
 Writes three files:
   MODEL.onnx             opset 13, input "bgr" 1x3x288x512 raw BGR 0-255, output
                          "probabilities" 1xKx288x512 (softmax over classes, taken at 1/4
-                         and upsampled: bisenet.SOFTMAX_AT), fp32 weights;
+                         and upsampled: bisenet.SOFTMAX_AT; the context path's upsampled
+                         refinements as deconvolutions: bisenet.REFINE_UPSAMPLING), fp32
+                         weights;
   MODEL.json             the sidecar the C++ OnnxSegmenter checks: classes, input shape,
                          normalisation, and where the weights came from;
   MODEL.reference.json   PyTorch's output on a fixed pattern input at sampled pixels, which
@@ -29,7 +31,7 @@ import onnx
 import torch
 from onnx import numpy_helper
 
-from bisenet import BGR_MEAN, BGR_STD, SOFTMAX_AT, DeployedBiSeNet, build
+from bisenet import BGR_MEAN, BGR_STD, REFINE_UPSAMPLING, SOFTMAX_AT, DeployedBiSeNet, build
 
 INPUT_SHAPE = (1, 3, 288, 512)
 
@@ -124,7 +126,7 @@ def run_and_file(path):
     return os.path.join(os.path.basename(os.path.dirname(path)), os.path.basename(path))
 
 
-def reexport(old_onnx_path, onnx_path, softmax_at="quarter"):
+def reexport(old_onnx_path, onnx_path, softmax_at="quarter", refine_upsampling="deconvolution"):
     """OLD's weights in today's graph (see the module's docstring)."""
     from onnx_import import check_against_reference, exported_softmax_at, load_onnx_weights, read_sidecar
     old = read_sidecar(old_onnx_path)
@@ -138,14 +140,27 @@ def reexport(old_onnx_path, onnx_path, softmax_at="quarter"):
                                       "validation_set", "initialised_from", "averaged_from",
                                       "batchnorm_recalibrated_on", "class_logit_offsets",
                                       "offsets_fitted_on", "offsets_keep_recall_of") if k in old}
-    provenance["reexported_from"] = "%s (softmax_at %s; imported to %.1e of its reference)" % (
-        os.path.basename(old_onnx_path), exported_softmax_at(old_onnx_path), worst)
-    write_model(net, old["classes"], old.get("architecture", "v1"), provenance, onnx_path, softmax_at)
+    provenance["reexported_from"] = "%s (softmax_at %s, refine_upsampling %s; imported to %.1e of its reference)" % (
+        os.path.basename(old_onnx_path), exported_softmax_at(old_onnx_path),
+        old.get("refine_upsampling", "resize"), worst)
+    write_model(net, old["classes"], old.get("architecture", "v1"), provenance, onnx_path, softmax_at,
+                refine_upsampling)
 
 
-def write_model(net, classes, arch, provenance, onnx_path, softmax_at="quarter"):
+def write_model(net, classes, arch, provenance, onnx_path, softmax_at="quarter",
+                refine_upsampling="deconvolution"):
     """MODEL.onnx, MODEL.json and MODEL.reference.json of `net` (see the module's docstring)."""
-    deployed = DeployedBiSeNet(net, softmax_at).eval()
+    net.eval()  # the deconvolutions are folded from the eval-mode BatchNorms
+    deployed = DeployedBiSeNet(net, softmax_at, refine_upsampling).eval()
+    with torch.no_grad():
+        probs = deployed(torch.from_numpy(pattern_input())).numpy()[0]
+        # The deployed graph must compute the training graph's function (checked before
+        # anything is written): the reference is what the C++ test holds OpenCV to.
+        training_graph = DeployedBiSeNet(net, softmax_at, "resize").eval()
+        gap = float(np.abs(training_graph(torch.from_numpy(pattern_input())).numpy()[0] - probs).max())
+    if gap > 1e-5:
+        raise RuntimeError("%s: the deployed graph (refine_upsampling %s) differs from the training "
+                           "graph by %.2e on the pattern input" % (onnx_path, refine_upsampling, gap))
     dummy = torch.zeros(INPUT_SHAPE)
     tmp = onnx_path + ".partial"
     torch.onnx.export(deployed, dummy, tmp, opset_version=13, input_names=["bgr"],
@@ -169,8 +184,6 @@ def write_model(net, classes, arch, provenance, onnx_path, softmax_at="quarter")
     os.replace(tmp, onnx_path)
 
     base = os.path.splitext(onnx_path)[0]
-    with torch.no_grad():
-        probs = deployed(torch.from_numpy(pattern_input())).numpy()[0]
     pixels = sample_pixels()
     reference = {
         "input": "pattern: value(c, y, x) = (7 x + 13 y + 71 c) mod 256, BGR planes, float",
@@ -184,6 +197,7 @@ def write_model(net, classes, arch, provenance, onnx_path, softmax_at="quarter")
         "input_format": "raw BGR 0-255 float (cv::dnn::blobFromImage with scale 1, no mean, no swap)",
         "output": "softmax probabilities, 1 x K x H x W",
         "softmax_at": deployed.softmax_at,
+        "refine_upsampling": deployed.refine_upsampling,
         "normalisation": {"mean_bgr": list(BGR_MEAN), "std_bgr": list(BGR_STD), "inside_graph": True},
         "opset": 13,
         **provenance,
@@ -196,8 +210,8 @@ def write_model(net, classes, arch, provenance, onnx_path, softmax_at="quarter")
             f.write("\n")
         os.replace(path + ".partial", path)
     size = os.path.getsize(onnx_path)
-    print("wrote %s (%.2f MB, %d Identity nodes replaced), %s.json, %s.reference.json"
-          % (onnx_path, size / 1e6, replaced, base, base))
+    print("wrote %s (%.2f MB, %d Identity nodes replaced; %.1e from the training graph), %s.json, "
+          "%s.reference.json" % (onnx_path, size / 1e6, replaced, gap, base, base))
 
 
 if __name__ == "__main__":
@@ -206,5 +220,6 @@ if __name__ == "__main__":
     parser.add_argument("--from-onnx", required=True, help="the shipped model (with its .json and .reference.json)")
     parser.add_argument("--out", required=True, help="the model to write (may be the same file)")
     parser.add_argument("--softmax-at", default="quarter", choices=SOFTMAX_AT)
+    parser.add_argument("--refine-upsampling", default="deconvolution", choices=REFINE_UPSAMPLING)
     cli = parser.parse_args()
-    reexport(cli.from_onnx, cli.out, cli.softmax_at)
+    reexport(cli.from_onnx, cli.out, cli.softmax_at, cli.refine_upsampling)

@@ -15,7 +15,9 @@ makes training-mode BatchNorm start where the model stands:
      m and v) replace the running ones, close to it.
 Conv nodes are matched to modules by the module path torch.onnx writes into each node's name
 (/net/context/backbone/stem/stem.0/stem.0.0/Conv -> context.backbone.stem.0.0); the weight
-shapes are checked. The auxiliary heads are not in the export and keep their fresh weights.
+shapes are checked. In exports whose refinements are deconvolutions, the two ConvTranspose
+nodes are named as the convs they replace (/net/context/refine16/refine16.0/ConvTranspose)
+and give back their 3x3 weights (bisenet.upsample_as_deconvolution, inverted). The auxiliary heads are not in the export and keep their fresh weights.
 """
 
 import json
@@ -27,7 +29,13 @@ import torch
 import torch.nn as nn
 from onnx import numpy_helper
 
-from bisenet import DeployedBiSeNet, build, normalise
+from bisenet import DECONV_TO_TAPS, DeployedBiSeNet, build, normalise
+
+def _taps_from_deconvolution(kernel):
+    """The 3x3 conv weight (out, in, 3, 3) whose nearest-upsampled conv a 4x4 deconvolution
+    kernel (in, out, 4, 4) computes (bisenet.upsample_as_deconvolution, inverted)."""
+    m = torch.tensor(DECONV_TO_TAPS, dtype=kernel.dtype)
+    return torch.einsum("dk,el,iokl->oide", m, m, kernel)
 
 
 def _conv_module_path(node_name):
@@ -75,14 +83,20 @@ def load_onnx_weights(net, onnx_path):
         if node.op_type == "BatchNormalization":
             raise ValueError("%s: unfused BatchNormalization node %s is not supported" %
                              (onnx_path, node.name))
-        if node.op_type != "Conv":
+        if node.op_type not in ("Conv", "ConvTranspose"):
             continue
+        deconvolution = node.op_type == "ConvTranspose"
         path = _conv_module_path(node.name)
         if path not in modules or not isinstance(modules[path], nn.Conv2d):
-            raise ValueError("%s: Conv node %s maps to '%s', not a conv of the network" %
-                             (onnx_path, node.name, path))
+            raise ValueError("%s: %s node %s maps to '%s', not a conv of the network" %
+                             (onnx_path, node.op_type, node.name, path))
         conv = modules[path]
         weight = torch.from_numpy(np.array(inits[node.input[1]]))
+        if deconvolution:
+            if weight.dim() != 4 or tuple(weight.shape[2:]) != (4, 4):
+                raise ValueError("%s: %s has kernel shape %s, not a 4x4 deconvolution" %
+                                 (onnx_path, node.name, tuple(weight.shape)))
+            weight = _taps_from_deconvolution(weight)
         if tuple(weight.shape) != tuple(conv.weight.shape):
             raise ValueError("%s: %s has weight shape %s, the network's %s is %s" %
                              (onnx_path, node.name, tuple(weight.shape), path, tuple(conv.weight.shape)))

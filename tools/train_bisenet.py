@@ -4,8 +4,9 @@
   /usr/bin/python3 tools/train_bisenet.py --train DATA/train [DATA/train2 ...] --val DATA/val \
       --out RUN [--epochs 12] [--batch 8] [--lr 0.004] [--threads 2] [--seed 0] [--resume] \
       [--init OTHER_RUN/best.pt | --init models/bisenet_shipyard.onnx] [--augment] \
-      [--crop-width 256] [--scale 0.5] [--aux-warmup 300] [--arch v1|deep|deeper|deepest] \
-      [--keep-epochs] [--ohem 0.7]
+      [--crop-width 256] [--scale 0.5] [--aux-warmup 300] \
+      [--arch v1|deep|deeper|deepest|deepest_shared] [--keep-epochs] [--ohem 0.7] \
+      [--teacher OTHER_RUN/epoch_01.pt [--distill 3] [--distill-temperature 2]] [--only spatial]
   /usr/bin/python3 tools/train_bisenet.py --export models/bisenet_shipyard.onnx --out RUN \
       [--export-from epoch_07.pt]
 
@@ -32,7 +33,13 @@ loss (at least a sixteenth of them: online hard example mining, as BiSeNet train
 --arch picks the network's size (bisenet.ARCHITECTURES); it is kept in the checkpoints and
 the exported sidecar: --resume refuses one of another size, --init accepts a smaller one
 only where the larger adds backbone blocks (they start as the identity, bisenet.grow_from),
---export builds the checkpoint's.
+and a network with its own spatial path for a "_shared" one whose spatial path reads the
+stem (bisenet.share_stem_from); --export builds the checkpoint's.
+--teacher distils from a trained checkpoint (knowledge distillation): --distill times the
+per-pixel KL divergence from the teacher's class distribution to the main head's, both at
+--distill-temperature (times its square), is added to the labels' loss. --only PREFIX ...
+trains only the parameters whose names start with one of the prefixes (a part made new
+learns beside the trained rest, whose BatchNorm statistics still follow the images).
 
 Export (see onnx_export.py): opset 13, input 1x3x288x512 raw BGR 0-255, normalisation and
 softmax inside the graph, fp32 weights, Identity nodes on shared weights replaced by copies,
@@ -54,7 +61,7 @@ import torch
 import torch.nn.functional as F
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from bisenet import ARCHITECTURES, build, grow_from, normalise  # noqa: E402
+from bisenet import ARCHITECTURES, build, grow_from, normalise, share_stem_from  # noqa: E402
 
 
 def split_range(spec):
@@ -164,6 +171,31 @@ def segmentation_loss(logits, y, weights, ohem=0.0):
     return (per_pixel[hard] * w[hard]).sum() / w[hard].sum()
 
 
+def distillation_loss(logits, teacher_logits, temperature):
+    """Knowledge distillation (Hinton et al. 2015) per pixel: the KL divergence from the
+    teacher's class distribution to the student's, both softened by the temperature, times
+    its square (so the gradients keep their scale), averaged over the pixels."""
+    t = temperature
+    log_student = F.log_softmax(logits / t, dim=1)
+    teacher = F.softmax(teacher_logits / t, dim=1)
+    kl = (teacher * (torch.log(teacher.clamp(min=1e-12)) - log_student)).sum(1)
+    return kl.mean() * t * t
+
+
+def load_teacher(path, classes):
+    """A trained checkpoint in eval mode, its weights frozen: the network a student imitates."""
+    ckpt = torch.load(path)
+    if ckpt.get("classes", classes) != classes:
+        sys.exit("%s: classes %s differ from the training set's %s" % (path, ckpt.get("classes"), classes))
+    teacher = build(ckpt.get("arch", "v1"), len(classes))
+    teacher.load_state_dict(ckpt["model"])
+    teacher.eval()
+    for q in teacher.parameters():
+        q.requires_grad_(False)
+    print("distilling from %s (%s)" % (path, ckpt.get("arch", "v1")), flush=True)
+    return teacher
+
+
 def photometric(x, rng):
     """Augments one BGR 0-255 image (3 x H x W float tensor) in place of the renderer's
     limits: its colours, haze and contrast, never its geometry (labels stay true)."""
@@ -240,7 +272,15 @@ def train(args):
 
     torch.manual_seed(args.seed)
     net = build(args.arch, k)
-    opt = torch.optim.AdamW(net.parameters(), lr=args.lr, weight_decay=1e-4)
+    # --only PREFIX: the other weights stay as they are (a part made new, such as the shared
+    # spatial path, first learns alone beside the trained rest); their BatchNorm statistics
+    # still follow the training images.
+    trained = [q for name, q in net.named_parameters() if not args.only or name.startswith(tuple(args.only))]
+    for name, q in net.named_parameters():
+        q.requires_grad_(not args.only or name.startswith(tuple(args.only)))
+    if not trained:
+        sys.exit("--only %s: no parameter of --arch %s has that name" % (" ".join(args.only), args.arch))
+    opt = torch.optim.AdamW(trained, lr=args.lr, weight_decay=1e-4)
     iters_per_epoch = train_split.count // args.batch
     total_iters = iters_per_epoch * args.epochs
     state = {"epoch": 0, "iteration": 0, "best_miou": -1.0, "seconds": 0.0}
@@ -265,6 +305,14 @@ def train(args):
         if init.get("arch", "v1") == args.arch:
             net.load_state_dict(init["model"])
             print("initialised from %s" % args.init, flush=True)
+        elif net.spatial_from_stem and not ARCHITECTURES.get(init.get("arch", "v1"), {}).get("spatial_from_stem"):
+            try:  # the same network, its spatial path's first two layers replaced by the stem
+                dropped = share_stem_from(net, init["model"])
+            except ValueError as e:
+                sys.exit("%s: architecture %s cannot become --arch %s: %s" %
+                         (args.init, init.get("arch", "v1"), args.arch, e))
+            print("initialised from %s (%s), its spatial path reading the stem (%d tensors dropped)" %
+                  (args.init, init.get("arch", "v1"), len(dropped)), flush=True)
         else:  # a smaller network grown by backbone blocks that start as the identity
             try:
                 added = grow_from(net, init["model"])
@@ -283,6 +331,7 @@ def train(args):
         torch.set_rng_state(ckpt["torch_rng"])
         print("resumed at epoch %d iteration %d" % (state["epoch"], state["iteration"]), flush=True)
     net.train()
+    teacher = load_teacher(args.teacher, train_split.classes) if args.teacher else None
 
     def lr_at(it):  # linear warm-up, then poly decay (BiSeNet's schedule)
         if it < args.aux_warmup:
@@ -352,6 +401,10 @@ def train(args):
             loss_main = segmentation_loss(logits, y, weights, args.ohem)
             loss_aux = segmentation_loss(aux16, y, weights, args.ohem) + segmentation_loss(aux32, y, weights, args.ohem)
             loss = loss_aux if warming else loss_main + loss_aux
+            if teacher is not None and not warming:
+                with torch.no_grad():
+                    target_logits = teacher(normalise(x))
+                loss = loss + args.distill * distillation_loss(logits, target_logits, args.distill_temperature)
             opt.zero_grad(set_to_none=True)
             loss.backward()
             opt.step()  # parameters without a gradient (the warm-up's frozen ones) stay put
@@ -415,6 +468,10 @@ def main():
                    help="train on the images shrunk by this factor (0 < S <= 1; validation stays at full scale)")
     p.add_argument("--ohem", type=float, default=0.0,
                    help="train on the hard pixels only: true class below this probability (0: every pixel)")
+    p.add_argument("--only", nargs="+", help="train only the parameters whose names start with one of these (e.g. spatial)")
+    p.add_argument("--teacher", help="distil from this checkpoint: its per-pixel class distribution is a second target")
+    p.add_argument("--distill", type=float, default=1.0, help="weight of the distillation loss (with --teacher)")
+    p.add_argument("--distill-temperature", type=float, default=2.0, help="softmax temperature of the distillation")
     p.add_argument("--arch", default="v1", help="network size: %s" % ", ".join(ARCHITECTURES))
     p.add_argument("--keep-epochs", action="store_true",
                    help="also keep each epoch's weights as RUN/epoch_NN.pt")
@@ -431,6 +488,8 @@ def main():
         p.error("--scale must be in (0, 1], not %g" % args.scale)
     if not 0.0 <= args.ohem < 1.0:
         p.error("--ohem must be in [0, 1) (0: every pixel), not %g" % args.ohem)
+    if args.teacher and not (args.distill > 0.0 and args.distill_temperature > 0.0):
+        p.error("--distill and --distill-temperature must be > 0")
     train(args)
 
 
