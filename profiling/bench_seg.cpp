@@ -11,13 +11,18 @@
 // over frames of model / baseline time) and `max_probability_difference` between the two
 // networks' outputs (zero up to float rounding when one is an exact rewrite of the other).
 //
+// --layers N adds OpenCV's per-layer profile of the model (cv::dnn::Net::getPerfProfile,
+// the mean over the timed frames): `layers`, its N slowest layers with their type, mean ms and
+// share of the layers' total, and `layer_types`, the mean ms per layer type.
+//
 //   ./build/profiling/semex_bench_seg [--frames 100] [--threads 2] [--model FILE]
-//       [--baseline FILE] [--config FILE]
+//       [--baseline FILE] [--layers N] [--config FILE]
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <chrono>
 #include <iostream>
+#include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <vector>
@@ -45,6 +50,8 @@ struct Timed {
   std::vector<double> net_ms, segment_ms;
   semex::ConfusionMatrix confusion;
   std::vector<cv::Mat> last_planes;
+  std::vector<semex::LayerTime> layer_sums;  // summed over the timed frames (with --layers)
+  bool profile_layers = false;
 
   void run(semex::Frame& frame, bool timed) {
     const auto t0 = Clock::now();
@@ -57,6 +64,43 @@ struct Timed {
     net_ms.push_back(ms_between(t0, t1));
     segment_ms.push_back(ms_between(t1, t2));
     confusion.add(frame.labels, semex::argmax_labels(last_planes));
+    if (profile_layers) add_layer_times(segmenter.last_layer_times());
+  }
+
+  void add_layer_times(const std::vector<semex::LayerTime>& layers) {
+    if (layer_sums.empty()) {
+      layer_sums = layers;
+      return;
+    }
+    if (layers.size() != layer_sums.size()) throw semex::Error("the network's layers changed");
+    for (std::size_t i = 0; i < layers.size(); ++i) layer_sums[i].ms += layers[i].ms;
+  }
+
+  // The `slowest` slowest layers (mean ms over the timed frames) and the mean ms per type.
+  [[nodiscard]] nlohmann::json layer_profile(std::size_t slowest) const {
+    const double frames = static_cast<double>(net_ms.size());
+    std::vector<semex::LayerTime> mean = layer_sums;
+    double total = 0.0;
+    std::map<std::string, double> per_type;
+    for (auto& l : mean) {
+      l.ms /= frames;
+      total += l.ms;
+      per_type[l.type] += l.ms;
+    }
+    std::sort(mean.begin(), mean.end(), [](const auto& a, const auto& b) { return a.ms > b.ms; });
+    nlohmann::json layers = nlohmann::json::array();
+    for (std::size_t i = 0; i < std::min(slowest, mean.size()); ++i) {
+      layers.push_back({{"name", mean[i].name},
+                        {"type", mean[i].type},
+                        {"mean_ms", mean[i].ms},
+                        {"share", total > 0.0 ? mean[i].ms / total : 0.0}});
+    }
+    nlohmann::json out;
+    out["layers"] = layers;
+    out["layer_types"] = per_type;
+    out["layers_total_ms"] = total;
+    out["layer_count"] = mean.size();
+    return out;
   }
 
   [[nodiscard]] nlohmann::json figures() const {
@@ -86,7 +130,7 @@ double max_difference(const std::vector<cv::Mat>& a, const std::vector<cv::Mat>&
 
 int main(int argc, char** argv) {
   CLI::App app{"Segmentation benchmark: ms per 512 x 288 frame of the ONNX network"};
-  int frames = 100, warmup = 5, threads = 2;
+  int frames = 100, warmup = 5, threads = 2, layers = 0;
   std::string model, baseline;
   std::string config_file = semex::app::default_config_path().string();
   app.add_option("--frames", frames, "Timed frames")->check(CLI::PositiveNumber);
@@ -95,6 +139,8 @@ int main(int argc, char** argv) {
   app.add_option("--model", model, "ONNX model (default: segmentation.onnx.model)");
   app.add_option("--baseline", baseline,
                  "A second ONNX model timed on the same frames, in turn with the first");
+  app.add_option("--layers", layers, "Also report OpenCV's profile of the N slowest layers")
+      ->check(CLI::NonNegativeNumber);
   app.add_option("--config", config_file, "Root configuration file");
   CLI11_PARSE(app, argc, argv);
 
@@ -104,6 +150,7 @@ int main(int argc, char** argv) {
     if (!model.empty()) onnx.model = model;
     onnx.threads = threads;
     Timed subject(onnx, config.classes);
+    subject.profile_layers = layers > 0;
     std::unique_ptr<Timed> other;
     if (!baseline.empty()) {
       semex::OnnxConfig base = onnx;
@@ -144,6 +191,7 @@ int main(int argc, char** argv) {
     out["threads"] = threads;
     out["frames"] = frames;
     out.update(subject.figures());
+    if (layers > 0) out.update(subject.layer_profile(static_cast<std::size_t>(layers)));
     if (other) {
       nlohmann::json b = other->figures();
       b["model"] = baseline;

@@ -128,6 +128,22 @@ std::vector<cv::Mat> OnnxSegmenter::infer(const cv::Mat& bgr) {
   return planes;
 }
 
+std::vector<LayerTime> OnnxSegmenter::last_layer_times() {
+  std::vector<double> ticks;
+  net_->getPerfProfile(ticks);
+  // Layer ids start at 1 (0 is the input); getLayerNames() and the timings follow them.
+  const std::vector<std::string> names = net_->getLayerNames();
+  std::vector<LayerTime> layers;
+  if (ticks.size() != names.size()) return layers;
+  const double ms_per_tick = 1000.0 / cv::getTickFrequency();
+  layers.reserve(names.size());
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    const int id = net_->getLayerId(names[i]);
+    layers.push_back({names[i], net_->getLayer(id)->type, ticks[i] * ms_per_tick});
+  }
+  return layers;
+}
+
 SegmentationResult OnnxSegmenter::segment(Frame& frame) {
   frame.class_probs.clear();
   if (frame.bgr.empty() || frame.bgr.type() != CV_8UC3) {

@@ -21,6 +21,13 @@
 
 namespace semex {
 
+// One layer of the imported network and its time in the last forward pass.
+struct LayerTime {
+  std::string name;  // as the ONNX node names it (OpenCV prefixes "onnx_node!")
+  std::string type;  // OpenCV's layer type: Convolution, Deconvolution, Resize, ...
+  double ms = 0.0;   // 0 for a layer OpenCV fused into the one before it
+};
+
 struct OnnxConfig {
   // Path to the .onnx file (its .json sidecar beside it); by default the shipped model.
   std::string model = SEMEX_SOURCE_DIR "/models/bisenet_shipyard.onnx";
@@ -47,6 +54,10 @@ class OnnxSegmenter final : public Segmenter {
   // The network's probabilities for a BGR image of exactly the input size (no resizing):
   // K planes, CV_32FC1. For the benchmark and tests.
   [[nodiscard]] std::vector<cv::Mat> infer(const cv::Mat& bgr);
+  // OpenCV's per-layer times of the last forward pass (cv::dnn::Net::getPerfProfile), one
+  // per layer in the network's order (the constructor's check made the first pass). For the
+  // benchmark.
+  [[nodiscard]] std::vector<LayerTime> last_layer_times();
 
  private:
   std::unique_ptr<cv::dnn::Net> net_;

@@ -51,6 +51,28 @@ TEST(OnnxSegmenter, ShippedModelLoadsAndItsOutputSumsToOne) {
   expect_planes_sum_to_one(f.class_probs, {512, 288});
 }
 
+TEST(OnnxSegmenter, ReportsEachLayersTimeAndTheShippedGraphsDeconvolutions) {
+  OnnxSegmenter net(config_for(kShippedModel), ClassSet::shipyard_default());
+  cv::Mat bgr(288, 512, CV_8UC3, cv::Scalar(90, 120, 150));
+  (void)net.infer(bgr);
+  const std::vector<LayerTime> layers = net.last_layer_times();
+  ASSERT_GT(layers.size(), 50u);
+  double total = 0.0;
+  int convolutions = 0, deconvolutions = 0;
+  for (const LayerTime& l : layers) {
+    EXPECT_FALSE(l.name.empty());
+    EXPECT_GE(l.ms, 0.0) << l.name;
+    total += l.ms;
+    convolutions += l.type == "Convolution";
+    deconvolutions += l.type == "Deconvolution";
+  }
+  EXPECT_GT(total, 0.0);
+  EXPECT_GT(convolutions, 30);
+  // The export writes the context path's two upsampled refinements as transposed convolutions
+  // (tools/bisenet.py upsample_as_deconvolution).
+  EXPECT_EQ(deconvolutions, 2);
+}
+
 TEST(OnnxSegmenter, ShippedModelAgreesWithGroundTruthOnARenderedFrame) {
   const auto config = app::load_app_config(SEMEX_SOURCE_DIR "/config/default.yaml", {});
   const Renderer renderer(config.scene, config.camera, config.sky_class);
