@@ -150,7 +150,6 @@ def reexport(old_onnx_path, onnx_path, softmax_at="quarter", refine_upsampling="
 def write_model(net, classes, arch, provenance, onnx_path, softmax_at="quarter",
                 refine_upsampling="deconvolution"):
     """MODEL.onnx, MODEL.json and MODEL.reference.json of `net` (see the module's docstring)."""
-    net.eval()  # the deconvolutions are folded from the eval-mode BatchNorms
     deployed = DeployedBiSeNet(net, softmax_at, refine_upsampling).eval()
     with torch.no_grad():
         probs = deployed(torch.from_numpy(pattern_input())).numpy()[0]

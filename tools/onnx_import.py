@@ -17,7 +17,8 @@ Conv nodes are matched to modules by the module path torch.onnx writes into each
 (/net/context/backbone/stem/stem.0/stem.0.0/Conv -> context.backbone.stem.0.0); the weight
 shapes are checked. In exports whose refinements are deconvolutions, the two ConvTranspose
 nodes are named as the convs they replace (/net/context/refine16/refine16.0/ConvTranspose)
-and give back their 3x3 weights (bisenet.upsample_as_deconvolution, inverted). The auxiliary heads are not in the export and keep their fresh weights.
+and give back their 3x3 weights (bisenet.upsample_as_deconvolution, inverted). The auxiliary
+heads are not in the export and keep their fresh weights.
 """
 
 import json
@@ -30,6 +31,7 @@ import torch.nn as nn
 from onnx import numpy_helper
 
 from bisenet import DECONV_TO_TAPS, DeployedBiSeNet, build, normalise
+
 
 def _taps_from_deconvolution(kernel):
     """The 3x3 conv weight (out, in, 3, 3) whose nearest-upsampled conv a 4x4 deconvolution
@@ -85,14 +87,13 @@ def load_onnx_weights(net, onnx_path):
                              (onnx_path, node.name))
         if node.op_type not in ("Conv", "ConvTranspose"):
             continue
-        deconvolution = node.op_type == "ConvTranspose"
         path = _conv_module_path(node.name)
         if path not in modules or not isinstance(modules[path], nn.Conv2d):
             raise ValueError("%s: %s node %s maps to '%s', not a conv of the network" %
                              (onnx_path, node.op_type, node.name, path))
         conv = modules[path]
         weight = torch.from_numpy(np.array(inits[node.input[1]]))
-        if deconvolution:
+        if node.op_type == "ConvTranspose":
             if weight.dim() != 4 or tuple(weight.shape[2:]) != (4, 4):
                 raise ValueError("%s: %s has kernel shape %s, not a 4x4 deconvolution" %
                                  (onnx_path, node.name, tuple(weight.shape)))

@@ -275,9 +275,12 @@ def train(args):
     # --only PREFIX: the other weights stay as they are (a part made new, such as the shared
     # spatial path, first learns alone beside the trained rest); their BatchNorm statistics
     # still follow the training images.
-    trained = [q for name, q in net.named_parameters() if not args.only or name.startswith(tuple(args.only))]
+    only = tuple(args.only or ())
+    trained = []
     for name, q in net.named_parameters():
-        q.requires_grad_(not args.only or name.startswith(tuple(args.only)))
+        q.requires_grad_(not only or name.startswith(only))
+        if q.requires_grad:
+            trained.append(q)
     if not trained:
         sys.exit("--only %s: no parameter of --arch %s has that name" % (" ".join(args.only), args.arch))
     opt = torch.optim.AdamW(trained, lr=args.lr, weight_decay=1e-4)
