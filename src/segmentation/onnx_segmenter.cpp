@@ -133,12 +133,15 @@ std::vector<LayerTime> OnnxSegmenter::last_layer_times() {
   net_->getPerfProfile(ticks);
   // Layer ids start at 1 (0 is the input); getLayerNames() and the timings follow them.
   const std::vector<std::string> names = net_->getLayerNames();
-  std::vector<LayerTime> layers;
-  if (ticks.size() != names.size()) return layers;
+  if (ticks.size() != names.size()) {
+    throw IoError(model_, "OpenCV profiled " + std::to_string(ticks.size()) + " layers of " +
+                              std::to_string(names.size()));
+  }
   const double ms_per_tick = 1000.0 / cv::getTickFrequency();
+  std::vector<LayerTime> layers;
   layers.reserve(names.size());
   for (std::size_t i = 0; i < names.size(); ++i) {
-    const int id = net_->getLayerId(names[i]);
+    const int id = static_cast<int>(i) + 1;
     layers.push_back({names[i], net_->getLayer(id)->type, ticks[i] * ms_per_tick});
   }
   return layers;
