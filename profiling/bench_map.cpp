@@ -177,6 +177,7 @@ int main(int argc, char** argv) {
 
     nlohmann::json out;
     std::vector<std::pair<std::string, double>> medians;
+    semex::profiling::MachineLoadMeter load;
     for (const Mode& mode : modes) {
       Series two, one;
       tbb::task_arena(2).execute([&] { two = mode.run(); });
@@ -201,6 +202,7 @@ int main(int argc, char** argv) {
     }
     const double baseline = out["octomap_discretized"]["median_ms"].get<double>();
     for (const auto& [name, median] : medians) out["ratios"][name] = median / baseline;
+    out["machine_load"] = semex::bench::machine_load_json(load);
     out["benchmark"] = "map";
     out["frames"] = frames;
     out["resolution"] = config.mapping.resolution;

@@ -68,6 +68,7 @@ int main(int argc, char** argv) {
     }
 
     nlohmann::json out;
+    semex::profiling::MachineLoadMeter load;
     out["states"] = snapshots.size();
     out["plans_per_state"] = plans;
     const semex::Aabb& ws = config.scene.workspace;
@@ -110,6 +111,7 @@ int main(int argc, char** argv) {
     }
     out["ratio_semantic_to_bircher"] =
         out["semantic"]["median_ms"].get<double>() / out["bircher"]["median_ms"].get<double>();
+    out["machine_load"] = semex::bench::machine_load_json(load);
     std::cout << out.dump(2) << "\n";
   } catch (const semex::Error& e) {
     std::cerr << "semex_bench_plan: " << e.what() << "\n";

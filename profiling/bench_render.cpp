@@ -35,6 +35,7 @@ int main(int argc, char** argv) {
   std::vector<double> ms;
   ms.reserve(frames);
   std::size_t valid_depth = 0;
+  semex::profiling::MachineLoadMeter load;
   for (int i = 0; i < warmup + frames; ++i) {
     const Eigen::Isometry3d T_W_B =
         semex::bench::loop_pose(config.scene.workspace, i, warmup + frames);
@@ -48,6 +49,7 @@ int main(int argc, char** argv) {
   }
   std::sort(ms.begin(), ms.end());
   nlohmann::json out;
+  out["machine_load"] = semex::bench::machine_load_json(load);
   out["benchmark"] = "render";
   out["width"] = config.camera.width;
   out["height"] = config.camera.height;

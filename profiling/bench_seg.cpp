@@ -169,6 +169,7 @@ int main(int argc, char** argv) {
 
     double max_diff = 0.0;
     std::vector<double> paired;
+    semex::profiling::MachineLoadMeter load;
     for (int i = 0; i < warmup + frames; ++i) {
       semex::Frame frame;
       frame.id = static_cast<std::uint64_t>(i);
@@ -191,6 +192,7 @@ int main(int argc, char** argv) {
     out["threads"] = threads;
     out["frames"] = frames;
     out.update(subject.figures());
+    out["machine_load"] = semex::bench::machine_load_json(load);
     if (layers > 0) out.update(subject.layer_profile(static_cast<std::size_t>(layers)));
     if (other) {
       nlohmann::json b = other->figures();

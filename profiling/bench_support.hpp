@@ -1,12 +1,16 @@
 #pragma once
-// Shared by the benchmark programs: percentiles of sorted samples and the fixed flight
-// through the default shipyard that every benchmark renders its frames along.
+// Shared by the benchmark programs: percentiles of sorted samples, the fixed flight through
+// the default shipyard that every benchmark renders its frames along, and the machine's load
+// while they ran.
 
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <iostream>
+#include <nlohmann/json.hpp>
 #include <vector>
 
+#include "profiling/recorder/machine_load.hpp"
 #include "semex/sim/scene.hpp"
 
 namespace semex::bench {
@@ -33,6 +37,16 @@ namespace semex::bench {
   const double inward = std::atan2(centre.y() - p.y(), centre.x() - p.x());
   const double yaw = (i / 10) % 2 == 0 ? along : inward;
   return Eigen::Translation3d(p) * Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ());
+}
+
+// The "machine_load" of a benchmark's JSON: how much of the CPUs the hypervisor (steal) and
+// other processes took while it ran (profiling/recorder/machine_load.hpp), since on these
+// shared machines a median means little without it. Null, with the reason on stderr, where
+// /proc/stat cannot be read: the benchmark's own figures stand without it.
+[[nodiscard]] inline nlohmann::json machine_load_json(semex::profiling::MachineLoadMeter& meter) {
+  if (const auto load = meter.stop()) return semex::profiling::to_json(*load);
+  std::cerr << "warning: machine load unknown: " << meter.reason().value_or("?") << std::endl;
+  return nullptr;
 }
 
 }  // namespace semex::bench

@@ -12,6 +12,7 @@
 #include "pipeline/app/mission_watcher.hpp"
 #include "pipeline/app/stop_signal.hpp"
 #include "pipeline/closed_loop/threaded_mission.hpp"
+#include "profiling/recorder/machine_load.hpp"
 #include "profiling/recorder/stage_names.hpp"
 #include "profiling/recorder/thread_cpu.hpp"
 #include "profiling/report/profile_report.hpp"
@@ -82,11 +83,14 @@ void run_profile(const GlobalOptions& global, const ProfileOptions& opt) {
                options.rate_hz, opt.duration_s, config.segmentation.backend);
 
   pipeline::ThreadedMissionResult result;
+  profiling::MachineLoadMeter load;
+  if (!load.available()) spdlog::warn("machine load unknown: {}", *load.reason());
   {
     // No checkpoints: a profile measures the loop, not the disk.
     MissionWatcher watcher(mission, stop, fs::path(opt.out_dir) / "map.ot", 0.0);
     result = mission.run();
   }
+  const std::optional<profiling::MachineLoad> machine_load = load.stop();
 
   const pipeline::StagedPipeline& p = mission.pipeline();
   profiling::ProfileInputs in;
@@ -105,6 +109,7 @@ void run_profile(const GlobalOptions& global, const ProfileOptions& opt) {
   in.segmentation_backend = config.segmentation.backend;
   in.thread_cpu_s = result.pipeline.thread_cpu_s;
   in.process_cpu_s = static_cast<double>(profiling::process_cpu_time().count()) * 1e-9;
+  in.machine_load = machine_load;
   const std::vector<IterationRecord>& records = mission.records();
   in.extra = {{"map_lock", p.map().lock_report()},
               {"pipeline", pipeline_settings(pc)},
@@ -138,6 +143,7 @@ void run_profile(const GlobalOptions& global, const ProfileOptions& opt) {
     spdlog::info("  target {}: {} ({}): {}", t.name, t.requirement, t.measured,
                  t.met ? "met" : "NOT met");
   }
+  if (machine_load) spdlog::info("  machine: {}", profiling::describe(*machine_load));
   spdlog::info("wrote profile.json, profile.md, trace.json, {} plots and map.ot to {}",
                profiling::profile_plot_names().size(), opt.out_dir);
   if (!result.pipeline.check.balanced) {

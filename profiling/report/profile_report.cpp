@@ -321,6 +321,7 @@ json profile_json(const ProfileInputs& in) {
               {"queues", std::move(queues)},
               {"thread_cpu_s", std::move(thread_cpu)},
               {"process_cpu_s", number_or_null(in.process_cpu_s)},
+              {"machine_load", in.machine_load ? to_json(*in.machine_load) : json(nullptr)},
               {"targets", std::move(targets)}};
   if (in.extra.is_object()) {
     for (const auto& [key, value] : in.extra.items()) {
@@ -399,6 +400,9 @@ std::string profile_markdown(const ProfileInputs& in) {
           {"(process)", fixed(in.process_cpu_s), fixed(ratio(in.process_cpu_s, in.duration_s))});
     }
   }
+  md << "\nMachine over the run: "
+     << (in.machine_load ? describe(*in.machine_load) : std::string("unknown (no /proc/stat)"))
+     << ". Steal and other processes slow every stage; read the latencies with them.\n";
 
   const PaperFigures f = paper_figures(in);
   md << "\n## Against the paper (per iteration)\n\n";

@@ -16,6 +16,8 @@
 //    "latencies": {name: {"count", "p50_ms", "p95_ms", "p99_ms", "max_ms"}},
 //    "queues": {name: {"recorded", "max_depth", "mean_depth"}},
 //    "thread_cpu_s": {name: seconds}, "process_cpu_s" (when given),
+//    "machine_load": {"wall_s", "cpus", "steal_share", "busy_share", "own_share",
+//                     "others_share", "idle_share"} or null (machine_load.hpp),
 //    "targets": [{"name", "requirement", "measured", "met"}],
 //    ...every key of `extra`}
 // A figure with no samples (a percentile, a rate over no time, a ratio to nothing) is null,
@@ -30,6 +32,7 @@
 #include <string>
 #include <vector>
 
+#include "profiling/recorder/machine_load.hpp"
 #include "profiling/recorder/stage_recorder.hpp"
 
 namespace semex::profiling {
@@ -59,6 +62,8 @@ struct ProfileInputs {  // all plain data
   // null; its keys must not be ones the report writes itself.
   nlohmann::json extra;
   std::optional<double> process_cpu_s;  // the whole process, when known
+  // The machine over the run (steal, other processes), when /proc/stat could be read.
+  std::optional<MachineLoad> machine_load;
 };
 
 // One of the targets, judged for this run.

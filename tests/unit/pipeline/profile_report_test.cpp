@@ -155,6 +155,28 @@ TEST(ProfileReportTest, EndToEndFramesAndBackend) {
   EXPECT_TRUE(j.at("process_cpu_s").is_null());
 }
 
+TEST(ProfileReportTest, TheMachinesLoadIsReportedBesideTheLatencies) {
+  ProfileInputs in = oracle_run();
+  EXPECT_TRUE(profile_json(in).at("machine_load").is_null());
+  EXPECT_NE(profile_markdown(in).find("Machine over the run: unknown"), std::string::npos);
+  MachineLoad load;
+  load.wall_s = 60.0;
+  load.cpus = 2.0;
+  load.steal_share = 0.25;
+  load.busy_share = 0.6;
+  load.own_share = 0.5;
+  load.others_share = 0.1;
+  load.idle_share = 0.15;
+  in.machine_load = load;
+  const nlohmann::json m = profile_json(in).at("machine_load");
+  EXPECT_DOUBLE_EQ(m.at("steal_share").get<double>(), 0.25);
+  EXPECT_DOUBLE_EQ(m.at("others_share").get<double>(), 0.1);
+  EXPECT_DOUBLE_EQ(m.at("cpus").get<double>(), 2.0);
+  EXPECT_NE(profile_markdown(in).find("Machine over the run: steal 25.0 %, other processes 10.0 %, "
+                                      "this process 50.0 % of 2.0 CPUs over 60.0 s"),
+            std::string::npos);
+}
+
 TEST(ProfileReportTest, BrokenAccountingIsFlagged) {
   ProfileInputs in = oracle_run();
   in.in_flight = 5;  // one frame unaccounted for
