@@ -41,10 +41,17 @@ namespace semex::bench {
 
 // The "machine_load" of a benchmark's JSON: how much of the CPUs the hypervisor (steal) and
 // other processes took while it ran (profiling/recorder/machine_load.hpp), since on these
-// shared machines a median means little without it. Null, with the reason on stderr, where
-// /proc/stat cannot be read: the benchmark's own figures stand without it.
+// shared machines a median means little without it; a warning on stderr when the machine was
+// not quiet. Null, with the reason on stderr, where /proc/stat cannot be read: the
+// benchmark's own figures stand without it.
 [[nodiscard]] inline nlohmann::json machine_load_json(semex::profiling::MachineLoadMeter& meter) {
-  if (const auto load = meter.stop()) return semex::profiling::to_json(*load);
+  if (const auto load = meter.stop()) {
+    if (!semex::profiling::is_quiet(*load)) {
+      std::cerr << "warning: the machine was busy (" << semex::profiling::describe(*load)
+                << "): these are not a quiet machine's figures" << std::endl;
+    }
+    return semex::profiling::to_json(*load);
+  }
   std::cerr << "warning: machine load unknown: " << meter.reason().value_or("?") << std::endl;
   return nullptr;
 }

@@ -53,6 +53,15 @@ struct MachineLoad {
                                        std::chrono::nanoseconds wall,
                                        std::chrono::nanoseconds own_cpu, long ticks_per_second);
 
+// Whether the run had the CPUs to itself: steal and other processes together took at most
+// `max_taken` of them (5 % by default: on the quiet hours of these VMs they take under 1 %,
+// on the busy ones 10-60 %).
+inline constexpr double kQuietMachineMaxTaken = 0.05;
+[[nodiscard]] inline bool is_quiet(const MachineLoad& load,
+                                   double max_taken = kQuietMachineMaxTaken) {
+  return load.steal_share + load.others_share <= max_taken;
+}
+
 // {"wall_s", "cpus", "steal_share", "busy_share", "own_share", "others_share", "idle_share"}.
 [[nodiscard]] nlohmann::json to_json(const MachineLoad& load);
 

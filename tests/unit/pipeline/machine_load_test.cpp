@@ -87,6 +87,17 @@ TEST(MachineLoad, SharesBetweenTwoReadingsAsComputedByHand) {
   EXPECT_DOUBLE_EQ(j.at("cpus").get<double>(), 2.0);
 }
 
+TEST(MachineLoad, QuietMeansStealAndOtherProcessesTogetherAtMostFivePercent) {
+  MachineLoad load;
+  load.steal_share = 0.03;
+  load.others_share = 0.02;
+  EXPECT_TRUE(is_quiet(load));
+  load.others_share = 0.021;
+  EXPECT_FALSE(is_quiet(load));
+  EXPECT_TRUE(is_quiet(load, 0.06));
+  EXPECT_TRUE(is_quiet(MachineLoad{}));  // nothing taken at all
+}
+
 TEST(MachineLoad, OwnTimeAboveTheCountedBusyTimeIsClampedAndNoCountersIsAllZero) {
   const CpuTicks before{0, 0, 0, 0, 0, 0, 0, 0};
   const CpuTicks after{10, 0, 0, 90, 0, 0, 0, 0};
