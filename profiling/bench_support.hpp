@@ -45,7 +45,7 @@ namespace semex::bench {
 // not quiet. Null, with the reason on stderr, where /proc/stat cannot be read: the
 // benchmark's own figures stand without it.
 [[nodiscard]] inline nlohmann::json machine_load_json(semex::profiling::MachineLoadMeter& meter) {
-  if (const auto load = meter.stop()) {
+  if (const auto load = meter.measure()) {
     if (!semex::profiling::is_quiet(*load)) {
       std::cerr << "warning: the machine was busy (" << semex::profiling::describe(*load)
                 << "): these are not a quiet machine's figures" << std::endl;

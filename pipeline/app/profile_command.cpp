@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 
 #include "pipeline/app/app_config.hpp"
@@ -84,13 +85,13 @@ void run_profile(const GlobalOptions& global, const ProfileOptions& opt) {
 
   pipeline::ThreadedMissionResult result;
   profiling::MachineLoadMeter load;
-  if (!load.available()) spdlog::warn("machine load unknown: {}", *load.reason());
   {
     // No checkpoints: a profile measures the loop, not the disk.
     MissionWatcher watcher(mission, stop, fs::path(opt.out_dir) / "map.ot", 0.0);
     result = mission.run();
   }
-  const std::optional<profiling::MachineLoad> machine_load = load.stop();
+  const std::optional<profiling::MachineLoad> machine_load = load.measure();
+  if (!machine_load) spdlog::warn("machine load unknown: {}", load.reason().value_or("?"));
 
   const pipeline::StagedPipeline& p = mission.pipeline();
   profiling::ProfileInputs in;
@@ -110,6 +111,7 @@ void run_profile(const GlobalOptions& global, const ProfileOptions& opt) {
   in.thread_cpu_s = result.pipeline.thread_cpu_s;
   in.process_cpu_s = static_cast<double>(profiling::process_cpu_time().count()) * 1e-9;
   in.machine_load = machine_load;
+  in.machine_load_unknown_because = load.reason().value_or("");
   const std::vector<IterationRecord>& records = mission.records();
   in.extra = {{"map_lock", p.map().lock_report()},
               {"pipeline", pipeline_settings(pc)},

@@ -7,9 +7,10 @@
 #include <charconv>
 #include <cstdio>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <stdexcept>
-#include <string_view>
+#include <utility>
 
 #include "profiling/recorder/thread_cpu.hpp"
 #include "semex/core/errors.hpp"
@@ -24,11 +25,9 @@ double share(std::uint64_t part, std::uint64_t whole) {
   return whole == 0 ? 0.0 : static_cast<double>(part) / static_cast<double>(whole);
 }
 
-std::uint64_t advance(std::uint64_t before, std::uint64_t after, const char* name) {
-  if (after < before) {
-    throw std::invalid_argument(std::string("CPU counter ") + name + " went backwards");
-  }
-  return after - before;
+// A counter that went backwards advanced by nothing (see load_between).
+std::uint64_t advance(std::uint64_t before, std::uint64_t after) {
+  return after > before ? after - before : 0;
 }
 
 }  // namespace
@@ -75,14 +74,14 @@ MachineLoad load_between(const CpuTicks& before, const CpuTicks& after,
                          std::chrono::nanoseconds wall, std::chrono::nanoseconds own_cpu,
                          long ticks_per_second) {
   if (ticks_per_second <= 0) throw std::invalid_argument("ticks_per_second must be positive");
-  const std::uint64_t user = advance(before.user, after.user, "user");
-  const std::uint64_t nice = advance(before.nice, after.nice, "nice");
-  const std::uint64_t system = advance(before.system, after.system, "system");
-  const std::uint64_t idle = advance(before.idle, after.idle, "idle");
-  const std::uint64_t iowait = advance(before.iowait, after.iowait, "iowait");
-  const std::uint64_t irq = advance(before.irq, after.irq, "irq");
-  const std::uint64_t softirq = advance(before.softirq, after.softirq, "softirq");
-  const std::uint64_t steal = advance(before.steal, after.steal, "steal");
+  const std::uint64_t user = advance(before.user, after.user);
+  const std::uint64_t nice = advance(before.nice, after.nice);
+  const std::uint64_t system = advance(before.system, after.system);
+  const std::uint64_t idle = advance(before.idle, after.idle);
+  const std::uint64_t iowait = advance(before.iowait, after.iowait);
+  const std::uint64_t irq = advance(before.irq, after.irq);
+  const std::uint64_t softirq = advance(before.softirq, after.softirq);
+  const std::uint64_t steal = advance(before.steal, after.steal);
   const std::uint64_t busy = user + nice + system + irq + softirq;
   const std::uint64_t total = busy + idle + iowait + steal;
 
@@ -95,8 +94,8 @@ MachineLoad load_between(const CpuTicks& before, const CpuTicks& after,
   load.busy_share = share(busy, total);
   load.idle_share = share(idle + iowait, total);
   if (total > 0) {
-    // The process clock is exact, the counters are in ticks: its share can exceed the
-    // counted busy share by a tick's worth, so both are clamped rather than trusted apart.
+    // The process clock is exact, the counters are sampled in ticks: its share can exceed
+    // the counted busy share by up to a tick per CPU at each end, so it is clamped to it.
     const double total_s = static_cast<double>(total) / static_cast<double>(ticks_per_second);
     load.own_share =
         std::clamp(std::chrono::duration<double>(own_cpu).count() / total_s, 0.0, load.busy_share);
@@ -129,25 +128,34 @@ MachineLoadMeter::MachineLoadMeter(std::filesystem::path file) : file_(std::move
 void MachineLoadMeter::restart() {
   try {
     ticks_ = read_cpu_ticks(file_);
+    own_ = process_cpu_time();
     reason_.reset();
-  } catch (const Error& e) {
+  } catch (const std::exception& e) {
     reason_ = e.what();
   }
   wall_ = std::chrono::steady_clock::now();
-  own_ = process_cpu_time();
 }
 
-std::optional<MachineLoad> MachineLoadMeter::stop() {
+std::optional<MachineLoad> MachineLoadMeter::measure() {
   if (reason_) return std::nullopt;
   try {
     const CpuTicks now = read_cpu_ticks(file_);
     const auto wall = std::chrono::steady_clock::now() - wall_;
     const auto own = process_cpu_time() - own_;
+    if (now.total() <= ticks_.total() && wall >= kMinMeasuredWall) {
+      char text[96];
+      std::snprintf(text, sizeof text, ": the CPU counters did not move in %.2f s",
+                    std::chrono::duration<double>(wall).count());
+      reason_ = file_.string() + text + " (a sandbox that prints no CPU times)";
+      return std::nullopt;
+    }
     return load_between(ticks_, now, wall, own, ::sysconf(_SC_CLK_TCK));
+  } catch (const IoError& e) {
+    reason_ = e.what();  // names the file already
   } catch (const std::exception& e) {
-    reason_ = e.what();
-    return std::nullopt;
+    reason_ = file_.string() + ": " + e.what();
   }
+  return std::nullopt;
 }
 
 }  // namespace semex::profiling

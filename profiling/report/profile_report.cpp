@@ -401,7 +401,12 @@ std::string profile_markdown(const ProfileInputs& in) {
     }
   }
   md << "\nMachine over the run: "
-     << (in.machine_load ? describe(*in.machine_load) : std::string("unknown (no /proc/stat)"))
+     << (in.machine_load
+             ? describe(*in.machine_load)
+             : "unknown (" +
+                   (in.machine_load_unknown_because.empty() ? std::string("not measured")
+                                                            : in.machine_load_unknown_because) +
+                   ")")
      << ". Steal and other processes slow every stage; read the latencies with them.\n";
 
   const PaperFigures f = paper_figures(in);

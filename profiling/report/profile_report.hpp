@@ -62,8 +62,10 @@ struct ProfileInputs {  // all plain data
   // null; its keys must not be ones the report writes itself.
   nlohmann::json extra;
   std::optional<double> process_cpu_s;  // the whole process, when known
-  // The machine over the run (steal, other processes), when /proc/stat could be read.
+  // The machine over the run (steal, other processes), when /proc/stat could be read; else
+  // why not (MachineLoadMeter::reason).
   std::optional<MachineLoad> machine_load;
+  std::string machine_load_unknown_because;
 };
 
 // One of the targets, judged for this run.

@@ -158,7 +158,10 @@ TEST(ProfileReportTest, EndToEndFramesAndBackend) {
 TEST(ProfileReportTest, TheMachinesLoadIsReportedBesideTheLatencies) {
   ProfileInputs in = oracle_run();
   EXPECT_TRUE(profile_json(in).at("machine_load").is_null());
-  EXPECT_NE(profile_markdown(in).find("Machine over the run: unknown"), std::string::npos);
+  EXPECT_NE(profile_markdown(in).find("Machine over the run: unknown (not measured)"),
+            std::string::npos);
+  in.machine_load_unknown_because = "/proc/stat: cannot be opened";
+  EXPECT_NE(profile_markdown(in).find("unknown (/proc/stat: cannot be opened)"), std::string::npos);
   MachineLoad load;
   load.wall_s = 60.0;
   load.cpus = 2.0;
