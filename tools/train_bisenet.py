@@ -4,7 +4,7 @@
   /usr/bin/python3 tools/train_bisenet.py --train DATA/train [DATA/train2 ...] --val DATA/val \
       --out RUN [--epochs 12] [--batch 8] [--lr 0.004] [--threads 2] [--seed 0] [--resume] \
       [--init OTHER_RUN/best.pt | --init models/bisenet_shipyard.onnx] [--augment] \
-      [--crop-width 256] [--scale 0.5] [--aux-warmup 300] \
+      [--crop-width 256] [--scale 0.5] [--zoom 1.6 [--zoom-probability 0.5]] [--aux-warmup 300] \
       [--arch v1|deep|deeper|deepest|deepest_shared] [--keep-epochs] [--ohem 0.7] \
       [--teacher OTHER_RUN/epoch_01.pt [--distill 3] [--distill-temperature 2]] [--only spatial]
   /usr/bin/python3 tools/train_bisenet.py --export models/bisenet_shipyard.onnx --out RUN \
@@ -213,6 +213,22 @@ def photometric(x, rng):
     return x.clamp(0.0, 255.0)
 
 
+def zoom_in(x, y, scale, rng):
+    """One image (3 x H x W float) and its labels (H x W long) enlarged by `scale` >= 1
+    (bilinear for the image, nearest for the labels) and cut back to H x W at a random
+    window drawn from rng: the scene as a camera closer to it, or with a longer lens, would
+    see it. A flight is made of close views that random poses rarely give (MODEL_CARD.md,
+    "Runs 12a, 14, 15, 16 and 17"); this makes more of them from every image."""
+    h, w = x.shape[1:]
+    zh, zw = max(h, round(h * scale)), max(w, round(w * scale))
+    if (zh, zw) == (h, w):
+        return x, y
+    big = F.interpolate(x[None], size=(zh, zw), mode="bilinear", align_corners=False)[0]
+    labels = F.interpolate(y[None, None].float(), size=(zh, zw), mode="nearest")[0, 0].long()
+    y0, x0 = rng.randrange(0, zh - h + 1), rng.randrange(0, zw - w + 1)
+    return big[:, y0:y0 + h, x0:x0 + w].contiguous(), labels[y0:y0 + h, x0:x0 + w].contiguous()
+
+
 def confusion(pred, target, k):
     return torch.bincount(target.flatten() * k + pred.flatten(), minlength=k * k).reshape(k, k)
 
@@ -376,6 +392,11 @@ def train(args):
             if args.augment:
                 for n, i in enumerate(sel):
                     x[n] = photometric(x[n], random.Random((args.seed * 1000 + state["epoch"]) * 100003 + i))
+            if args.zoom > 1.0:
+                for n, i in enumerate(sel):
+                    r = random.Random((args.seed * 1000 + state["epoch"]) * 100043 + i)
+                    if r.random() < args.zoom_probability:
+                        x[n], y[n] = zoom_in(x[n], y[n], r.uniform(1.0, args.zoom), r)
             if 0 < args.crop_width < x.shape[3]:
                 # One random window per image, at full scale: the network sees more images per
                 # second, at the size of objects it will see at 512 x 288.
@@ -469,6 +490,10 @@ def main():
                    help="train on a random window of this width of each image (0: whole image)")
     p.add_argument("--scale", type=float, default=1.0,
                    help="train on the images shrunk by this factor (0 < S <= 1; validation stays at full scale)")
+    p.add_argument("--zoom", type=float, default=1.0,
+                   help="enlarge images by a factor drawn from [1, ZOOM] and cut them back to size (closer views)")
+    p.add_argument("--zoom-probability", type=float, default=0.5,
+                   help="share of the images --zoom enlarges")
     p.add_argument("--ohem", type=float, default=0.0,
                    help="train on the hard pixels only: true class below this probability (0: every pixel)")
     p.add_argument("--only", nargs="+", help="train only the parameters whose names start with one of these (e.g. spatial)")
@@ -487,6 +512,10 @@ def main():
         return
     if not args.train or not args.val:
         p.error("--train and --val are required for training")
+    if not 1.0 <= args.zoom <= 4.0:
+        p.error("--zoom must be in [1, 4], not %g" % args.zoom)
+    if not 0.0 <= args.zoom_probability <= 1.0:
+        p.error("--zoom-probability must be in [0, 1], not %g" % args.zoom_probability)
     if not 0.0 < args.scale <= 1.0:
         p.error("--scale must be in (0, 1], not %g" % args.scale)
     if not 0.0 <= args.ohem < 1.0:
