@@ -5,7 +5,9 @@
                       model small enough for fast tests of resizing and of the class checks;
   three_classes.onnx  the same with 3 output planes (its sidecar claims the 5 shipyard
                       classes, so the C++ side must reject the output shape);
-  no_softmax.onnx     5 planes without softmax (must be rejected: they do not sum to one).
+  no_softmax.onnx     5 planes without softmax (must be rejected: they do not sum to one);
+  nan_weights.onnx    tiny_five with a NaN bias, as corrupt weights give: every output is NaN
+                      (must be rejected, though NaN passes a test of the minimum and maximum).
 
 Each gets a sidecar <name>.json like the real export's. Run from the repository root:
   /usr/bin/python3 tools/make_test_models.py
@@ -22,13 +24,15 @@ CLASSES = ["sky", "floor", "vessel", "harbor_wall", "unknown"]
 SHAPE = (1, 3, 16, 32)
 
 
-def model(planes, softmax):
+def model(planes, softmax, nan_bias=False):
     torch.manual_seed(0)
     conv = nn.Conv2d(3, planes, 1)
     with torch.no_grad():
         # Each class responds to one colour channel mix, so outputs differ across the image.
         conv.weight.copy_(torch.linspace(-0.02, 0.02, planes * 3).view(planes, 3, 1, 1))
         conv.bias.copy_(torch.linspace(-1.0, 1.0, planes))
+        if nan_bias:
+            conv.bias[0] = float("nan")
     layers = [conv] + ([nn.Softmax(dim=1)] if softmax else [])
     return nn.Sequential(*layers).eval()
 
@@ -47,7 +51,8 @@ def main():
     write("tiny_five", model(5, True))
     write("three_classes", model(3, True))
     write("no_softmax", model(5, False))
-    print("wrote tiny_five, three_classes, no_softmax to", os.path.normpath(OUT))
+    write("nan_weights", model(5, True, nan_bias=True))
+    print("wrote tiny_five, three_classes, no_softmax, nan_weights to", os.path.normpath(OUT))
 
 
 if __name__ == "__main__":

@@ -96,6 +96,13 @@ class RenderedSplit:
             sys.exit("%s: samples %d to %d asked, the set has %d" % (spec, start, end, info["count"]))
         self.count = end - start
         pixels = self.h * self.w
+        # As SegmentationDataset in C++: the arrays must be exactly what dataset.json says.
+        for name, per_pixel in (("rgb.u8", 3), ("labels.u8", 1)):
+            size = os.path.getsize(os.path.join(directory, name))
+            if size != info["count"] * pixels * per_pixel:
+                sys.exit("%s: %d bytes, dataset.json implies %d (truncated or mismatched)"
+                         % (os.path.join(directory, name), size, info["count"] * pixels * per_pixel))
+        self.directory, self.start = directory, start
         self.rgb = np.memmap(os.path.join(directory, "rgb.u8"), np.uint8, "r", offset=start * pixels * 3,
                              shape=(self.count, self.h, self.w, 3))
         self.labels = np.memmap(os.path.join(directory, "labels.u8"), np.uint8, "r", offset=start * pixels,
@@ -116,6 +123,12 @@ class RenderedSplit:
     def batch(self, indices, flips=None):
         x = torch.from_numpy(np.ascontiguousarray(self.rgb[indices])).permute(0, 3, 1, 2).float()
         y = torch.from_numpy(np.ascontiguousarray(self.labels[indices])).long()
+        if y.numel() and int(y.max()) >= len(self.classes):
+            # The loss would stop with "Target 200 is out of bounds", naming no file or sample.
+            bad = next(int(i) for i in np.atleast_1d(indices) if self.labels[i].max() >= len(self.classes))
+            sys.exit("%s: sample %d holds label %d, not a class id (the set has %d classes)"
+                     % (os.path.join(self.directory, "labels.u8"), self.start + bad,
+                        int(self.labels[bad].max()), len(self.classes)))
         if flips is not None:
             for i, flip in enumerate(flips):
                 if flip:

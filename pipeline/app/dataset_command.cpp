@@ -6,7 +6,9 @@
 
 #include "pipeline/app/app_config.hpp"
 #include "pipeline/app/global_options.hpp"
+#include "pipeline/app/stop_signal.hpp"
 #include "semex/core/config/config_reader.hpp"
+#include "semex/core/errors.hpp"
 #include "semex/io/image_file.hpp"
 #include "semex/io/segmentation_dataset.hpp"
 
@@ -41,13 +43,24 @@ void run_dataset(const GlobalOptions& global, const DatasetOptions& opt) {
   info.height = config.camera.height;
   for (const auto& c : config.classes.all()) info.class_names.push_back(c.name);
   const std::filesystem::path out(opt.out_dir);
+  if (opt.png > 0) {
+    std::error_code ec;
+    std::filesystem::create_directories(out / "png", ec);
+    if (ec) throw IoError(out / "png", "cannot create directory: " + ec.message());
+  }
   SegmentationDatasetWriter writer(out, info);
+  const StopSignal stop;
   const auto start = std::chrono::steady_clock::now();
+  int rendered = 0;
   for (int i = 0; i < opt.count; ++i) {
+    if (stop.requested()) {
+      spdlog::warn("stop requested after {} of {} samples", i, opt.count);
+      break;
+    }
     const DatasetSample sample = sampler.render(i);
     writer.append(sample);
+    rendered = i + 1;
     if (i < opt.png) {
-      std::filesystem::create_directories(out / "png");
       const std::string stem = fmt::format("{:06d}", i);
       write_png_atomically(out / "png" / (stem + "_rgb.png"), sample.bgr);
       write_png_atomically(out / "png" / (stem + "_labels.png"),
@@ -59,6 +72,13 @@ void run_dataset(const GlobalOptions& global, const DatasetOptions& opt) {
       spdlog::info("dataset {}: {}/{} samples ({:.1f} s)", opt.split, i + 1, opt.count, s);
     }
   }
+  if (rendered == 0) {
+    // An empty set would replace whatever `out` held with nothing.
+    spdlog::warn("no sample rendered: {} is left as it was", out.string());
+    return;
+  }
+  // Stopped or not, the samples rendered are a valid set: sample i depends only on the seed
+  // and i, so a later render with a larger --count extends it image for image.
   const SegmentationDatasetInfo& done = writer.finish();
   std::string fractions;
   std::uint64_t total = 0;

@@ -109,6 +109,7 @@ void run_eval(const GlobalOptions& global, const EvalOptions& opt) {
   std::string source;
   if (!opt.data_dir.empty()) {
     dataset.emplace(opt.data_dir);
+    if (dataset->info().count == 0) throw IoError(opt.data_dir, "the set holds no samples");
     count = std::min(count, dataset->info().count);
     std::vector<std::string> names;
     for (const auto& c : config.classes.all()) names.push_back(c.name);

@@ -1,5 +1,6 @@
 #include "semex/io/segmentation_dataset.hpp"
 
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -12,6 +13,7 @@ namespace {
 constexpr const char* kRgbFile = "rgb.u8";
 constexpr const char* kLabelsFile = "labels.u8";
 constexpr const char* kInfoFile = "dataset.json";
+constexpr std::uint64_t kMaxSide = 16384;
 
 std::filesystem::path temp_of(const std::filesystem::path& file) {
   return file.string() + ".partial";
@@ -25,6 +27,18 @@ void write_rows(std::ofstream& out, const cv::Mat& image, const std::filesystem:
   if (!out) throw IoError(file, "write failed (disk full?)");
 }
 
+// A whole number in [0, max] under `key`. nlohmann's get<int>() would take 4294967299 for 3,
+// 3.7 for 3 and -1 for 2^64 - 1 without a word.
+std::uint64_t whole_number(const nlohmann::json& j, const char* key, std::uint64_t max,
+                           const std::filesystem::path& file) {
+  const nlohmann::json& v = j.at(key);
+  if (!v.is_number_unsigned() || v.get<std::uint64_t>() > max) {
+    throw IoError(file, std::string(key) + " is " + v.dump() + ", not a whole number from 0 to " +
+                            std::to_string(max));
+  }
+  return v.get<std::uint64_t>();
+}
+
 }  // namespace
 
 SegmentationDatasetWriter::SegmentationDatasetWriter(std::filesystem::path dir,
@@ -33,8 +47,8 @@ SegmentationDatasetWriter::SegmentationDatasetWriter(std::filesystem::path dir,
   std::error_code ec;
   std::filesystem::create_directories(dir_, ec);
   if (ec) throw IoError(dir_, "cannot create directory: " + ec.message());
-  // A stale dataset.json would describe arrays that are about to change.
-  std::filesystem::remove(dir_ / kInfoFile, ec);
+  // A set already in `dir` stays whole and readable until finish() replaces it: a render
+  // that fails or is killed halfway loses nothing.
   info_.count = 0;
   info_.class_pixels.assign(info_.class_names.size(), 0);
   rgb_.open(temp_of(dir_ / kRgbFile), std::ios::binary | std::ios::trunc);
@@ -84,6 +98,11 @@ const SegmentationDatasetInfo& SegmentationDatasetWriter::finish() {
   rgb_.close();
   labels_.close();
   if (!rgb_ || !labels_) throw IoError(dir_, "closing the arrays failed");
+  // The old dataset.json goes first: it must never describe the new arrays. Only the three
+  // renames lie between it and the new one.
+  std::error_code ec;
+  std::filesystem::remove(dir_ / kInfoFile, ec);
+  if (ec) throw IoError(dir_ / kInfoFile, "cannot replace: " + ec.message());
   std::filesystem::rename(temp_of(dir_ / kRgbFile), dir_ / kRgbFile);
   std::filesystem::rename(temp_of(dir_ / kLabelsFile), dir_ / kLabelsFile);
   nlohmann::json j;
@@ -121,18 +140,25 @@ SegmentationDataset::SegmentationDataset(const std::filesystem::path& dir) : dir
     j = nlohmann::json::parse(in);
     info_.split = j.at("split").get<std::string>();
     info_.scene = j.at("scene").get<std::string>();
-    info_.seed = j.at("seed").get<std::uint64_t>();
-    info_.count = j.at("count").get<int>();
-    info_.width = j.at("width").get<int>();
-    info_.height = j.at("height").get<int>();
+    info_.seed = whole_number(j, "seed", std::numeric_limits<std::uint64_t>::max(), info_file);
+    info_.count =
+        static_cast<int>(whole_number(j, "count", std::numeric_limits<int>::max(), info_file));
+    info_.width = static_cast<int>(whole_number(j, "width", kMaxSide, info_file));
+    info_.height = static_cast<int>(whole_number(j, "height", kMaxSide, info_file));
     info_.class_names = j.at("classes").get<std::vector<std::string>>();
     info_.class_pixels = j.at("class_pixels").get<std::vector<std::uint64_t>>();
   } catch (const nlohmann::json::exception& e) {
     throw IoError(info_file, std::string("malformed: ") + e.what());
   }
-  if (info_.count < 0 || info_.width <= 0 || info_.height <= 0 || info_.width > 16384 ||
-      info_.height > 16384) {
-    throw IoError(info_file, "count, width or height out of range");
+  if (info_.width == 0 || info_.height == 0)
+    throw IoError(info_file, "width and height must be > 0");
+  if (info_.class_names.empty() || info_.class_names.size() > 256) {
+    throw IoError(info_file, "classes must name 1 to 256 classes (labels are bytes)");
+  }
+  if (info_.class_pixels.size() != info_.class_names.size()) {
+    throw IoError(info_file, "class_pixels has " + std::to_string(info_.class_pixels.size()) +
+                                 " entries for " + std::to_string(info_.class_names.size()) +
+                                 " classes");
   }
   const auto pixels = static_cast<std::uintmax_t>(info_.width) * info_.height * info_.count;
   for (const auto& [name, bytes] :
@@ -162,6 +188,20 @@ void SegmentationDataset::read(int index, cv::Mat& bgr, cv::Mat& labels) const {
     in.seekg(pixels * channels * index);
     in.read(reinterpret_cast<char*>(mat->data), pixels * channels);
     if (!in) throw IoError(dir_ / name, "read of sample " + std::to_string(index) + " failed");
+  }
+  // A label that is no class would drop out of every score unseen.
+  const auto classes = info_.class_names.size();
+  for (int r = 0; r < labels.rows; ++r) {
+    const auto* row = labels.ptr<std::uint8_t>(r);
+    for (int c = 0; c < labels.cols; ++c) {
+      if (row[c] >= classes) {
+        throw IoError(dir_ / kLabelsFile, "sample " + std::to_string(index) + ": label " +
+                                              std::to_string(row[c]) + " at row " +
+                                              std::to_string(r) + ", column " + std::to_string(c) +
+                                              " is not a class id (the set has " +
+                                              std::to_string(classes) + " classes)");
+      }
+    }
   }
 }
 

@@ -33,17 +33,23 @@ Sidecar read_sidecar(const std::filesystem::path& file) {
   try {
     const nlohmann::json j = nlohmann::json::parse(in);
     s.classes = j.at("classes").get<std::vector<std::string>>();
-    const auto input = j.at("input").get<std::vector<int>>();  // N, C, H, W
-    if (input.size() != 4 || input[0] != 1 || input[1] != 3) {
-      throw IoError(file, "\"input\" must be [1, 3, height, width]");
+    const nlohmann::json& input = j.at("input");  // N, C, H, W
+    // Whole numbers only: get<int>() would take 288.7 for 288 and 4294967584 for 288.
+    const auto whole = [](const nlohmann::json& v, std::uint64_t lo, std::uint64_t hi) {
+      return v.is_number_unsigned() && v.get<std::uint64_t>() >= lo && v.get<std::uint64_t>() <= hi;
+    };
+    if (!input.is_array() || input.size() != 4 || !whole(input[0], 1, 1) ||
+        !whole(input[1], 3, 3)) {
+      throw IoError(file, "\"input\" must be [1, 3, height, width], not " + input.dump());
     }
-    s.height = input[2];
-    s.width = input[3];
+    if (!whole(input[2], 8, 8192) || !whole(input[3], 8, 8192)) {
+      throw IoError(file, "input size " + input.dump() +
+                              ": height and width must be whole numbers from 8 to 8192");
+    }
+    s.height = input[2].get<int>();
+    s.width = input[3].get<int>();
   } catch (const nlohmann::json::exception& e) {
     throw IoError(file, std::string("malformed: ") + e.what());
-  }
-  if (s.width < 8 || s.height < 8 || s.width > 8192 || s.height > 8192) {
-    throw IoError(file, "input size out of range");
   }
   return s;
 }
@@ -92,14 +98,25 @@ OnnxSegmenter::OnnxSegmenter(const OnnxConfig& config, const ClassSet& classes)
     throw IoError(model, std::string("the model fails on a ") + std::to_string(input_width_) +
                              " x " + std::to_string(input_height_) + " input: " + e.what());
   }
+  // checkRange, not minMaxLoc: minMaxLoc skips NaN, so an all-NaN output (corrupt weights)
+  // would pass a test of the minimum and maximum. A NaN in any plane makes the sum NaN.
+  const auto where = [](cv::Point at) {
+    return " at pixel (" + std::to_string(at.x) + ", " + std::to_string(at.y) + ")";
+  };
   cv::Mat sum = cv::Mat::zeros(input_height_, input_width_, CV_32FC1);
   for (const auto& p : planes) sum += p;
-  double lo = 0.0, hi = 0.0;
-  cv::minMaxLoc(sum, &lo, &hi);
-  if (!(lo > 0.99 && hi < 1.01)) {
-    throw IoError(model, "the model's output does not sum to one per pixel (sum in [" +
-                             std::to_string(lo) + ", " + std::to_string(hi) +
-                             "]): is softmax missing from the graph?");
+  cv::Point at;
+  if (!cv::checkRange(sum, true, &at, 0.99, 1.01)) {
+    throw IoError(model, "the model's output does not sum to one per pixel (" +
+                             std::to_string(sum.at<float>(at)) + where(at) +
+                             "): is softmax missing from the graph, or are its weights corrupt?");
+  }
+  for (std::size_t k = 0; k < planes.size(); ++k) {
+    if (!cv::checkRange(planes[k], true, &at, 0.0, 1.0 + 1e-5)) {
+      throw IoError(model, "the model's output for class " + std::to_string(k) + " is " +
+                               std::to_string(planes[k].at<float>(at)) + where(at) +
+                               ", not a probability");
+    }
   }
 }
 

@@ -3,11 +3,14 @@
 // on frames of another size; bad arguments and files give a clear error.
 
 #include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
+#include <fstream>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -15,6 +18,7 @@
 #include "semex/io/segmentation_dataset.hpp"
 #include "support/cli_test.hpp"
 #include "support/file_text.hpp"
+#include "support/spawned_cli.hpp"
 
 namespace semex {
 namespace {
@@ -90,6 +94,45 @@ TEST_F(SegmentationCommands, TrainSplitRendersAnotherSceneWhenNamed) {
     EXPECT_NE(test::read_text(data / "rgb.u8"), test::read_text(base / "rgb.u8")) << name;
   }
   EXPECT_EQ(default_dock.info().count, 6);
+}
+
+TEST_F(SegmentationCommands, DatasetStoppedBySigtermWritesTheSamplesRenderedSoFar) {
+  const fs::path data = dir_ / "stopped";
+  // A million samples would take hours: only the signal ends it. It is sent once the first
+  // progress line (100 samples, after the handler is installed) has come through the pipe.
+  test::SpawnedCli cli({SEMEX_CLI_PATH, "--set", "camera.width=64", "--set", "camera.height=36",
+                        "dataset", "--out", data.string(), "--count", "1000000", "--split", "val"});
+  ASSERT_TRUE(cli.started());
+  const bool ready = cli.wait_for_output("100/1000000 samples");
+  if (ready) {
+    EXPECT_TRUE(cli.signal(SIGTERM));
+  }
+  const int status = cli.wait();
+  const std::string& output = cli.output();
+  ASSERT_TRUE(ready) << output;
+  ASSERT_TRUE(WIFEXITED(status)) << output;
+  EXPECT_EQ(WEXITSTATUS(status), 0) << output;
+  EXPECT_NE(output.find("stop requested after"), std::string::npos) << output;
+  const SegmentationDataset d(data);
+  EXPECT_GE(d.info().count, 100);
+  EXPECT_LT(d.info().count, 1000000);
+  cv::Mat bgr, labels;
+  EXPECT_NO_THROW(d.read(d.info().count - 1, bgr, labels));
+  EXPECT_FALSE(fs::exists(data / "rgb.u8.partial"));
+}
+
+TEST_F(SegmentationCommands, DatasetThatFailsLeavesTheSetInItsDirectoryAsItWas) {
+  const fs::path data = dir_ / "val";
+  ASSERT_EQ(run(kSmallSegFrame + "dataset --out " + data.string() + " --count 2 --split val"), 0)
+      << log();
+  const std::string before = test::read_text(data / "dataset.json");
+  // png/ cannot be made where a file of that name stands: the render fails before it starts.
+  std::ofstream(data / "png") << "not a directory";
+  EXPECT_EQ(run(kSmallSegFrame + "dataset --out " + data.string() + " --count 3 --png 1"), 1)
+      << log();
+  EXPECT_NE(log().find("png"), std::string::npos) << log();
+  EXPECT_EQ(test::read_text(data / "dataset.json"), before);
+  EXPECT_EQ(SegmentationDataset(data).info().count, 2);
 }
 
 TEST_F(SegmentationCommands, EvalSegScoresTheOracleAsPerfect) {

@@ -34,7 +34,8 @@ struct SegmentationDatasetInfo {
 class SegmentationDatasetWriter {
  public:
   // Creates `dir` and opens the arrays as temporaries; nothing is visible under the final
-  // names until finish(). Throws IoError naming the file.
+  // names until finish(), and a set already in `dir` stays whole until then (a failed or
+  // interrupted render loses nothing). Throws IoError naming the file.
   SegmentationDatasetWriter(std::filesystem::path dir, SegmentationDatasetInfo info);
   ~SegmentationDatasetWriter();
   SegmentationDatasetWriter(const SegmentationDatasetWriter&) = delete;
@@ -56,11 +57,13 @@ class SegmentationDatasetWriter {
 class SegmentationDataset {
  public:
   // Reads dataset.json and checks the arrays' sizes against it. Throws IoError naming the
-  // file on anything missing, malformed or truncated.
+  // file on anything missing, malformed (a count, size or seed that is not a whole number in
+  // range; class_pixels not one per class) or truncated.
   explicit SegmentationDataset(const std::filesystem::path& dir);
 
   [[nodiscard]] const SegmentationDatasetInfo& info() const { return info_; }
-  // Sample i's images (CV_8UC3 BGR, CV_8UC1 labels). Throws IoError on a read failure.
+  // Sample i's images (CV_8UC3 BGR, CV_8UC1 labels). Throws IoError naming labels.u8, the
+  // sample and the pixel on a label that is no class id, and on a read failure.
   void read(int index, cv::Mat& bgr, cv::Mat& labels) const;
 
  private:

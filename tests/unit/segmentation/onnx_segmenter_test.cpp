@@ -170,6 +170,29 @@ TEST(OnnxSegmenter, BadModelFilesGiveAClearErrorNamingTheFile) {
             }).find("sum to one"),
             std::string::npos);
 
+  // Corrupt weights: every output NaN, which minMaxLoc would let through.
+  const std::string nan = test::io_error_of(
+      [&] { OnnxSegmenter(config_for(kTestModels + "nan_weights.onnx"), classes); });
+  EXPECT_NE(nan.find("nan_weights.onnx"), std::string::npos) << nan;
+  EXPECT_NE(nan.find("does not sum to one per pixel"), std::string::npos) << nan;
+  EXPECT_NE(nan.find("nan at pixel (0, 0)"), std::string::npos) << nan;  // or -nan
+
+  // A sidecar whose input size is not whole numbers in range: 288.7 or 2^32 + 16 would be
+  // read as 288 and 16 by a plain get<int>().
+  for (const std::string input : {"[1, 3, 16.7, 32]", "[1, 3, 4294967312, 32]", "[1, 3, 16]",
+                                  "[1, 3, -16, 32]", "[1, 3, 16, 9000]"}) {
+    std::filesystem::copy_file(kTestModels + "tiny_five.onnx", dir.path() / "sized.onnx",
+                               std::filesystem::copy_options::overwrite_existing);
+    dir.write("sized.json",
+              "{\"classes\": [\"sky\", \"floor\", \"vessel\", \"harbor_wall\", \"unknown\"], "
+              "\"input\": " +
+                  input + "}");
+    const std::string sized = test::io_error_of(
+        [&] { OnnxSegmenter(config_for((dir.path() / "sized.onnx").string()), classes); });
+    EXPECT_NE(sized.find("sized.json"), std::string::npos) << input << ": " << sized;
+    EXPECT_NE(sized.find("input"), std::string::npos) << input << ": " << sized;
+  }
+
   // Configured classes other than the sidecar's.
   const ClassSet other({{0, "sky", {0, 0, 0}},
                         {1, "ground", {0, 0, 0}},
