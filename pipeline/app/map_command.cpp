@@ -28,6 +28,7 @@
 #include "pipeline/staged_pipeline.hpp"
 #include "semex/core/atomic_file.hpp"
 #include "semex/core/errors.hpp"
+#include "semex/io/tum_sequence_reader.hpp"
 #include "semex/mapping/class_colours.hpp"
 #include "semex/mapping/map_export.hpp"
 #include "semex/mapping/map_picture.hpp"
@@ -56,6 +57,39 @@ struct MapOptions {
   std::optional<std::string> pacing;  // --sequence only: fast | stamps
   std::optional<double> rate;         // --pacing stamps only
 };
+
+// What the reader left out of a recorded sequence, said and reported: an entry of rgb.txt
+// that becomes no frame would otherwise vanish from the replay without a word. No frame at
+// all is an error, not an empty map.
+nlohmann::json account_for_sequence(const fs::path& dir, const TumSequenceReader& reader,
+                                    double tolerance_s) {
+  const TumReadStats& s = reader.stats();
+  if (s.skipped() > 0) {
+    spdlog::warn(
+        "{}: {} of the {} entries of rgb.txt are not replayed: {} without a depth image within "
+        "{} s, {} without a labels image within {} s, {} outside the ground truth's time span",
+        dir.string(), s.skipped(), s.rgb_entries, s.skipped_no_depth, tolerance_s,
+        s.skipped_no_labels, tolerance_s, s.skipped_no_pose);
+  }
+  if (s.dropped_unterminated_lines > 0) {
+    spdlog::warn(
+        "{}: {} index file(s) end in a line without a newline (an interrupted recording?); "
+        "that line is ignored",
+        dir.string(), s.dropped_unterminated_lines);
+  }
+  if (reader.size() == 0) {
+    throw IoError(dir, fmt::format("no frame to replay: none of the {} entries of rgb.txt has a "
+                                   "depth image{} within {} s and a pose",
+                                   s.rgb_entries, reader.has_labels() ? ", a labels image" : "",
+                                   tolerance_s));
+  }
+  return {{"rgb_entries", s.rgb_entries},
+          {"frames", reader.size()},
+          {"skipped_no_depth", s.skipped_no_depth},
+          {"skipped_no_labels", s.skipped_no_labels},
+          {"skipped_no_pose", s.skipped_no_pose},
+          {"unterminated_lines_ignored", s.dropped_unterminated_lines}};
+}
 
 // The replay options of --pacing / --rate; UsageError naming the option for a bad value or
 // one that does not apply.
@@ -207,10 +241,14 @@ void run_map(const GlobalOptions& global, const MapOptions& opt) {
     seg_config.oracle.confidence = *opt.confidence;
   }
   std::unique_ptr<pipeline::FrameSource> source;
+  nlohmann::json sequence_report;  // --sequence only
   std::string pacing = "fast";
   if (!opt.sequence.empty()) {
     const pipeline::ReplayOptions options = replay_options(opt, seg_config.backend == "oracle");
-    source = std::make_unique<pipeline::ReplaySource>(opt.sequence, options);
+    auto replay = std::make_unique<pipeline::ReplaySource>(opt.sequence, options);
+    sequence_report =
+        account_for_sequence(opt.sequence, replay->reader(), options.read.max_time_difference);
+    source = std::move(replay);
     if (options.pacing == pipeline::ReplayPacing::kRealTime) {
       pacing = fmt::format("stamps x{}", options.rate);
     }
@@ -269,6 +307,7 @@ void run_map(const GlobalOptions& global, const MapOptions& opt) {
 
   nlohmann::json report;
   report["frames"] = source->size().value_or(counts.captured);
+  if (!sequence_report.is_null()) report["sequence"] = sequence_report;
   report["mode"] = opt.mode;
   report["fused"] = counts.completed;
   report["unreadable"] = result.unreadable;

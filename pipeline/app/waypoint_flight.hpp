@@ -15,7 +15,9 @@ struct WaypointFlight {
 };
 
 // Reads `waypoints_file` (IoError naming it), warns about waypoints outside the workspace
-// and flies them with a generous time bound (warning when the flight does not finish).
+// and flies them with a generous time bound (warning when the flight does not finish). A
+// bound over 4 h (a waypoint far off; the flight is held in memory) is an IoError naming
+// the file.
 [[nodiscard]] WaypointFlight fly_waypoint_file(const AppConfig& config,
                                                const std::string& waypoints_file);
 

@@ -287,6 +287,64 @@ TEST_F(MapCommand, NeedsExactlyOneSource) {
   EXPECT_EQ(run("map --sequence x --waypoints y --out " + (dir_ / "m").string()), 2) << log();
 }
 
+// The lines of an index file (rgb.txt, depth.txt) with its data lines i in [first, last)
+// left out; comments stay.
+void drop_index_lines(const fs::path& file, std::size_t first, std::size_t last) {
+  std::ifstream in(file);
+  std::string text, line;
+  std::size_t data = 0;
+  while (std::getline(in, line)) {
+    const bool comment = line.empty() || line[0] == '#';
+    if (comment || data < first || data >= last) text += line + "\n";
+    if (!comment) ++data;
+  }
+  in.close();
+  std::ofstream(file) << text;
+}
+
+TEST_F(MapCommand, FramesASequenceLosesAreSaidAndReportedAndNoneLeftIsAnError) {
+  const fs::path seq = record_sequence();
+  const std::size_t entries = TumSequenceReader::open(seq).size();
+  ASSERT_GT(entries, 10u);
+  drop_index_lines(seq / "depth.txt", 4, 7);  // three rgb frames lose their depth image
+  const fs::path out = dir_ / "holes";
+  ASSERT_EQ(map_sequence(seq, out), 0) << log();
+  EXPECT_NE(log().find("3 of the " + std::to_string(entries) +
+                       " entries of rgb.txt are not replayed: 3 without a depth image"),
+            std::string::npos)
+      << log();
+  const nlohmann::json report = report_of(out);
+  EXPECT_EQ(report["sequence"]["rgb_entries"], entries);
+  EXPECT_EQ(report["sequence"]["frames"], entries - 3);
+  EXPECT_EQ(report["sequence"]["skipped_no_depth"], 3u);
+  EXPECT_EQ(report["frames"], entries - 3);
+
+  drop_index_lines(seq / "depth.txt", 0, entries);
+  EXPECT_EQ(map_sequence(seq, dir_ / "none"), 1) << log();
+  EXPECT_NE(log().find("no frame to replay: none of the " + std::to_string(entries) +
+                       " entries of rgb.txt has a depth image"),
+            std::string::npos)
+      << log();
+}
+
+TEST_F(MapCommand, AWaypointFarOffIsAnErrorNamingTheFileBeforeAnythingIsFlown) {
+  // 1e7 m ran out of memory building the flight; 1e300 overflowed the time bound to inf.
+  for (const std::string far : {"1e7", "1e300"}) {
+    const fs::path file = dir_ / ("far_" + far + ".txt");
+    std::ofstream(file) << "10 4 3 60\n" << far << " 4 3 60\n";
+    EXPECT_EQ(run("--set segmentation.backend=oracle map --waypoints " + file.string() + " --out " +
+                  (dir_ / "far").string()),
+              1)
+        << log();
+    EXPECT_NE(log().find(file.string() + ": flying these waypoints may take up to"),
+              std::string::npos)
+        << log();
+    EXPECT_NE(log().find("more than the 14400 s a flight may last (waypoint 2 lies outside"),
+              std::string::npos)
+        << log();
+  }
+}
+
 TEST_F(MapCommand, MissingSequenceIsAnErrorNamingIt) {
   const fs::path missing = dir_ / "no_such_sequence";
   EXPECT_EQ(run("map --sequence " + missing.string() + " --out " + (dir_ / "m").string()), 1);

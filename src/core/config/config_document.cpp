@@ -66,6 +66,11 @@ void reject_duplicate_keys(const YAML::Node& node, const std::string& path,
 }
 
 YAML::Node parse_file(const std::filesystem::path& file) {
+  // An ifstream opens a directory and fails on its first read, outside YAML's exceptions.
+  std::error_code ec;
+  if (std::filesystem::is_directory(file, ec)) {
+    throw ConfigError(file.string() + ": is a directory, not a config file");
+  }
   std::ifstream in(file);
   if (!in) throw ConfigError(file.string() + ": cannot open config file");
   try {

@@ -185,6 +185,16 @@ TEST(ConfigDocumentTest, MissingRootFileIsNamed) {
       throws_config_error([&] { (void)ConfigDocument::load(root); }, {root.string(), "not found"}));
 }
 
+TEST(ConfigDocumentTest, ADirectoryAsRootOrIncludeIsNamed) {
+  TempDir dir;
+  std::filesystem::create_directories(dir.path() / "sub");
+  EXPECT_TRUE(throws_config_error([&] { (void)ConfigDocument::load(dir.path() / "sub"); },
+                                  {"sub: is a directory, not a config file"}));
+  const auto root = dir.write("root.yaml", "include: [sub]\n");
+  EXPECT_TRUE(throws_config_error([&] { (void)ConfigDocument::load(root); },
+                                  {"sub: is a directory, not a config file"}));
+}
+
 TEST(ConfigDocumentTest, IncludeCycleIsNamed) {
   TempDir dir;
   dir.write("a.yaml", "include: [b.yaml]\n");
