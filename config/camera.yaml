@@ -4,7 +4,7 @@ camera:
   height: 288
   hfov_deg: 90.0
   min_range: 0.3              # m; closer returns are invalid
-  max_range: 10.0             # m; farther returns are "no return" (depth 0)
+  max_range: 10.0             # m; farther returns are "no return" (depth 0); (min_range, 1000]
   rate_hz: 10.0               # frames per second
   depth_noise_lambda_a: 0.005 # axial noise sigma = lambda_a * r^2 (m); 0 = exact depth
   mount:                      # camera on the body: position (m) and roll/pitch/yaw (deg)

@@ -19,8 +19,9 @@ void CameraConfig::validate() const {
   check_field(height >= 8 && height <= 8192, "height", "must be in [8, 8192]");
   check_field(hfov_deg > 1.0 && hfov_deg < 179.0, "hfov_deg", "must be in (1, 179) degrees");
   check_field(std::isfinite(min_range) && min_range >= 0.0, "min_range", "must be finite, >= 0");
-  check_field(std::isfinite(max_range) && max_range > min_range, "max_range",
-              "must be finite and greater than min_range");
+  // 1 km: past any RGB-D sensor, and a ray cast that long through the map is a typo's cost.
+  check_field(std::isfinite(max_range) && max_range > min_range && max_range <= 1000.0, "max_range",
+              "must be greater than min_range and at most 1000 m");
   check_field(rate_hz > 0.0 && rate_hz <= 1000.0, "rate_hz", "must be in (0, 1000]");
   check_field(depth_noise_lambda_a >= 0.0 && depth_noise_lambda_a < 1.0, "depth_noise_lambda_a",
               "must be in [0, 1)");

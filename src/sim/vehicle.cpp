@@ -27,12 +27,14 @@ bool is_finite(const Waypoint& w) { return w.position.allFinite() && std::isfini
 }  // namespace
 
 void VehicleConfig::validate() const {
-  check_field(is_positive_finite(v_max), "v_max", "must be positive and finite (m/s)");
-  check_field(is_positive_finite(a_max), "a_max", "must be positive and finite (m/s^2)");
-  check_field(is_positive_finite(yaw_rate_max_deg), "yaw_rate_max_deg",
-              "must be positive and finite (degrees/s)");
-  check_field(is_positive_finite(position_tolerance), "position_tolerance",
-              "must be positive and finite (m)");
+  // Upper bounds a multirotor can reach: past them a value is a typo, and 1e308 (accepted
+  // before) flew poses that the pipeline's frame gate then rejects as jumps.
+  check_field(is_positive_finite(v_max) && v_max <= 50.0, "v_max", "must be in (0, 50] m/s");
+  check_field(is_positive_finite(a_max) && a_max <= 50.0, "a_max", "must be in (0, 50] m/s^2");
+  check_field(is_positive_finite(yaw_rate_max_deg) && yaw_rate_max_deg <= 720.0, "yaw_rate_max_deg",
+              "must be in (0, 720] degrees/s");
+  check_field(is_positive_finite(position_tolerance) && position_tolerance <= 10.0,
+              "position_tolerance", "must be in (0, 10] m");
   // At 180 degrees any yaw would count as reached.
   check_field(
       std::isfinite(yaw_tolerance_deg) && yaw_tolerance_deg > 0.0 && yaw_tolerance_deg < 180.0,

@@ -89,6 +89,17 @@ TEST(VehicleConfig, ValidateNamesTheBadField) {
   EXPECT_EQ(field_of([](VehicleConfig& c) { c.a_max = -1.0; }), "a_max");
   EXPECT_EQ(field_of([](VehicleConfig& c) { c.a_max = kNaN; }), "a_max");
   EXPECT_EQ(field_of([](VehicleConfig& c) { c.yaw_rate_max_deg = 0.0; }), "yaw_rate_max_deg");
+  EXPECT_EQ(field_of([](VehicleConfig& c) { c.v_max = 1e308; }), "v_max");
+  EXPECT_EQ(field_of([](VehicleConfig& c) { c.a_max = 51.0; }), "a_max");
+  EXPECT_EQ(field_of([](VehicleConfig& c) { c.yaw_rate_max_deg = 721.0; }), "yaw_rate_max_deg");
+  EXPECT_EQ(field_of([](VehicleConfig& c) { c.position_tolerance = 11.0; }), "position_tolerance");
+  EXPECT_EQ(field_of([](VehicleConfig& c) {
+              c.v_max = 50.0;
+              c.a_max = 50.0;
+              c.yaw_rate_max_deg = 720.0;
+              c.position_tolerance = 10.0;
+            }),
+            "");  // the bounds themselves are allowed
   EXPECT_EQ(field_of([](VehicleConfig& c) { c.position_tolerance = kInf; }), "position_tolerance");
   EXPECT_EQ(field_of([](VehicleConfig& c) { c.position_tolerance = 0.0; }), "position_tolerance");
   EXPECT_EQ(field_of([](VehicleConfig& c) { c.yaw_tolerance_deg = 180.0; }), "yaw_tolerance_deg");
