@@ -33,6 +33,8 @@ std::string_view to_string(FusionReject reason) {
       return "bad_origin";
     case FusionReject::kExtentTooLarge:
       return "extent_too_large";
+    case FusionReject::kMalformedCloud:
+      return "malformed_cloud";
   }
   return "none";
 }
@@ -201,18 +203,30 @@ void collect_voxels_k(const SemanticCloud& cloud, const VoxelGrid& grid, std::si
       record = table.records[h];
     }
     Run& run = out.runs[record];
-    ++run.count;
+    // A point the voxel filter merged from several returns counts as all of them.
+    const std::uint32_t returns = cloud.returns.empty() ? 1u : cloud.returns[i];
+    run.count += returns;
     run.min_range = std::min(run.min_range, cloud.ranges[i]);
     if constexpr (K > 0) {
       const float* probs = cloud.probs.data() + i * K;
       // Measured: without it the class loop waits on memory (the cloud was written long
       // before, by another stage) and costs as much as the rest of this pass; 1.9 -> 1.3 ms.
       if (i + 16 < end) __builtin_prefetch(probs + 16 * K);
-      double* product = table.products.data() + static_cast<std::size_t>(record) * K;
-      for (int j = 0; j < K; ++j) {
-        product[j] *= static_cast<double>(probs[j] > prob_floor ? probs[j] : prob_floor);
+      if (returns == 1) {
+        double* product = table.products.data() + static_cast<std::size_t>(record) * K;
+        for (int j = 0; j < K; ++j) {
+          product[j] *= static_cast<double>(probs[j] > prob_floor ? probs[j] : prob_floor);
+        }
+        if (++table.in_product[record] == flush_at) flush(record);
+      } else {
+        // Its distribution to the power `returns`, straight into the logarithms: the
+        // product could leave the doubles' range in one factor.
+        float* sum = out.log_sums.data() + static_cast<std::size_t>(record) * K;
+        for (int j = 0; j < K; ++j) {
+          sum[j] += static_cast<float>(returns) *
+                    fast_log(static_cast<double>(probs[j] > prob_floor ? probs[j] : prob_floor));
+        }
       }
-      if (++table.in_product[record] == flush_at) flush(record);
     }
   }
   if constexpr (K > 0) {
@@ -319,6 +333,18 @@ FusionResult MapFuser::prepare(const SemanticCloud& cloud) {
   stats.points = num_points;
   const auto K = static_cast<std::size_t>(num_classes_);
 
+  const bool returns_ok =
+      cloud.returns.empty() ||
+      (cloud.returns.size() == num_points &&
+       std::find(cloud.returns.begin(), cloud.returns.end(), 0u) == cloud.returns.end());
+  if (cloud.ranges.size() != num_points || !returns_ok) {
+    result.reason = FusionReject::kMalformedCloud;
+    result.detail = frame + std::to_string(num_points) + " points with " +
+                    std::to_string(cloud.ranges.size()) + " ranges and " +
+                    std::to_string(cloud.returns.size()) +
+                    " return counts (one per point, none 0; or none at all)";
+    return result;
+  }
   if (semantic && (cloud.num_classes != num_classes_ || cloud.probs.size() != num_points * K)) {
     result.reason = FusionReject::kWrongClassCount;
     result.detail = frame + "the cloud carries " + std::to_string(cloud.num_classes) +

@@ -77,13 +77,21 @@ NbvPlanner::NbvPlanner(PlannerConfig config, ViewFrustum frustum, Eigen::Vector3
 }
 
 bool NbvPlanner::box_is_free(const ExplorationGrid& grid, const Eigen::Vector3d& centre) const {
-  const Eigen::Vector3d lo = centre - check_half_;
-  const Eigen::Vector3d hi = centre + check_half_;
+  return span_is_free(grid, centre, centre);
+}
+
+bool NbvPlanner::span_is_free(const ExplorationGrid& grid, const Eigen::Vector3d& p,
+                              const Eigen::Vector3d& q) const {
   // The bounds hold the vehicle's centre; its box must lie on the grid (checked below).
-  if (!centre.allFinite() || (centre.array() < config_.bounds_min.array()).any() ||
-      (centre.array() > config_.bounds_max.array()).any()) {
-    return false;
+  for (const Eigen::Vector3d* centre : {&p, &q}) {
+    if (!centre->allFinite() || (centre->array() < config_.bounds_min.array()).any() ||
+        (centre->array() > config_.bounds_max.array()).any()) {
+      return false;
+    }
   }
+  // The box moved from p to q sweeps a volume inside the box that spans it at both ends.
+  const Eigen::Vector3d lo = p.cwiseMin(q) - check_half_;
+  const Eigen::Vector3d hi = p.cwiseMax(q) + check_half_;
   Eigen::Vector3i c0;
   Eigen::Vector3i c1;
   // The box must lie on the grid: beyond it nothing is known.
@@ -102,28 +110,42 @@ bool NbvPlanner::box_is_free(const ExplorationGrid& grid, const Eigen::Vector3d&
 
 bool NbvPlanner::edge_is_free(const ExplorationGrid& grid, const Eigen::Vector3d& a,
                               const Eigen::Vector3d& b) const {
-  // Boxes placed along the segment at most half the smaller of a cell and the box's
-  // thinnest side apart overlap each other, so together they cover the swept volume.
+  // Steps of at most half the smaller of a cell and the box's thinnest side, each checked
+  // with the box spanning the vehicle's box at both its ends, which holds the volume swept
+  // in between. Boxes at the step ends alone leave gaps at their corners on a diagonal
+  // (review of 2026-12-21: 2.6 % of random edges into an occupied cell passed, by up to
+  // 4.8 cm); the span is at most a step wider than the sweep.
   const double spacing = 0.5 * std::min(grid.resolution(), 2.0 * check_half_.minCoeff());
   const double length = (b - a).norm();
   if (!std::isfinite(length)) return false;
   const int steps = std::max(1, static_cast<int>(std::ceil(length / std::max(spacing, 1e-3))));
-  for (int i = 0; i <= steps; ++i) {
-    if (!box_is_free(grid, a + (b - a) * (static_cast<double>(i) / steps))) return false;
+  Eigen::Vector3d from = a;
+  for (int i = 1; i <= steps; ++i) {
+    const Eigen::Vector3d to = i == steps ? b : a + (b - a) * (static_cast<double>(i) / steps);
+    if (!span_is_free(grid, from, to)) return false;
+    from = to;
   }
   return true;
 }
 
 Eigen::Vector3d NbvPlanner::sample(const Eigen::Vector3d& root) {
   std::uniform_real_distribution<double> unit(0.0, 1.0);
+  // Three draws in a fixed order (z, y, x: the order GCC evaluated the constructor's
+  // arguments in, so the trees of every documented run stay as they were). Inside one call
+  // the order is unspecified, and Clang's differed: one seed, two trees.
+  const auto draw = [&] {
+    const double z = unit(rng_);
+    const double y = unit(rng_);
+    const double x = unit(rng_);
+    return Eigen::Array3d(x, y, z);
+  };
   if (config_.sample_radius <= 0.0) {
-    return config_.bounds_min.array() + (config_.bounds_max - config_.bounds_min).array() *
-                                            Eigen::Array3d(unit(rng_), unit(rng_), unit(rng_));
+    return config_.bounds_min.array() + (config_.bounds_max - config_.bounds_min).array() * draw();
   }
   // Uniform in the ball (rejection from its cube), kept inside the bounds by clamping.
   Eigen::Vector3d d;
   do {
-    d = Eigen::Vector3d(unit(rng_), unit(rng_), unit(rng_)) * 2.0 - Eigen::Vector3d::Ones();
+    d = draw().matrix() * 2.0 - Eigen::Vector3d::Ones();
   } while (d.squaredNorm() > 1.0);
   return (root + d * config_.sample_radius)
       .cwiseMax(config_.bounds_min)

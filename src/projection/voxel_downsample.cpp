@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <numeric>
 #include <vector>
 
@@ -42,7 +43,12 @@ std::size_t downsample_voxels(SemanticCloud& cloud, double voxel) {
   SemanticCloud out;
   out.points.reserve(n);
   out.ranges.reserve(n);
+  out.returns.reserve(n);
   out.probs.reserve(n * k);
+  // Downsampling a cloud already downsampled keeps the counts of returns.
+  const auto returns_of = [&](std::size_t i) -> std::uint32_t {
+    return cloud.returns.empty() ? 1u : cloud.returns[i];
+  };
   std::vector<double> log_sum(k);
   std::size_t merged = 0;
   for (std::size_t begin = 0; begin < n;) {
@@ -53,27 +59,37 @@ std::size_t downsample_voxels(SemanticCloud& cloud, double voxel) {
       const std::size_t i = order[begin];
       out.points.push_back(cloud.points[i]);
       out.ranges.push_back(cloud.ranges[i]);
+      out.returns.push_back(returns_of(i));
       const auto p = cloud.probs_of(i);
       out.probs.insert(out.probs.end(), p.begin(), p.end());
     } else {
       Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+      float nearest = std::numeric_limits<float>::infinity();
+      std::uint64_t group_returns = 0;
       std::fill(log_sum.begin(), log_sum.end(), 0.0);
       for (std::size_t j = begin; j < end; ++j) {
         const std::size_t i = order[j];
-        centroid += cloud.points[i].cast<double>();
+        const double w = returns_of(i);
+        centroid += w * cloud.points[i].cast<double>();
+        nearest = std::min(nearest, cloud.ranges[i]);
+        group_returns += returns_of(i);
         const auto p = cloud.probs_of(i);
         for (std::size_t c = 0; c < k; ++c) {
-          log_sum[c] += std::log(std::max(static_cast<double>(p[c]), kProbabilityFloor));
+          log_sum[c] += w * std::log(std::max(static_cast<double>(p[c]), kProbabilityFloor));
         }
       }
-      centroid /= static_cast<double>(count);
+      centroid /= static_cast<double>(group_returns);
       out.points.push_back(centroid.cast<float>());
-      out.ranges.push_back(static_cast<float>((centroid - cloud.origin_W.cast<double>()).norm()));
+      // The nearest return's range, not the centroid's: the fusion takes a voxel's p_hit at
+      // its nearest return (the largest, DESIGN §4), and the centroid is farther than it.
+      out.ranges.push_back(nearest);
+      out.returns.push_back(static_cast<std::uint32_t>(
+          std::min<std::uint64_t>(group_returns, std::numeric_limits<std::uint32_t>::max())));
       // Geometric mean = exp(mean log); subtracting the max first avoids underflow.
       const double max_log = k == 0 ? 0.0 : *std::max_element(log_sum.begin(), log_sum.end());
       double total = 0.0;
       for (std::size_t c = 0; c < k; ++c) {
-        log_sum[c] = std::exp((log_sum[c] - max_log) / static_cast<double>(count));
+        log_sum[c] = std::exp((log_sum[c] - max_log) / static_cast<double>(group_returns));
         total += log_sum[c];
       }
       for (std::size_t c = 0; c < k; ++c) {
@@ -85,6 +101,7 @@ std::size_t downsample_voxels(SemanticCloud& cloud, double voxel) {
   }
   cloud.points = std::move(out.points);
   cloud.ranges = std::move(out.ranges);
+  cloud.returns = std::move(out.returns);
   cloud.probs = std::move(out.probs);
   return merged;
 }

@@ -47,6 +47,7 @@ enum class FusionReject {
   kWrongClassCount,  // semantic mode and cloud.num_classes != the map's K
   kBadOrigin,        // the camera centre is not finite or outside the map
   kExtentTooLarge,   // the frame's returns span more voxels than the window allows
+  kMalformedCloud,   // ranges (or returns, when given) not one per point, or a return count 0
 };
 
 [[nodiscard]] std::string_view to_string(FusionReject reason);

@@ -35,7 +35,12 @@ struct SemanticCloud {
   double stamp = 0.0;                                  // seconds, from the frame
   Eigen::Vector3f origin_W = Eigen::Vector3f::Zero();  // camera centre, world frame
   std::vector<Eigen::Vector3f> points;                 // endpoints, world frame
-  std::vector<float> ranges;                           // |point - origin_W|, metres
+  // |point - origin_W|, metres; for a point downsample_voxels merged, its nearest return's
+  // (whose p_hit is the largest, DESIGN §4).
+  std::vector<float> ranges;
+  // Per point, the returns downsample_voxels merged into it; empty: one each. The fusion
+  // weighs a point's distribution by it in the voxel's geometric mean.
+  std::vector<std::uint32_t> returns;
   int num_classes = 0;
   std::vector<float> probs;  // num_classes per point, point-major; each row sums to 1
   // Points at exactly max_range along rays that clear free space but end in no endpoint

@@ -157,6 +157,8 @@ ConfigDocument ConfigDocument::load(const std::filesystem::path& root_file) {
   doc.base_dir_ = std::filesystem::absolute(root_file).parent_path();
   std::vector<std::filesystem::path> stack;
   load_recursive(root_file, doc.root_, *doc.origins_, stack);
+  // A key no file sets is named by the root file (ConfigReader::origin_of).
+  doc.origins_->emplace("", root_file.filename().string());
   return doc;
 }
 
@@ -173,6 +175,7 @@ ConfigDocument ConfigDocument::from_string(const std::string& yaml, std::string 
   reject_duplicate_keys(doc.root_, "", origin);
   doc.base_dir_ = std::filesystem::current_path();
   record_origins(doc.root_, "", origin, *doc.origins_);
+  doc.origins_->emplace("", origin);
   return doc;
 }
 

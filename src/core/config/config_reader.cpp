@@ -92,6 +92,8 @@ std::string ConfigReader::origin_of(std::string_view key) const {
     if (dot == std::string::npos) break;
     p.resize(dot);
   }
+  // Set by no file: the root file, which is where it would go.
+  if (auto it = origins_->find(""); it != origins_->end()) return it->second;
   return "config";
 }
 

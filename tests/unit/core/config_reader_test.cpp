@@ -346,7 +346,17 @@ TEST(ConfigReaderTest, OriginOfAKeyWithoutOwnOriginIsItsLongestRecordedPrefix) {
   const ConfigReader mount = doc.reader().child("camera").child("mount");
   EXPECT_EQ(mount.origin_of("translation"), "camera.yaml");
   EXPECT_EQ(mount.origin_of("not_there"), "camera.yaml");  // falls back to camera.mount
-  EXPECT_EQ(doc.reader().origin_of("nowhere"), "config");
+  // A key no file sets is named by the document's root, where it would go.
+  EXPECT_EQ(doc.reader().origin_of("nowhere"), "camera.yaml");
+}
+
+TEST(ConfigReaderTest, AKeyMissingFromAnIncludedTreeIsNamedByTheRootFile) {
+  TempDir dir;
+  dir.write("camera.yaml", "camera: {width: 64}\n");
+  const auto root = dir.write("root.yaml", "include: [camera.yaml]\n");
+  const ConfigDocument doc = ConfigDocument::load(root);
+  EXPECT_EQ(doc.reader().child("camera").origin_of("height"), "camera.yaml");
+  EXPECT_EQ(doc.reader().origin_of("classes"), "root.yaml");
 }
 
 TEST(ConfigReaderTest, ResolvePathIsRelativeToTheFileThatWroteTheKey) {

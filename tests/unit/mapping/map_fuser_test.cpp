@@ -264,6 +264,50 @@ TEST(MapFuser, FreeRaysEndingInOneVoxelAreCastOnce) {
   EXPECT_EQ(row_voxel(*tree, 12), nullptr);
 }
 
+TEST(MapFuser, APointMergedFromSeveralReturnsCountsAsAllOfThem) {
+  // Nine returns of [.9 .05 .05] and one of [.01 .98 .01] in voxel 8, as ten points and as
+  // the voxel filter gives them (one point holding the nine). Weighted geometric mean:
+  // normalise(.9^.9 .01^.1, .05^.9 .98^.1, .05^.9 .01^.1) = [0.8392811, 0.0984657, 0.0622533].
+  const Eigen::Vector3f origin(0.1f, 0.2f, 0.2f);
+  const std::vector<float> many = {0.9f, 0.05f, 0.05f}, one = {0.01f, 0.98f, 0.01f};
+  std::vector<Eigen::Vector3f> points(9, Eigen::Vector3f(3.3f, 0.2f, 0.2f));
+  points.emplace_back(3.4f, 0.3f, 0.2f);
+  std::vector<std::vector<float>> probs(9, many);
+  probs.push_back(one);
+  SemanticCloud merged = cloud_of(origin, {{3.3f, 0.2f, 0.2f}, {3.4f, 0.3f, 0.2f}}, {many, one});
+  merged.returns = {9, 1};
+  for (const SemanticCloud& cloud : {cloud_of(origin, points, probs), merged}) {
+    MapFuser fuser(config_for(FusionMode::kSemantic), 3);
+    auto tree = make_semantic_octree(fuser.config(), 3);
+    const FusionResult r = fuser.fuse(cloud, *tree);
+    ASSERT_TRUE(r.ok()) << r.detail;
+    EXPECT_EQ(r.stats.class_updates, 1u);
+    expect_class_probabilities(*tree, 8, {0.8392811f, 0.0984657f, 0.0622533f});
+  }
+}
+
+TEST(MapFuser, RejectsACloudWhoseRangesOrReturnCountsAreNotOnePerPoint) {
+  MapFuser fuser(config_for(FusionMode::kSemantic), 3);
+  auto tree = make_semantic_octree(fuser.config(), 3);
+  const auto cloud = [] {
+    return cloud_of({0.1f, 0.2f, 0.2f}, {{2.1f, 0.2f, 0.2f}, {2.5f, 0.2f, 0.2f}},
+                    {{0.5f, 0.3f, 0.2f}, {0.5f, 0.3f, 0.2f}});
+  };
+  SemanticCloud no_ranges = cloud();
+  no_ranges.ranges.pop_back();
+  SemanticCloud short_returns = cloud();
+  short_returns.returns = {3};
+  SemanticCloud zero_returns = cloud();
+  zero_returns.returns = {3, 0};
+  for (const SemanticCloud& bad : {no_ranges, short_returns, zero_returns}) {
+    const FusionResult r = fuser.fuse(bad, *tree);
+    EXPECT_EQ(r.reason, FusionReject::kMalformedCloud);
+    EXPECT_NE(r.detail.find("frame 7: 2 points"), std::string::npos) << r.detail;
+  }
+  EXPECT_EQ(tree->size(), 0u);  // nothing written
+  EXPECT_EQ(to_string(FusionReject::kMalformedCloud), "malformed_cloud");
+}
+
 TEST(MapFuser, RejectsACloudWithAnotherClassCount) {
   MapFuser fuser(config_for(FusionMode::kSemantic), 3);
   auto tree = make_semantic_octree(fuser.config(), 3);

@@ -73,6 +73,24 @@ TEST(NbvPlannerTest, EdgesMustStayInKnownFreeSpaceAndInsideTheBounds) {
   EXPECT_TRUE(p.edge_is_free(m.grid, {2, 3, 2}, {8, 3, 2}));
 }
 
+TEST(NbvPlannerTest, AShortDiagonalEdgePastAnOccupiedCornerIsNotFree) {
+  // The cell [5, 5.5] x [5, 5.5] x [2.5, 3] is occupied. The box (half sizes 0.424, 0.424,
+  // 0.15) misses it at both ends of this 8.5 cm edge, at a in y (up to 4.982) and at b in z
+  // (up to 2.498), but halfway it reaches 2 cm into y and 8 mm into z: a collision that
+  // boxes at the ends alone do not see (found by a review of 2026-12-21).
+  HalfKnown m;
+  test::set_occupied(*m.tree, {5.25, 5.25, 2.75});
+  m.grid.rebuild(*m.tree);
+  const NbvPlanner p(test_config(), test_frustum(), kBody, 1);
+  const Eigen::Vector3d a{5.609, 4.558, 2.369};
+  const Eigen::Vector3d b{5.579, 4.638, 2.348};
+  EXPECT_TRUE(p.box_is_free(m.grid, a));
+  EXPECT_TRUE(p.box_is_free(m.grid, b));
+  EXPECT_FALSE(p.box_is_free(m.grid, 0.5 * (a + b)));
+  EXPECT_FALSE(p.edge_is_free(m.grid, a, b));
+  EXPECT_FALSE(p.edge_is_free(m.grid, b, a));
+}
+
 TEST(NbvPlannerTest, UnknownSpaceIsFlyableOnlyWhenConfigured) {
   HalfKnown m;
   PlannerConfig c = test_config();

@@ -8,8 +8,10 @@
 #include <tbb/global_control.h>
 
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <random>
+#include <vector>
 
 #include "semex/core/errors.hpp"
 #include "unit/projection/projection_test_support.hpp"
@@ -177,7 +179,9 @@ TEST(CloudProjectorTest, DownsamplingMergesReturnsInOneVoxelWithGeometricMean) {
   EXPECT_EQ(r.cloud.stats.zero, 10u);
   ASSERT_EQ(r.cloud.size(), 1u);
   expect_point(r.cloud.points[0], 2, 0, 2);
-  EXPECT_NEAR(r.cloud.ranges[0], 2.0f, kTol);
+  // The nearer return's range (both sqrt(5) from the camera), not the centroid's 2 m.
+  EXPECT_NEAR(r.cloud.ranges[0], std::sqrt(5.0f), kTol);
+  EXPECT_EQ(r.cloud.returns, (std::vector<std::uint32_t>{2}));
   // normalise(sqrt(0.9 * 0.6), sqrt(0.1 * 0.4)) = (0.734847, 0.2) / 0.934847.
   EXPECT_NEAR(r.cloud.probs_of(0)[0], 0.7860612f, 1e-6f);
   EXPECT_NEAR(r.cloud.probs_of(0)[1], 0.2139388f, 1e-6f);
