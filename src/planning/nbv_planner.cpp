@@ -77,11 +77,11 @@ NbvPlanner::NbvPlanner(PlannerConfig config, ViewFrustum frustum, Eigen::Vector3
 }
 
 bool NbvPlanner::box_is_free(const ExplorationGrid& grid, const Eigen::Vector3d& centre) const {
-  return span_is_free(grid, centre, centre);
+  return sweep_is_free(grid, centre, centre);
 }
 
-bool NbvPlanner::span_is_free(const ExplorationGrid& grid, const Eigen::Vector3d& p,
-                              const Eigen::Vector3d& q) const {
+bool NbvPlanner::sweep_is_free(const ExplorationGrid& grid, const Eigen::Vector3d& p,
+                               const Eigen::Vector3d& q) const {
   // The bounds hold the vehicle's centre; its box must lie on the grid (checked below).
   for (const Eigen::Vector3d* centre : {&p, &q}) {
     if (!centre->allFinite() || (centre->array() < config_.bounds_min.array()).any() ||
@@ -89,19 +89,45 @@ bool NbvPlanner::span_is_free(const ExplorationGrid& grid, const Eigen::Vector3d
       return false;
     }
   }
-  // The box moved from p to q sweeps a volume inside the box that spans it at both ends.
-  const Eigen::Vector3d lo = p.cwiseMin(q) - check_half_;
-  const Eigen::Vector3d hi = p.cwiseMax(q) + check_half_;
+  // Candidates: the cells of the box spanning the vehicle's box at both ends, which holds
+  // the swept volume (and, on a diagonal, corners the sweep never reaches).
   Eigen::Vector3i c0;
   Eigen::Vector3i c1;
   // The box must lie on the grid: beyond it nothing is known.
-  if (!grid.overlapping_cells(lo, hi, c0, c1, /*whole_box=*/true)) return false;
+  if (!grid.overlapping_cells(p.cwiseMin(q) - check_half_, p.cwiseMax(q) + check_half_, c0, c1,
+                              /*whole_box=*/true)) {
+    return false;
+  }
+  // A blocking candidate is hit when the centre's segment p -> q crosses the cell grown by
+  // the box's half sizes (slab test): exact, so the corners do not block. At p == q it is
+  // every candidate, as for one box.
+  const Eigen::Vector3d d = q - p;
+  const double res = grid.resolution();
+  const auto swept_into = [&](int x, int y, int z) {
+    const Eigen::Vector3d cell_lo = grid.origin() + res * Eigen::Vector3d(x, y, z) - check_half_;
+    double t0 = 0.0;
+    double t1 = 1.0;
+    for (int a = 0; a < 3; ++a) {
+      const double lo = cell_lo[a];
+      const double hi = cell_lo[a] + res + 2.0 * check_half_[a];
+      if (d[a] == 0.0) {
+        if (p[a] < lo || p[a] > hi) return false;
+        continue;
+      }
+      const double ta = (lo - p[a]) / d[a];
+      const double tb = (hi - p[a]) / d[a];
+      t0 = std::max(t0, std::min(ta, tb));
+      t1 = std::min(t1, std::max(ta, tb));
+      if (t0 > t1) return false;
+    }
+    return true;
+  };
   const bool unknown_blocks = config_.unknown_is_obstacle;
   for (int z = c0.z(); z <= c1.z(); ++z) {
     for (int y = c0.y(); y <= c1.y(); ++y) {
       std::size_t i = grid.index({c0.x(), y, z});
       for (int x = c0.x(); x <= c1.x(); ++x, ++i) {
-        if (grid.blocks_flight(i, unknown_blocks)) return false;
+        if (grid.blocks_flight(i, unknown_blocks) && swept_into(x, y, z)) return false;
       }
     }
   }
@@ -111,10 +137,9 @@ bool NbvPlanner::span_is_free(const ExplorationGrid& grid, const Eigen::Vector3d
 bool NbvPlanner::edge_is_free(const ExplorationGrid& grid, const Eigen::Vector3d& a,
                               const Eigen::Vector3d& b) const {
   // Steps of at most half the smaller of a cell and the box's thinnest side, each checked
-  // with the box spanning the vehicle's box at both its ends, which holds the volume swept
-  // in between. Boxes at the step ends alone leave gaps at their corners on a diagonal
-  // (review of 2026-12-21: 2.6 % of random edges into an occupied cell passed, by up to
-  // 4.8 cm); the span is at most a step wider than the sweep.
+  // for the volume the box sweeps (sweep_is_free), so a step's candidate cells stay few.
+  // Boxes at the step ends alone left gaps at their corners on a diagonal (review of
+  // 2026-12-21: 2.6 % of random edges into an occupied cell passed, by up to 4.8 cm).
   const double spacing = 0.5 * std::min(grid.resolution(), 2.0 * check_half_.minCoeff());
   const double length = (b - a).norm();
   if (!std::isfinite(length)) return false;
@@ -122,7 +147,7 @@ bool NbvPlanner::edge_is_free(const ExplorationGrid& grid, const Eigen::Vector3d
   Eigen::Vector3d from = a;
   for (int i = 1; i <= steps; ++i) {
     const Eigen::Vector3d to = i == steps ? b : a + (b - a) * (static_cast<double>(i) / steps);
-    if (!span_is_free(grid, from, to)) return false;
+    if (!sweep_is_free(grid, from, to)) return false;
     from = to;
   }
   return true;

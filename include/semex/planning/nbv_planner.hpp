@@ -91,10 +91,11 @@ class NbvPlanner {
   [[nodiscard]] const Eigen::Vector3d& check_half_extents() const { return check_half_; }
 
  private:
-  // Whether the vehicle's box moved from centre p to centre q (one step of an edge) is free:
-  // both centres in the bounds, and every cell of the box spanning both boxes free.
-  [[nodiscard]] bool span_is_free(const ExplorationGrid& grid, const Eigen::Vector3d& p,
-                                  const Eigen::Vector3d& q) const;
+  // Whether the vehicle's box moved straight from centre p to centre q (one step of an
+  // edge) is free: both centres in the bounds, the box on the grid all the way, and no cell
+  // that blocks flight met by the swept volume.
+  [[nodiscard]] bool sweep_is_free(const ExplorationGrid& grid, const Eigen::Vector3d& p,
+                                   const Eigen::Vector3d& q) const;
   [[nodiscard]] Eigen::Vector3d sample(const Eigen::Vector3d& root);
   [[nodiscard]] double random_yaw();
 

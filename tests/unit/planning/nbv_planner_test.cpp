@@ -91,6 +91,26 @@ TEST(NbvPlannerTest, AShortDiagonalEdgePastAnOccupiedCornerIsNotFree) {
   EXPECT_FALSE(p.edge_is_free(m.grid, b, a));
 }
 
+TEST(NbvPlannerTest, ACellOnlyTheCornersOfADiagonalStepsSpanReachIsNotHit) {
+  // A 14 cm step (+x, -y) past the cell [5, 5.5] x [5, 5.5] x [2, 2.5]: the box spanning the
+  // boxes at both ends reaches 2 cm into the cell in x and in y (at its low x, low y
+  // corner), but the box never is at low x and low y at once: halfway its near corner is
+  // at (5.53, 5.53). So the step is free, as the sweep is.
+  HalfKnown m;
+  test::set_occupied(*m.tree, {5.25, 5.25, 2.25});
+  m.grid.rebuild(*m.tree);
+  const NbvPlanner p(test_config(), test_frustum(), kBody, 1);
+  const double h = p.check_half_extents().x();
+  const Eigen::Vector3d a{5.5 + h - 0.02, 5.6 + h - 0.02, 2.25};
+  const Eigen::Vector3d b{5.6 + h - 0.02, 5.5 + h - 0.02, 2.25};
+  EXPECT_TRUE(p.edge_is_free(m.grid, a, b));
+  EXPECT_TRUE(p.edge_is_free(m.grid, b, a));
+  // 7 cm nearer in x the sweep does reach it: 8 to 9 cm along the step, the box is at
+  // x < 5.5 and y < 5.5 at once.
+  const Eigen::Vector3d nearer(0.07, 0.0, 0.0);
+  EXPECT_FALSE(p.edge_is_free(m.grid, a - nearer, b - nearer));
+}
+
 TEST(NbvPlannerTest, UnknownSpaceIsFlyableOnlyWhenConfigured) {
   HalfKnown m;
   PlannerConfig c = test_config();
