@@ -17,7 +17,18 @@ under the Identity's output name; softmax is exported at opset 13, where it is a
 over axis 1 (below 13 it becomes transposes that cost ~10 ms); weights stay fp32 (fp16 and
 DequantizeLinear weights do not load).
 
-  python3 tools/onnx_export.py --from-onnx OLD.onnx --out NEW.onnx
+--weights int8 stores each Conv's weights as int8 instead (a quarter of the bytes; the two
+refinement deconvolutions keep fp32, int8_weights.store_weights_as_int8 says why),
+which OpenCV 4.6 does load in this form: an INT8 initializer q, a Cast to float (folded at
+import), the Conv with q and the bias divided by the scale, then a Mul by
+the per-output-channel scale s (q = round(W / s), s = max |W| / 127 over the channel). The
+network is quantized in PyTorch first (every BatchNorm folded into its conv, the weights
+rounded to their grid), so the reference output is the int8 network's and the C++ test
+holds OpenCV to it as tightly as an fp32 export. Computation stays fp32. The issue asks for
+fp32 weights in the file: the shipped model keeps them (models/MODEL_CARD.md, "Weights
+stored as int8").
+
+  python3 tools/onnx_export.py --from-onnx OLD.onnx --out NEW.onnx [--weights int8]
 re-exports a shipped model (its checkpoint need not be kept) with today's graph: the weights
 are imported exactly (onnx_import.load_onnx_weights, checked against OLD's reference output)
 and written again; the sidecar keeps OLD's provenance (checkpoint, epoch, validation).
@@ -32,6 +43,7 @@ import torch
 from onnx import numpy_helper
 
 from bisenet import BGR_MEAN, BGR_STD, REFINE_UPSAMPLING, SOFTMAX_AT, DeployedBiSeNet, build
+from int8_weights import quantize_network_, store_weights_as_int8
 
 INPUT_SHAPE = (1, 3, 288, 512)
 
@@ -126,7 +138,7 @@ def run_and_file(path):
     return os.path.join(os.path.basename(os.path.dirname(path)), os.path.basename(path))
 
 
-def reexport(old_onnx_path, onnx_path, softmax_at="quarter", refine_upsampling="deconvolution"):
+def reexport(old_onnx_path, onnx_path, softmax_at="quarter", refine_upsampling="deconvolution", weights="fp32"):
     """OLD's weights in today's graph (see the module's docstring)."""
     from onnx_import import check_against_reference, exported_softmax_at, load_onnx_weights, read_sidecar
     old = read_sidecar(old_onnx_path)
@@ -140,16 +152,28 @@ def reexport(old_onnx_path, onnx_path, softmax_at="quarter", refine_upsampling="
                                       "validation_set", "initialised_from", "averaged_from",
                                       "batchnorm_recalibrated_on", "class_logit_offsets",
                                       "offsets_fitted_on", "offsets_keep_recall_of") if k in old}
-    provenance["reexported_from"] = "%s (softmax_at %s, refine_upsampling %s; imported to %.1e of its reference)" % (
+    provenance["reexported_from"] = "%s (softmax_at %s, refine_upsampling %s, weights %s; imported to %.1e of its reference)" % (
         os.path.basename(old_onnx_path), exported_softmax_at(old_onnx_path),
-        old.get("refine_upsampling", "resize"), worst)
+        old.get("refine_upsampling", "resize"), old.get("weights", "fp32"), worst)
     write_model(net, old["classes"], old.get("architecture", "v1"), provenance, onnx_path, softmax_at,
-                refine_upsampling)
+                refine_upsampling, weights)
+
+
+WEIGHTS = ("fp32", "int8")  # how the file stores the convolutions' weights (int8_weights.py)
 
 
 def write_model(net, classes, arch, provenance, onnx_path, softmax_at="quarter",
-                refine_upsampling="deconvolution"):
-    """MODEL.onnx, MODEL.json and MODEL.reference.json of `net` (see the module's docstring)."""
+                refine_upsampling="deconvolution", weights="fp32"):
+    """MODEL.onnx, MODEL.json and MODEL.reference.json of `net` (see the module's docstring).
+    weights "int8" rounds `net`'s conv weights to their int8 grid in place."""
+    if weights not in WEIGHTS:
+        raise ValueError("weights %r: one of %s" % (weights, ", ".join(WEIGHTS)))
+    net.eval()
+    if weights == "int8":
+        # The refinements that become deconvolutions keep fp32 weights (int8_weights.py,
+        # store_weights_as_int8).
+        quantize_network_(net, skip={"context.refine32.0", "context.refine16.0"}
+                          if refine_upsampling == "deconvolution" else ())
     deployed = DeployedBiSeNet(net, softmax_at, refine_upsampling).eval()
     with torch.no_grad():
         probs = deployed(torch.from_numpy(pattern_input())).numpy()[0]
@@ -166,12 +190,19 @@ def write_model(net, classes, arch, provenance, onnx_path, softmax_at="quarter",
                       output_names=["probabilities"], do_constant_folding=True)
     model = onnx.load(tmp)
     replaced = replace_identities(model)
+    loadable = {onnx.TensorProto.FLOAT, onnx.TensorProto.INT64}
+    if weights == "int8":
+        store_weights_as_int8(model)
+        loadable.add(onnx.TensorProto.INT8)
     for t in model.graph.initializer:
-        if t.data_type != onnx.TensorProto.FLOAT and t.data_type != onnx.TensorProto.INT64:
-            raise RuntimeError("initializer %s has data type %d: only fp32 weights load in OpenCV 4.6"
-                               % (t.name, t.data_type))
+        if t.data_type not in loadable:
+            raise RuntimeError("initializer %s has data type %d: only fp32 weights (or int8 ones "
+                               "under a Cast) load in OpenCV 4.6" % (t.name, t.data_type))
+    initializers = {t.name for t in model.graph.initializer}
     for node in model.graph.node:
-        if node.op_type in ("DequantizeLinear", "QuantizeLinear", "Cast"):
+        # A Cast of a constant is folded at import; of a computed tensor it is not supported.
+        if node.op_type in ("DequantizeLinear", "QuantizeLinear") or (
+                node.op_type == "Cast" and node.input[0] not in initializers):
             raise RuntimeError("node %s (%s) would not import into OpenCV 4.6" % (node.name, node.op_type))
     onnx.checker.check_model(model)
     onnx.save(model, tmp)
@@ -199,6 +230,7 @@ def write_model(net, classes, arch, provenance, onnx_path, softmax_at="quarter",
         "refine_upsampling": deployed.refine_upsampling,
         "normalisation": {"mean_bgr": list(BGR_MEAN), "std_bgr": list(BGR_STD), "inside_graph": True},
         "opset": 13,
+        "weights": weights,
         **provenance,
         "architecture": arch,
         "parameters": int(sum(p.numel() for p in net.parameters())),
@@ -220,5 +252,7 @@ if __name__ == "__main__":
     parser.add_argument("--out", required=True, help="the model to write (may be the same file)")
     parser.add_argument("--softmax-at", default="quarter", choices=SOFTMAX_AT)
     parser.add_argument("--refine-upsampling", default="deconvolution", choices=REFINE_UPSAMPLING)
+    parser.add_argument("--weights", default="fp32", choices=WEIGHTS,
+                        help="how the file stores the convolutions' weights (int8: a quarter of the bytes)")
     cli = parser.parse_args()
-    reexport(cli.from_onnx, cli.out, cli.softmax_at, cli.refine_upsampling)
+    reexport(cli.from_onnx, cli.out, cli.softmax_at, cli.refine_upsampling, cli.weights)

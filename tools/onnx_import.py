@@ -28,9 +28,9 @@ import numpy as np
 import onnx
 import torch
 import torch.nn as nn
-from onnx import numpy_helper
 
 from bisenet import DECONV_TO_TAPS, DeployedBiSeNet, build, normalise
+from int8_weights import float_conv_weights
 
 
 def _taps_from_deconvolution(kernel):
@@ -76,7 +76,7 @@ def load_onnx_weights(net, onnx_path):
     """Step 1: the exported weights into `net`, BatchNorms as identity plus bias. Returns the
     BatchNorm module names it set."""
     model = onnx.load(onnx_path)
-    inits = {t.name: numpy_helper.to_array(t) for t in model.graph.initializer}
+    stored = float_conv_weights(model)  # fp32 or int8 storage (int8_weights.py)
     modules = dict(net.named_modules())
     pairs = _conv_batchnorm_pairs(net)
     seen = set()
@@ -92,7 +92,8 @@ def load_onnx_weights(net, onnx_path):
             raise ValueError("%s: %s node %s maps to '%s', not a conv of the network" %
                              (onnx_path, node.op_type, node.name, path))
         conv = modules[path]
-        weight = torch.from_numpy(np.array(inits[node.input[1]]))
+        weight, bias = stored[node.name]
+        weight = torch.from_numpy(weight)
         if node.op_type == "ConvTranspose":
             if weight.dim() != 4 or tuple(weight.shape[2:]) != (4, 4):
                 raise ValueError("%s: %s has kernel shape %s, not a 4x4 deconvolution" %
@@ -101,7 +102,7 @@ def load_onnx_weights(net, onnx_path):
         if tuple(weight.shape) != tuple(conv.weight.shape):
             raise ValueError("%s: %s has weight shape %s, the network's %s is %s" %
                              (onnx_path, node.name, tuple(weight.shape), path, tuple(conv.weight.shape)))
-        bias = torch.from_numpy(np.array(inits[node.input[2]])) if len(node.input) > 2 else None
+        bias = torch.from_numpy(bias) if bias is not None else None
         with torch.no_grad():
             conv.weight.copy_(weight)
             bn_name = pairs.get(path)

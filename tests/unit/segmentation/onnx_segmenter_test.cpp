@@ -2,7 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <fstream>
+#include <iterator>
 #include <nlohmann/json.hpp>
 
 #include "pipeline/app/app_config.hpp"
@@ -122,6 +124,36 @@ TEST(OnnxSegmenter, ResizesOtherFrameSizesAndKeepsTheSumAtOne) {
     ASSERT_TRUE(net.segment(f).ok());
     expect_planes_sum_to_one(f.class_probs, size);
   }
+}
+
+TEST(OnnxSegmenter, LoadsWeightsStoredAsInt8AndComputesTheirFunction) {
+  // tools/make_test_models.py: tiny_five's weights rounded to their int8 grid, stored as fp32
+  // (on_grid) and as int8 under a Cast with a Mul by the scale (onnx_export.py --weights int8).
+  const std::string int8_path = kTestModels + "tiny_five_int8.onnx";
+  std::ifstream file(int8_path, std::ios::binary);
+  const std::string bytes((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());
+  ASSERT_NE(bytes.find("Cast"), std::string::npos) << "the int8 model has no Cast of its weights";
+  ASSERT_NE(bytes.find("_from_int8"), std::string::npos);
+
+  const ClassSet classes = ClassSet::shipyard_default();
+  OnnxSegmenter int8(config_for(int8_path), classes);
+  OnnxSegmenter on_grid(config_for(kTestModels + "tiny_five_on_grid.onnx"), classes);
+  OnnxSegmenter unrounded(config_for(kTestModels + "tiny_five.onnx"), classes);
+  cv::Mat bgr(16, 32, CV_8UC3);
+  cv::randu(bgr, 0, 255);
+  const std::vector<cv::Mat> a = int8.infer(bgr);
+  const std::vector<cv::Mat> b = on_grid.infer(bgr);
+  const std::vector<cv::Mat> c = unrounded.infer(bgr);
+  ASSERT_EQ(a.size(), 5u);
+  double int8_vs_grid = 0.0;
+  double grid_vs_unrounded = 0.0;
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    int8_vs_grid = std::max(int8_vs_grid, cv::norm(a[k], b[k], cv::NORM_INF));
+    grid_vs_unrounded = std::max(grid_vs_unrounded, cv::norm(b[k], c[k], cv::NORM_INF));
+  }
+  EXPECT_LT(int8_vs_grid, 1e-6);
+  // The rounding is visible, so the agreement above is not that of one set of weights.
+  EXPECT_GT(grid_vs_unrounded, 1e-5);
 }
 
 TEST(OnnxSegmenter, RejectsFramesWithoutAColourImage) {
