@@ -1,6 +1,7 @@
 #include "semex/mapping/semantic_octree.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <fstream>
 #include <iterator>
@@ -363,6 +364,16 @@ std::unique_ptr<SemanticOcTree> SemanticOcTree::load(const std::filesystem::path
     throw IoError(file, "holds a " + abstract->getTreeType() + ", expected a " + kTreeType);
   }
   std::unique_ptr<SemanticOcTree> tree(static_cast<SemanticOcTree*>(abstract.release()));
+  // OctoMap takes the header's "res" as written; 1e300 or 1e-300 would load as a map whose
+  // keys cover nothing sensible.
+  const double resolution = tree->getResolution();
+  if (!(std::isfinite(resolution) && resolution >= kMinResolution &&
+        resolution <= kMaxResolution)) {
+    std::ostringstream message;  // not to_string: 1e-300 would print as 0.000000
+    message << "resolution " << resolution << " m is outside [" << kMinResolution << ", "
+            << kMaxResolution << "] m";
+    throw IoError(file, message.str());
+  }
   // AbstractOcTree::read skips readData for a tree whose header says size 0; our payload
   // (with K) still follows the header then, so read it here.
   if (tree->size() == 0 && s) tree->readData(s);

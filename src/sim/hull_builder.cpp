@@ -46,9 +46,9 @@ void add_oriented(TriangleMesh& m, int a, int b, int c, const Eigen::Vector3d& o
 }  // namespace
 
 void HullParams::validate() const {
-  check_field(length > 1.0 && length < 1000.0, "length", "must be in (1, 1000) m");
-  check_field(beam > 0.5 && beam < length, "beam", "must be in (0.5, length) m");
-  check_field(depth > 0.5 && depth < 100.0, "depth", "must be in (0.5, 100) m");
+  check_field(length > kMinLength && length < kMaxLength, "length", "must be in (1, 1000) m");
+  check_field(beam > kMinBeam && beam < length, "beam", "must be in (0.5, length) m");
+  check_field(depth > kMinDepth && depth < kMaxDepth, "depth", "must be in (0.5, 100) m");
   check_field(bow_fraction > 0.05 && bow_fraction < 0.9, "bow_fraction", "must be in (0.05, 0.9)");
   check_field(bilge_exponent >= 2.0 && bilge_exponent <= 20.0, "bilge_exponent",
               "must be in [2, 20]");

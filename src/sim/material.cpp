@@ -1,6 +1,7 @@
 #include "semex/sim/material.hpp"
 
 #include <cmath>
+#include <limits>
 
 #include "semex/core/config/config_reader.hpp"
 #include "semex/core/errors.hpp"
@@ -44,6 +45,10 @@ Material Material::from_config(ConfigReader r, const std::string& name) {
   if (r.has("band_below_z")) {
     double z = 0;
     r.get("band_below_z", z);
+    // NaN would compare false everywhere (no band), silently; 1e300 is no float.
+    if (!std::isfinite(z) || std::abs(z) > std::numeric_limits<float>::max()) {
+      r.fail("band_below_z", "must be a finite height (m)");
+    }
     m.band_below_z = static_cast<float>(z);
   }
   r.finish();

@@ -62,6 +62,13 @@ class ObjParser {
       throw IoError(file_, "no triangles: the file has " + std::to_string(mesh_.vertices.size()) +
                                " vertices and no faces");
     }
+    // Scene::build drops degenerate triangles; a mesh of nothing else would load as an
+    // invisible object.
+    if (!has_nondegenerate_triangle(mesh_)) {
+      throw IoError(file_, "no non-degenerate triangles: each of its " +
+                               std::to_string(mesh_.triangles.size()) +
+                               " triangles has repeated or collinear corners");
+    }
     fill_normals();
     return std::move(mesh_);
   }
@@ -125,7 +132,8 @@ class ObjParser {
   int resolve(long long index, std::size_t defined, const char* what, const char* plural) const {
     const auto count = static_cast<long long>(defined);
     if (index == 0) fail(std::string(what) + " index 0 is invalid: OBJ indices start at 1");
-    if (index > count || -index > count) {
+    // Not -index > count: negating LLONG_MIN overflows, and the result would pass.
+    if (index > count || index < -count) {
       fail("face refers to " + std::string(what) + " " + std::to_string(index) + ", but only " +
            std::to_string(count) + " " + plural + " are defined above it");
     }

@@ -689,6 +689,13 @@ TriangleMesh parse_ply(std::string_view bytes, const std::filesystem::path& file
     throw IoError(file, "no triangles: the file has " + std::to_string(mesh.vertices.size()) +
                             " vertices and no faces");
   }
+  // Scene::build drops degenerate triangles; a mesh of nothing else would load as an
+  // invisible object.
+  if (!has_nondegenerate_triangle(mesh)) {
+    throw IoError(file, "no non-degenerate triangles: each of its " +
+                            std::to_string(mesh.triangles.size()) +
+                            " triangles has repeated or collinear corners");
+  }
   normalise_or_drop(mesh);
   return mesh;
 }

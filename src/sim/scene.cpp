@@ -1,6 +1,7 @@
 #include "semex/sim/scene.hpp"
 
 #include <cmath>
+#include <string>
 
 #include "semex/core/errors.hpp"
 
@@ -11,8 +12,26 @@ void Scene::add_object(SceneObject object, const TriangleMesh& mesh) {
   pending_.emplace_back(std::move(object), mesh);
 }
 
+// Every triangle index must name a vertex of its own mesh: the loops below read
+// mesh.vertices[t[k]] unchecked. Checked for all objects first, so a throw leaves the pending
+// objects untouched.
+void Scene::check_pending_indices() const {
+  for (const auto& [object, mesh] : pending_) {
+    const auto count = static_cast<long long>(mesh.vertices.size());
+    for (std::size_t i = 0; i < mesh.triangles.size(); ++i) {
+      const Eigen::Vector3i& t = mesh.triangles[i];
+      if ((t.array() < 0).any() || (t.cast<long long>().array() >= count).any()) {
+        throw Error("scene '" + name + "': object '" + object.name + "': triangle " +
+                    std::to_string(i) + " refers to a vertex outside 0.." +
+                    std::to_string(count - 1));
+      }
+    }
+  }
+}
+
 void Scene::build() {
   if (geometry_) return;  // built already: the geometry is immutable, a second call is a no-op
+  check_pending_indices();
   auto g = std::make_shared<SceneGeometry>();
   objects.clear();
   for (auto& [object, mesh] : pending_) {
@@ -28,9 +47,8 @@ void Scene::build() {
       object.bounds.extend(mesh.vertices[i]);
     }
     for (const auto& t : mesh.triangles) {
-      const Eigen::Vector3f& a = mesh.vertices[t[0]];
-      const Eigen::Vector3f n = (mesh.vertices[t[1]] - a).cross(mesh.vertices[t[2]] - a);
-      if (!(n.squaredNorm() > 0.0f)) continue;  // degenerate triangles cover no pixel
+      const Eigen::Vector3f n = area_normal(mesh, t);
+      if (!spans_area(n)) continue;  // degenerate triangles cover no pixel
       g->triangles.emplace_back(t.array() + offset);
       g->face_normals.push_back(n.normalized());
       g->triangle_object.push_back(index);

@@ -1,9 +1,13 @@
 #include "semex/sim/scene_loader.hpp"
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <random>
+#include <string>
+#include <string_view>
+#include <vector>
 
 #include "semex/core/config/config_reader.hpp"
 #include "semex/core/errors.hpp"
@@ -16,6 +20,28 @@ namespace {
 
 constexpr double kDeg = M_PI / 180.0;
 
+// Bound on every coordinate and extent a scene writes (metres): far beyond any dock, yet small
+// enough that float vertices, their edge cross products and the squared norms of those
+// (~ coordinate^4) stay finite, so no triangle silently loses its normal in Scene::build.
+constexpr double kMaxCoordinate = 1e6;
+
+bool within_world(double v) { return std::isfinite(v) && std::abs(v) <= kMaxCoordinate; }
+bool within_world(const Eigen::Vector3d& v) {
+  return v.allFinite() && v.cwiseAbs().maxCoeff() <= kMaxCoordinate;
+}
+
+// A point, offset or size key: NaN and inf would pass the sign checks and end as an object
+// with no triangles.
+void check_coordinates(const ConfigReader& r, std::string_view key, const Eigen::Vector3d& v) {
+  if (!within_world(v)) r.fail(key, "must be finite and within +-1e6 m on every axis");
+}
+void check_length(const ConfigReader& r, std::string_view key, double v) {
+  if (!within_world(v)) r.fail(key, "must be finite and at most 1e6 m");
+}
+void check_angle(const ConfigReader& r, std::string_view key, double degrees) {
+  if (!std::isfinite(degrees)) r.fail(key, "must be finite");
+}
+
 struct Shape {
   SceneObject object;
   TriangleMesh mesh;
@@ -27,6 +53,8 @@ Shape read_box(ConfigReader& r) {
   if (r.has("min") || r.has("max")) {
     Eigen::Vector3d lo, hi;
     r.require("min", lo).require("max", hi);
+    check_coordinates(r, "min", lo);
+    check_coordinates(r, "max", hi);
     if (!((hi - lo).array() > 0.0).all()) r.fail("max", "must be greater than min on every axis");
     s.object.centre = 0.5 * (lo + hi);
     s.object.half = 0.5 * (hi - lo);
@@ -34,6 +62,9 @@ Shape read_box(ConfigReader& r) {
     Eigen::Vector3d size;
     double yaw_deg = 0.0;
     r.require("centre", s.object.centre).require("size", size).get("yaw_deg", yaw_deg);
+    check_coordinates(r, "centre", s.object.centre);
+    check_coordinates(r, "size", size);
+    check_angle(r, "yaw_deg", yaw_deg);
     if (!(size.array() > 0.0).all()) r.fail("size", "must be positive on every axis");
     s.object.half = 0.5 * size;
     s.object.yaw = yaw_deg * kDeg;
@@ -49,12 +80,41 @@ Shape read_cylinder(ConfigReader& r) {
   int segments = 24;
   r.require("base", s.object.centre).require("radius", radius).require("height", height);
   r.get("segments", segments);
+  check_coordinates(r, "base", s.object.centre);
+  check_length(r, "radius", radius);
+  check_length(r, "height", height);
   if (!(radius > 0.0)) r.fail("radius", "must be positive");
   if (!(height > 0.0)) r.fail("height", "must be positive");
   if (segments < 3 || segments > 512) r.fail("segments", "must be in [3, 512]");
   s.object.half = {radius, radius, height};
   s.mesh = make_cylinder_mesh(s.object.centre, radius, height, segments);
   return s;
+}
+
+// The open interval (lo, hi) of HullParams::validate: a value inside stays bit-identical (the
+// rendered datasets of the shipped scenes depend on it), one outside moves just inside.
+double clamp_open(double value, double lo, double hi) {
+  return std::clamp(value, std::nextafter(lo, hi), std::nextafter(hi, lo));
+}
+
+// Drawn after validation of the written hull. Scaling can push a small or slender hull out of
+// range, so the scaled sizes are clamped into HullParams' ranges and the sheer stays below
+// the (scaled) depth. The number and order of draws is fixed: for the shipped scenes (depth
+// >= 2.6 m, well inside every range) the hulls are exactly the ones drawn before the clamps.
+void vary_hull_shape(HullParams& p, const SceneVariation& v, std::mt19937_64& rng) {
+  auto uniform = [&rng](double lo, double hi) {
+    return std::uniform_real_distribution<double>(lo, hi)(rng);
+  };
+  const auto scaled = [&](double size) {
+    return size * (1.0 + uniform(-v.hull_scale, v.hull_scale));
+  };
+  p.length = clamp_open(scaled(p.length), HullParams::kMinLength, HullParams::kMaxLength);
+  p.beam = clamp_open(scaled(p.beam), HullParams::kMinBeam, p.length);
+  p.depth = clamp_open(scaled(p.depth), HullParams::kMinDepth, HullParams::kMaxDepth);
+  p.bow_fraction = uniform(0.15, 0.45);
+  p.bilge_exponent = uniform(2.5, 8.0);
+  p.sheer = uniform(0.0, std::min(1.2, 0.9 * p.depth));
+  p.yaw += uniform(-3.0, 3.0) * kDeg;
 }
 
 Shape read_hull(ConfigReader& r, const SceneVariation& v, std::mt19937_64& rng) {
@@ -74,18 +134,15 @@ Shape read_hull(ConfigReader& r, const SceneVariation& v, std::mt19937_64& rng) 
       .get("section_points", p.section_points);
   p.yaw = yaw_deg * kDeg;
   r.validate(p);
+  check_coordinates(r, "stern_keel", p.stern_keel);
   if (v.hull_shape) {
-    // Drawn after validation: the written hull is valid, and the draws stay in range.
-    auto uniform = [&rng](double lo, double hi) {
-      return std::uniform_real_distribution<double>(lo, hi)(rng);
-    };
-    p.length *= 1.0 + uniform(-v.hull_scale, v.hull_scale);
-    p.beam *= 1.0 + uniform(-v.hull_scale, v.hull_scale);
-    p.depth *= 1.0 + uniform(-v.hull_scale, v.hull_scale);
-    p.bow_fraction = uniform(0.15, 0.45);
-    p.bilge_exponent = uniform(2.5, 8.0);
-    p.sheer = uniform(0.0, 1.2);
-    p.yaw += uniform(-3.0, 3.0) * kDeg;
+    vary_hull_shape(p, v, rng);
+    try {
+      p.validate();
+    } catch (const InvalidField& e) {
+      r.fail(e.field(), std::string(e.what()) + " after hull shape randomisation (seed " +
+                            std::to_string(v.seed) + ")");
+    }
   }
   s.mesh = build_hull_mesh(p);
   return s;
@@ -99,6 +156,8 @@ Shape read_mesh(ConfigReader& r) {
   Eigen::Vector3d position = Eigen::Vector3d::Zero();
   double yaw_deg = 0.0, scale = 1.0;
   r.require("file", file).get("position", position).get("yaw_deg", yaw_deg).get("scale", scale);
+  check_coordinates(r, "position", position);
+  check_angle(r, "yaw_deg", yaw_deg);
   if (!(scale > 0.0) || !std::isfinite(scale)) r.fail("scale", "must be positive");
   const std::string path = r.resolve_path("file", file);
   try {
@@ -109,6 +168,13 @@ Shape read_mesh(ConfigReader& r) {
   const Eigen::Matrix3f R =
       Eigen::AngleAxisf(static_cast<float>(yaw_deg * kDeg), Eigen::Vector3f::UnitZ())
           .toRotationMatrix();
+  // Checked in double before the float transform: a scale of 1e300 is finite but not a float.
+  double radius = 0.0;  // of the file's vertices around its origin; the yaw keeps it
+  for (const auto& v : s.mesh.vertices) radius = std::max(radius, v.cast<double>().norm());
+  if (!within_world(radius * scale + position.norm())) {
+    r.fail("scale", "puts the mesh beyond +-1e6 m (its farthest vertex is " +
+                        std::to_string(radius) + " m from the file's origin)");
+  }
   for (auto& v : s.mesh.vertices) v = R * (v * static_cast<float>(scale)) + position.cast<float>();
   for (auto& n : s.mesh.normals) n = R * n;
   return s;
@@ -159,6 +225,20 @@ void add_clutter(Scene& scene, const ClassSet& classes, const SceneVariation& v,
   }
 }
 
+// The backstop behind the key checks: Scene::build drops triangles without an area (NaN or
+// degenerate geometry), and an object left with none would be silently invisible.
+void require_visible_objects(const Scene& scene, const std::vector<ConfigReader>& items,
+                             const std::vector<std::size_t>& item_of_object) {
+  for (std::size_t j = 0; j < scene.objects.size(); ++j) {
+    const SceneObject& o = scene.objects[j];
+    if (o.triangle_count > 0) continue;
+    const std::string message =
+        "object '" + o.name + "' has no triangle with an area (degenerate or non-finite geometry)";
+    if (j < item_of_object.size()) items[item_of_object[j]].fail("", message);
+    throw ConfigError("scene '" + scene.name + "': " + message);  // clutter: never expected
+  }
+}
+
 }  // namespace
 
 Scene load_scene(const ConfigReader& root, const ClassSet& classes,
@@ -175,8 +255,9 @@ Scene load_scene(const ConfigReader& root, const ClassSet& classes,
   Eigen::Vector3d lo(0, 0, 0), hi(145, 30, 8);
   ws.get("min", lo).get("max", hi);
   ws.finish();
-  if (!lo.allFinite() || !hi.allFinite() || !((hi - lo).array() > 0.0).all()) {
-    ws.fail("max", "workspace max must be finite and greater than min on every axis");
+  if (!within_world(lo) || !within_world(hi) || !((hi - lo).array() > 0.0).all()) {
+    ws.fail("max",
+            "workspace max must be finite, within +-1e6 m and greater than min on every axis");
   }
   scene.workspace.min = lo.cast<float>();
   scene.workspace.max = hi.cast<float>();
@@ -213,6 +294,7 @@ Scene load_scene(const ConfigReader& root, const ClassSet& classes,
 
   const auto items = r.items("objects");
   if (items.empty()) r.fail("objects", "a scene needs at least one object");
+  std::vector<std::size_t> item_of_object;  // scene.objects[j] came from items[item_of_object[j]]
   for (std::size_t i = 0; i < items.size(); ++i) {
     ConfigReader o = items[i];
     std::string type, class_name, material_name = scene.materials.front().name;
@@ -250,6 +332,11 @@ Scene load_scene(const ConfigReader& root, const ClassSet& classes,
       rep.require("count", count).require("offset", offset);
       rep.finish();
       if (count < 1 || count > 1000) rep.fail("count", "must be in [1, 1000]");
+      // NaN * 0 is NaN, so even the first copy would vanish; the last one must fit too.
+      check_coordinates(rep, "offset", offset);
+      if (!within_world(offset * (count - 1))) {
+        rep.fail("offset", "puts the last of " + std::to_string(count) + " copies beyond +-1e6 m");
+      }
     } else {
       o.skip("repeat");
     }
@@ -264,11 +351,13 @@ Scene load_scene(const ConfigReader& root, const ClassSet& classes,
       shift(copy, offset * k + jitter);
       copy.object.name = count > 1 ? name + "_" + std::to_string(k) : name;
       scene.add_object(std::move(copy.object), copy.mesh);
+      item_of_object.push_back(i);
     }
   }
   r.finish();
   add_clutter(scene, classes, variation, rng);
   scene.build();
+  require_visible_objects(scene, items, item_of_object);
   return scene;
 }
 

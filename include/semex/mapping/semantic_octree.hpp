@@ -35,6 +35,10 @@ class SemanticOcTree : public octomap::OccupancyOcTreeBase<SemanticOcTreeNode> {
   // any real measurement difference is orders larger (a likelihood ratio of 1.0001 is
   // already 1e-4). Collapsing at this tolerance changes a probability by < 0.01 %.
   static constexpr float kPruneTolerance = 1e-4f;
+  // The voxel sizes (m) a map file may have: the range mapping.resolution allows
+  // (MappingConfig::validate), so no loaded map has a resolution no config could produce.
+  static constexpr double kMinResolution = 0.01;
+  static constexpr double kMaxResolution = 10.0;
 
   // num_classes in [2, kMaxClasses]; log_floor finite and < log(1/num_classes).
   // Throws std::invalid_argument otherwise.
@@ -91,7 +95,8 @@ class SemanticOcTree : public octomap::OccupancyOcTreeBase<SemanticOcTreeNode> {
   void save(const std::filesystem::path& file) const;
 
   // Reads a file written by save(). Throws IoError naming `file` when it is missing,
-  // unreadable, corrupt or truncated, holds another tree type, or has K != expected_classes.
+  // unreadable, corrupt or truncated, holds another tree type, has K != expected_classes, or
+  // a resolution outside [kMinResolution, kMaxResolution].
   [[nodiscard]] static std::unique_ptr<SemanticOcTree> load(const std::filesystem::path& file,
                                                             int expected_classes);
 

@@ -10,6 +10,11 @@
 namespace semex {
 
 struct HullParams {
+  // Open ranges of the sizes (m), for validate() and for randomisation that must stay inside.
+  static constexpr double kMinLength = 1.0, kMaxLength = 1000.0;  // beam: (kMinBeam, length)
+  static constexpr double kMinBeam = 0.5;
+  static constexpr double kMinDepth = 0.5, kMaxDepth = 100.0;
+
   Eigen::Vector3d stern_keel{20.0, 15.0, 1.2};  // centre of the keel at the transom (world)
   double yaw = 0.0;             // heading of the bow about z (radians); 0 = bow towards +x
   double length = 100.0;        // stern to bow (m)

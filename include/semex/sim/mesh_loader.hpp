@@ -18,7 +18,7 @@ namespace semex {
 // come back normalised; a vertex no triangle uses may get a zero one), else left empty for
 // flat shading. Throws IoError naming the file (and, for text, the 1-based line) when the
 // file is missing or unreadable, the extension unknown, the content malformed or truncated,
-// or the mesh has no triangles.
+// or the mesh has no triangles with an area (degenerate ones are kept but do not count).
 [[nodiscard]] TriangleMesh load_mesh(const std::filesystem::path& file);
 
 // Writes `mesh` as binary little-endian PLY (float x y z [nx ny nz], uchar/int faces). The

@@ -62,7 +62,8 @@ class Scene {
   std::vector<SceneObject> objects;
 
   // Adds an object and its mesh (world coordinates). Call build() after the last one;
-  // build() is idempotent and add_object() after it throws.
+  // build() is idempotent and add_object() after it throws. build() throws Error naming the
+  // scene and object when a triangle refers to a vertex outside its mesh.
   void add_object(SceneObject object, const TriangleMesh& mesh);
   void build();
 
@@ -73,6 +74,7 @@ class Scene {
   [[nodiscard]] int object_of_triangle(int tri) const { return geometry_->triangle_object[tri]; }
 
  private:
+  void check_pending_indices() const;
   [[nodiscard]] bool inside_object(const SceneObject& o, int index, const Eigen::Vector3f& p) const;
 
   std::vector<std::pair<SceneObject, TriangleMesh>> pending_;

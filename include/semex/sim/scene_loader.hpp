@@ -22,15 +22,18 @@ struct SceneVariation {
   int clutter_count = 0;
   double clutter_size_min = 0.3;
   double clutter_size_max = 2.5;
-  // Hulls: with hull_shape on, length, beam and depth scale by up to +-hull_scale, and bow
-  // fraction, bilge exponent and sheer are drawn anew within their valid ranges.
+  // Hulls: with hull_shape on, length, beam and depth scale by up to +-hull_scale (clamped
+  // into HullParams' ranges), and bow fraction, bilge exponent and sheer (below 1.2 m and
+  // 0.9 * depth) are drawn anew within their valid ranges.
   bool hull_shape = false;
   double hull_scale = 0.0;
 };
 
 // Reads workspace, default viewpoint, lighting, materials and objects (box, cylinder, hull,
 // mesh; each with a class name from `classes`, a material name and an optional
-// `repeat: {count, offset}`), then builds the geometry. Errors name the file and key path.
+// `repeat: {count, offset}`), then builds the geometry. Errors name the file and key path:
+// among them non-finite coordinates, sizes or angles, geometry beyond +-1e6 m, and an object
+// left with no triangle that has an area.
 // `movable` (default false) marks objects that a SceneVariation may shift; without a
 // variation it changes nothing.
 [[nodiscard]] Scene load_scene(const ConfigReader& root, const ClassSet& classes,

@@ -156,6 +156,27 @@ TEST_F(SemanticOcTreeIoTest, OtherTreeTypeThrowsIoError) {
   expect_io_error_naming(file, 4);
 }
 
+TEST_F(SemanticOcTreeIoTest, ResolutionOutsideTheMappingConfigRangeThrowsIoError) {
+  const fs::path good = dir_ / "map.ot";
+  make_tree().save(good);
+  const std::string bytes = test::read_bytes(good);
+  const std::size_t at = bytes.find("\nres 0.2\n");
+  ASSERT_NE(at, std::string::npos);
+  for (const char* res : {"1e300", "1e-300", "0.001", "20", "-0.2", "inf"}) {
+    std::string edited = bytes;
+    edited.replace(at, 9, std::string("\nres ") + res + "\n");
+    const fs::path file = dir_ / (std::string("res_") + res + ".ot");
+    write_bytes(file, edited);
+    expect_io_error_naming(file, 4);
+  }
+  // The ends of mapping.resolution's range [0.01, 10] still load.
+  for (const double res : {0.01, 10.0}) {
+    const fs::path file = dir_ / ("edge_" + std::to_string(res) + ".ot");
+    SemanticOcTree(res, 4).save(file);
+    EXPECT_DOUBLE_EQ(SemanticOcTree::load(file, 4)->getResolution(), res);
+  }
+}
+
 TEST_F(SemanticOcTreeIoTest, SaveToMissingDirectoryThrowsIoError) {
   const fs::path file = dir_ / "no_such_dir" / "map.ot";
   EXPECT_THROW(make_tree().save(file), IoError);

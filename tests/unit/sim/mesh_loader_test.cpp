@@ -518,6 +518,33 @@ TEST_F(MeshLoaderTest, RejectsMeshWithNoTriangles) {
   EXPECT_CONTAINS(load_error("b.ply", no_faces), "b.ply: no triangles");
 }
 
+TEST_F(MeshLoaderTest, RejectsObjIndexOfLlongMinWithLine) {
+  // -LLONG_MIN overflows; the old check let it through as "one past the last vertex".
+  const std::string triangle = "v 0 0 0\nv 10 0 0\nv 0 10 0\n";
+  EXPECT_CONTAINS(load_error("a.obj", triangle + "f 1 2 -9223372036854775808\n"),
+                  "a.obj:4: face refers to vertex -9223372036854775808, but only 3");
+  EXPECT_CONTAINS(load_error("b.obj", triangle + "vn 0 0 1\nf 1//1 2//1 3//-9223372036854775808\n"),
+                  "b.obj:5: face refers to normal -9223372036854775808, but only 1");
+  // The most negative index that is in range still resolves to the first vertex.
+  const fs::path ok = write("ok.obj", triangle + "f -3 -2 -1\n");
+  EXPECT_EQ(load_mesh(ok).triangles.at(0), Eigen::Vector3i(0, 1, 2));
+}
+
+TEST_F(MeshLoaderTest, RejectsMeshWhoseTrianglesAreAllDegenerate) {
+  // Collinear corners, and a repeated corner: Scene::build would drop both.
+  EXPECT_CONTAINS(load_error("line.obj", "v 0 0 0\nv 1 0 0\nv 2 0 0\nf 1 2 3\nf 1 1 2\n"),
+                  "line.obj: no non-degenerate triangles: each of its 2 triangles");
+  const std::string ply =
+      "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+      "property float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n"
+      "0 0 0\n1 1 1\n2 2 2\n3 0 1 2\n";
+  EXPECT_CONTAINS(load_error("line.ply", ply), "line.ply: no non-degenerate triangles");
+  // One triangle with an area is enough; the degenerate ones stay in the mesh.
+  const fs::path mixed =
+      write("mixed.obj", "v 0 0 0\nv 1 0 0\nv 2 0 0\nv 0 1 0\nf 1 2 3\nf 1 2 4\n");
+  EXPECT_EQ(load_mesh(mixed).triangles.size(), 2U);
+}
+
 std::string cube_header_with(const std::string& replace, const std::string& by) {
   std::string text = ply_cube(Format::kAscii);
   const auto at = text.find(replace);

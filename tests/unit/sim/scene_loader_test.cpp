@@ -5,6 +5,8 @@
 
 #include <filesystem>
 #include <fstream>
+#include <string>
+#include <utility>
 
 #include "semex/core/config/config_document.hpp"
 #include "semex/core/config/config_reader.hpp"
@@ -133,6 +135,74 @@ TEST_F(SceneLoader, ErrorsNameTheFileAndKeyPath) {
   EXPECT_NE(missing.find("nowhere.ply"), std::string::npos) << missing;
   EXPECT_NE(error_of("", dir_).find("scene.objects: a scene needs at least one object"),
             std::string::npos);
+}
+
+TEST_F(SceneLoader, RejectsNonFiniteOrHugeGeometryNamingTheKey) {
+  {
+    std::ofstream obj(dir_ / "tri.obj");
+    obj << "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n";
+  }
+  // Each of these once loaded as an object with no triangles (NaN normals are dropped), or
+  // overflowed float; 1e300 is finite as a double but not as a float.
+  const std::pair<const char*, const char*> cases[] = {
+      {"{type: box, class: vessel, centre: [.nan, 1, 1], size: [1, 1, 1]}", "objects.0.centre"},
+      {"{type: box, class: vessel, centre: [1, 1, 1], size: [1, 1, 1], yaw_deg: .inf}",
+       "objects.0.yaw_deg"},
+      {"{type: box, class: vessel, centre: [1, 1, 1], size: [.inf, 1, 1]}", "objects.0.size"},
+      {"{type: box, class: vessel, min: [-.inf, 0, 0], max: [1, 1, 1]}", "objects.0.min"},
+      {"{type: box, class: vessel, min: [0, 0, 0], max: [.inf, 1, 1]}", "objects.0.max"},
+      {"{type: box, class: vessel, min: [0, 0, 0], max: [1.0e300, 1, 1]}", "objects.0.max"},
+      {"{type: cylinder, class: vessel, base: [1, .nan, 0], radius: 1, height: 2}",
+       "objects.0.base"},
+      {"{type: cylinder, class: vessel, base: [1, 1, 0], radius: .inf, height: 2}",
+       "objects.0.radius"},
+      {"{type: hull, class: vessel, stern_keel: [1.0e300, 5, 1], length: 8, beam: 3, depth: 2}",
+       "objects.0.stern_keel"},
+      {"{type: mesh, class: vessel, file: tri.obj, position: [.nan, 0, 0]}", "objects.0.position"},
+      {"{type: mesh, class: vessel, file: tri.obj, yaw_deg: .nan}", "objects.0.yaw_deg"},
+      {"{type: mesh, class: vessel, file: tri.obj, scale: 1.0e300}", "objects.0.scale"},
+      {"{type: box, class: vessel, min: [0, 0, 0], max: [1, 1, 1], repeat: {count: 3, offset: "
+       "[.nan, 0, 0]}}",
+       "objects.0.repeat.offset: must be finite"},
+      {"{type: box, class: vessel, min: [0, 0, 0], max: [1, 1, 1], repeat: {count: 3, offset: "
+       "[6.0e5, 0, 0]}}",
+       "objects.0.repeat.offset: puts the last of 3 copies beyond"},
+  };
+  for (const auto& [object, key] : cases) {
+    const std::string message = error_of("    - " + std::string(object) + "\n", dir_);
+    EXPECT_NE(message.find(std::string("scene.yaml: scene.") + key), std::string::npos)
+        << object << " -> " << message;
+  }
+}
+
+TEST_F(SceneLoader, RejectsNonFiniteMaterialBandHeight) {
+  const fs::path file = dir_ / "band.yaml";
+  {
+    std::ofstream out(file);
+    out << "scene:\n  materials:\n    grey: {base_colour: [128, 128, 128], band_below_z: .nan}\n"
+           "  objects:\n    - {type: box, class: floor, min: [0, 0, 0], max: [1, 1, 1]}\n";
+  }
+  const ConfigDocument doc = ConfigDocument::load(file);
+  try {
+    (void)load_scene(doc.reader(), ClassSet::shipyard_default());
+    ADD_FAILURE() << "band_below_z: .nan accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("band.yaml: scene.materials.grey.band_below_z"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
+TEST_F(SceneLoader, ObjectLeftWithoutTrianglesIsAnErrorNamingIt) {
+  // Finite, positive, in range, and yet every face of this box has collinear float corners.
+  const std::string message = error_of(R"(
+    - {name: ground, type: box, class: floor, min: [0, 0, -1], max: [10, 10, 0]}
+    - {name: needle, type: box, class: unknown, centre: [5, 5, 0.5], size: [1.0e-30, 1.0e-30, 1]}
+)",
+                                       dir_);
+  EXPECT_NE(message.find("scene.yaml: scene.objects.1: object 'needle' has no triangle"),
+            std::string::npos)
+      << message;
 }
 
 }  // namespace

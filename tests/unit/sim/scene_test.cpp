@@ -159,6 +159,31 @@ TEST(SceneBuild, MapsTrianglesToObjectsAndComputesBounds) {
   EXPECT_THROW(s.add_object(o, m), Error);
 }
 
+TEST(SceneBuild, RejectsTriangleIndicesOutsideTheMeshNamingTheObject) {
+  // What a reader bug (e.g. an OBJ index of LLONG_MIN) could hand over: one past the end.
+  for (const Eigen::Vector3i& bad : {Eigen::Vector3i(0, 1, 3), Eigen::Vector3i(-1, 1, 2)}) {
+    Scene s = test::empty_scene();
+    add_box(s, "a", test::kVessel, Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(1, 1, 1));
+    TriangleMesh m;
+    m.vertices = {{0, 0, 5}, {1, 0, 5}, {0, 1, 5}};
+    m.triangles = {{0, 1, 2}, bad};
+    SceneObject o;
+    o.name = "sheet";
+    o.shape = ShapeKind::kMesh;
+    s.add_object(o, m);
+    try {
+      s.build();
+      ADD_FAILURE() << "no error for triangle " << bad.transpose();
+    } catch (const Error& e) {
+      EXPECT_NE(
+          std::string(e.what()).find("object 'sheet': triangle 1 refers to a vertex outside 0..2"),
+          std::string::npos)
+          << e.what();
+    }
+    EXPECT_FALSE(s.built());
+  }
+}
+
 TEST(SceneBuild, BuildingTwiceKeepsTheScene) {
   Scene s = test::empty_scene();
   add_box(s, "a", test::kVessel, Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(1, 1, 1));

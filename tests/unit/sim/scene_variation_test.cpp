@@ -4,10 +4,13 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
+#include <random>
 
 #include "semex/core/config/config_document.hpp"
 #include "semex/core/config/config_reader.hpp"
 #include "semex/sim/domain_randomization.hpp"
+#include "semex/sim/hull_builder.hpp"
 #include "semex/sim/scene_loader.hpp"
 
 namespace semex {
@@ -106,6 +109,67 @@ TEST(SceneVariation, HullShapeVariesTheHullWithinItsScale) {
         std::abs(length - (base.objects[0].bounds.max.x() - base.objects[0].bounds.min.x()));
   }
   EXPECT_GT(lengths_differ, 0.5f);
+}
+
+// A dinghy and a slender punt: +-30 % on length, beam and depth can push them out of
+// HullParams' ranges (beam >= length, depth <= 0.5, length <= 1), and a sheer of up to 1.2 m
+// is more than their depth.
+constexpr const char* kSmallHullScene = R"(
+scene:
+  workspace: {min: [0, 0, 0], max: [20, 10, 5]}
+  objects:
+    - {name: dinghy, type: hull, class: vessel, stern_keel: [2, 3, 0.5], length: 6, beam: 2, depth: 0.8, sheer: 0.3}
+    - {name: punt, type: hull, class: vessel, stern_keel: [2, 7, 0.5], length: 1.2, beam: 1.1, depth: 0.6, sheer: 0.1}
+)";
+
+TEST(SceneVariation, HullShapeOfSmallHullsStaysValidForEverySeed) {
+  const ConfigDocument doc = ConfigDocument::from_string(kSmallHullScene, "small.yaml");
+  SceneVariation v;
+  v.hull_shape = true;
+  v.hull_scale = 0.3;  // the most DomainRandomizationConfig allows
+  for (std::uint64_t seed = 0; seed < 40; ++seed) {
+    v.seed = seed;
+    Scene s;
+    ASSERT_NO_THROW(s = load_scene(doc.reader(), ClassSet::shipyard_default(), v)) << seed;
+    ASSERT_EQ(s.objects.size(), 2u);
+    for (const SceneObject& o : s.objects) {
+      EXPECT_GT(o.triangle_count, 0) << o.name << " seed " << seed;
+      // Keel to deck: depth (at most 1.3 x the written one) plus a sheer below 0.9 x depth.
+      EXPECT_LE(o.bounds.max.z() - o.bounds.min.z(), 1.3f * 0.8f * 1.9f + 1e-3f) << o.name;
+    }
+  }
+}
+
+TEST(SceneVariation, HullShapeDrawsOfAValidHullAreTheUnclampedOnes) {
+  // The rendered datasets of the shipped scenes depend on these draws: for a hull that stays
+  // in range they must be exactly the formula below, in this order, with nothing clamped.
+  SceneVariation v;
+  v.hull_shape = true;
+  v.hull_scale = 0.15;
+  for (std::uint64_t seed : {0u, 3u, 17u}) {
+    v.seed = seed;
+    const ConfigDocument doc = ConfigDocument::from_string(kHullScene, "hull.yaml");
+    const Scene s = load_scene(doc.reader(), ClassSet::shipyard_default(), v);
+    std::mt19937_64 rng(seed);
+    auto uniform = [&rng](double lo, double hi) {
+      return std::uniform_real_distribution<double>(lo, hi)(rng);
+    };
+    HullParams p;
+    p.stern_keel = {5, 10, 1};
+    p.length = 30.0 * (1.0 + uniform(-0.15, 0.15));
+    p.beam = 8.0 * (1.0 + uniform(-0.15, 0.15));
+    p.depth = 4.0 * (1.0 + uniform(-0.15, 0.15));
+    p.bow_fraction = uniform(0.15, 0.45);
+    p.bilge_exponent = uniform(2.5, 8.0);
+    p.sheer = uniform(0.0, 1.2);
+    p.yaw = uniform(-3.0, 3.0) * (M_PI / 180.0);  // as the loader's kDeg
+    const TriangleMesh expected = build_hull_mesh(p);
+    const SceneGeometry& g = s.geometry();
+    ASSERT_EQ(g.vertices.size(), expected.vertices.size()) << seed;
+    for (std::size_t i = 0; i < expected.vertices.size(); ++i) {
+      ASSERT_EQ(g.vertices[i], expected.vertices[i]) << "seed " << seed << " vertex " << i;
+    }
+  }
 }
 
 TEST(SceneVariation, DrawnFromTheRandomisationSwitches) {
