@@ -2,6 +2,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <cmath>
 #include <utility>
 
@@ -21,7 +22,10 @@ std::string_view to_string(ReplayPacing pacing) {
 }
 
 void ReplayOptions::validate() const {
-  check_field(std::isfinite(rate) && rate > 0.0, "rate", "must be finite and > 0");
+  // The replay speed: a due time is stamp offset / rate, which must stay a count of
+  // nanoseconds (a rate of 1e-12 overflowed it and replayed flat out).
+  check_field(std::isfinite(rate) && rate >= kMinReplayRate && rate <= kMaxReplayRate, "rate",
+              "must be in [0.001, 1000]");
 }
 
 ReplaySource::ReplaySource(const std::filesystem::path& dir, ReplayOptions options)
@@ -38,7 +42,10 @@ bool ReplaySource::wait_until_due(std::size_t index) {
   if (options_.pacing == ReplayPacing::kAsFastAsPossible) return !stop_.load();
   const auto now = std::chrono::steady_clock::now();
   if (!start_) start_ = now;  // frame 0 (readable or not) is due at the first call
-  const double offset_s = (reader_.stamp(index) - reader_.stamp(0)) / options_.rate;
+  // Clamped to a century: a wait past it is no different, and its nanoseconds fit int64.
+  constexpr double kLongestWait_s = 100.0 * 365.25 * 86400.0;
+  const double offset_s =
+      std::clamp((reader_.stamp(index) - reader_.stamp(0)) / options_.rate, 0.0, kLongestWait_s);
   const auto due = *start_ + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
                                  std::chrono::duration<double>(offset_s));
   std::unique_lock lock(stop_mutex_);

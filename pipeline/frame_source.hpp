@@ -52,9 +52,13 @@ enum class ReplayPacing {
 
 [[nodiscard]] std::string_view to_string(ReplayPacing pacing);
 
+inline constexpr double kMinReplayRate = 0.001;
+inline constexpr double kMaxReplayRate = 1000.0;
+
 struct ReplayOptions {
   ReplayPacing pacing = ReplayPacing::kAsFastAsPossible;
-  // Real-time multiplier: 2 replays twice as fast as recorded. Finite and > 0.
+  // Real-time multiplier: 2 replays twice as fast as recorded. In [kMinReplayRate,
+  // kMaxReplayRate].
   double rate = 1.0;
   // Refuse a sequence without labels/ (the oracle segmenter fuses ground-truth labels).
   bool require_labels = false;

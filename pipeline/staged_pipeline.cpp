@@ -174,6 +174,13 @@ void StagedPipeline::request_stop() {
   done_cv_.notify_all();
 }
 
+void StagedPipeline::request_finish() {
+  const std::lock_guard lock(done_mutex_);
+  if (source_ == nullptr) return;
+  finish_requested_.store(true, std::memory_order_release);
+  source_->request_stop();  // its next() is none: each stage ends once its queue is empty
+}
+
 // -- one stage's work ---------------------------------------------------------------------
 
 StagedPipeline::Verdict StagedPipeline::segment(Frame& frame) {
@@ -229,8 +236,14 @@ void StagedPipeline::after(Stage stage, std::uint64_t frame_id, FrameOutcome out
   if (const auto& hook = hooks_.after_stage[static_cast<int>(stage)]) hook(frame_id, outcome);
 }
 
-void StagedPipeline::fail(Stage stage, std::exception_ptr error) {
-  spdlog::error("pipeline: the {} stage failed: {}", stage_name(stage), what_of(error));
+void StagedPipeline::fail(Stage stage, std::exception_ptr error,
+                          std::optional<std::uint64_t> frame_id) {
+  if (frame_id) {
+    spdlog::error("pipeline: the {} stage failed on frame {}: {}", stage_name(stage), *frame_id,
+                  what_of(error));
+  } else {
+    spdlog::error("pipeline: the {} stage failed: {}", stage_name(stage), what_of(error));
+  }
   {
     const std::lock_guard lock(done_mutex_);
     if (!error_) error_ = std::move(error);
@@ -270,7 +283,7 @@ FrameOutcome StagedPipeline::work(Stage stage, Frame& frame, SemanticCloud* clou
     // A component's own failure (not bad frame content, which is a verdict): this frame is
     // rejected and the run stops, since the next frame would most likely fail the same way.
     accounting_.add_rejected(name, kRejectException);
-    fail(stage, std::current_exception());
+    fail(stage, std::current_exception(), frame.id);
     return FrameOutcome::kRejected;
   }
   finish(stage, frame);
@@ -286,7 +299,7 @@ FrameOutcome StagedPipeline::work(Stage stage, Frame& frame, SemanticCloud* clou
         fusion_listener_(frame, fuser_->last_applied_updates());
       } catch (...) {
         accounting_.add_rejected(name, kRejectException);
-        fail(stage, std::current_exception());
+        fail(stage, std::current_exception(), frame.id);
         return FrameOutcome::kRejected;
       }
     }
@@ -585,7 +598,7 @@ PipelineResult StagedPipeline::finish_run(bool threaded, FrameSource& source,
   result.check = check_counts(result.counts);
   result.unreadable = source.unreadable();
   result.relocalisations = validator_ ? validator_->relocalisations() : 0;
-  result.stopped = stop_requested();
+  result.stopped = stop_requested() || finish_requested_.load(std::memory_order_acquire);
   result.wall = std::chrono::steady_clock::now() - started;
   if (result.stopped) {
     const std::lock_guard lock(done_mutex_);

@@ -131,11 +131,11 @@ struct PipelineResult {
   bool threaded = false;
   FrameCounts counts;
   AccountingCheck check;
-  std::vector<QueueStats> queues;            // the three edges used (threaded mode)
-  std::uint64_t unreadable = 0;              // = counts.rejected[("capture", "unreadable")]
-  std::uint64_t relocalisations = 0;         // the capture checks' (FrameValidator)
-  bool stopped = false;                      // stop was requested (by a caller or a failure)
-  bool stop_timed_out = false;               // the threads took longer than stop_timeout to end
+  std::vector<QueueStats> queues;     // the three edges used (threaded mode)
+  std::uint64_t unreadable = 0;       // = counts.rejected[("capture", "unreadable")]
+  std::uint64_t relocalisations = 0;  // the capture checks' (FrameValidator)
+  bool stopped = false;               // a stop or finish was requested (by a caller or a failure)
+  bool stop_timed_out = false;        // the threads took longer than stop_timeout to end
   std::chrono::nanoseconds stop_latency{0};  // stop request -> every stage ended
   std::chrono::nanoseconds wall{0};          // the whole run
   // Threaded mode: CPU seconds of each stage thread, by stage name (the thread itself; the
@@ -171,6 +171,10 @@ class StagedPipeline {
   // Any thread (not from a signal handler: it notifies condition variables).
   void request_stop();
   [[nodiscard]] bool stop_requested() const { return stop_.load(std::memory_order_acquire); }
+  // Any thread, not a signal handler: the source stops, and the frames it delivered are still
+  // worked on (the stages drain, as at the source's end); PipelineResult::stopped is set. A
+  // request_stop after it ends the drain at once. Before run() it does nothing.
+  void request_finish();
 
   // The map (readable from any thread, while running too).
   [[nodiscard]] SharedMap& map() { return map_; }
@@ -216,7 +220,8 @@ class StagedPipeline {
   // the caller hands it on), kCompleted (fusion accepted it), kRejected or kInFlight. A
   // component or hook that throws rejects the frame ("exception") and stops the run.
   [[nodiscard]] FrameOutcome work(Stage stage, Frame& frame, SemanticCloud* cloud);
-  void fail(Stage stage, std::exception_ptr error);
+  // Logs the failure (naming the frame, when there is one), keeps the first, stops the run.
+  void fail(Stage stage, std::exception_ptr error, std::optional<std::uint64_t> frame_id = {});
   void stage_ended(Stage stage, std::int64_t cpu_ns);
 
   // Stage threads.
@@ -258,6 +263,7 @@ class StagedPipeline {
   std::array<std::atomic<bool>, kEdgeCount> producer_done_{};
 
   std::atomic<bool> stop_{false};
+  std::atomic<bool> finish_requested_{false};
   std::atomic<bool> started_{false};
   std::atomic<bool> source_ended_{false};
   std::atomic<std::int64_t> stop_requested_ns_{0};

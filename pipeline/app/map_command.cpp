@@ -21,6 +21,7 @@
 #include "pipeline/app/global_options.hpp"
 #include "pipeline/app/json_number.hpp"
 #include "pipeline/app/mission_watcher.hpp"
+#include "pipeline/app/output_set.hpp"
 #include "pipeline/app/scoring_segmenter.hpp"
 #include "pipeline/app/stop_signal.hpp"
 #include "pipeline/app/waypoint_flight.hpp"
@@ -105,8 +106,10 @@ pipeline::ReplayOptions replay_options(const MapOptions& opt, bool require_label
     throw UsageError("--pacing must be fast or stamps, got '" + pacing + "'");
   }
   if (opt.rate) {
-    if (!(std::isfinite(*opt.rate) && *opt.rate > 0.0)) {
-      throw UsageError(fmt::format("--rate must be finite and > 0, got {}", *opt.rate));
+    if (!(std::isfinite(*opt.rate) && *opt.rate >= pipeline::kMinReplayRate &&
+          *opt.rate <= pipeline::kMaxReplayRate)) {
+      throw UsageError(fmt::format("--rate must be in [{}, {}], got {}", pipeline::kMinReplayRate,
+                                   pipeline::kMaxReplayRate, *opt.rate));
     }
     if (options.pacing != pipeline::ReplayPacing::kRealTime) {
       throw UsageError("--rate is the replay speed of --pacing stamps; add --pacing stamps");
@@ -146,8 +149,9 @@ std::unique_ptr<pipeline::GeneratorSource> flight_source(const AppConfig& config
   return std::make_unique<pipeline::GeneratorSource>(camera, std::move(generate), size);
 }
 
-// The companion thread of the run: turns a stop signal into StagedPipeline::request_stop
-// (the signal handler may only set a flag, so this thread polls it every 20 ms) and logs
+// The companion thread of the run: turns a stop signal into StagedPipeline::request_finish,
+// and into request_stop when the drain takes longer than stop_timeout (the signal handler may
+// only set a flag, so this thread polls it every 20 ms), and logs
 // progress every 10 s. Works for both modes: the sequential run checks the pipeline's stop
 // flag between frames. Joined by finish() or the destructor.
 class StopWatcher {
@@ -176,8 +180,18 @@ class StopWatcher {
     std::unique_lock lock(mutex_);
     while (!cv_.wait_for(lock, kPoll, [this] { return done_; })) {
       if (stop_.requested()) {
-        spdlog::warn("stop requested: stopping the pipeline and writing the map fused so far");
-        pipeline_.request_stop();
+        // The source stops and the frames it delivered are still fused (nothing is lost), for
+        // at most the pipeline's stop_timeout; then the stages stop where they are.
+        const auto drain = pipeline_.config().stop_timeout();
+        spdlog::warn(
+            "stop requested: fusing the frames read so far (at most {} ms), then "
+            "writing the map",
+            std::chrono::duration_cast<std::chrono::milliseconds>(drain).count());
+        pipeline_.request_finish();
+        if (!cv_.wait_for(lock, drain, [this] { return done_; })) {
+          spdlog::warn("the frames in the pipeline took longer than stop_timeout_ms: stopping it");
+          pipeline_.request_stop();
+        }
         return;
       }
       const auto now = Clock::now();
@@ -279,7 +293,7 @@ void run_map(const GlobalOptions& global, const MapOptions& opt) {
   }
 
   const fs::path out(opt.out_dir);
-  fs::create_directories(out);
+  prepare_output_directory(out);
   const bool threaded = opt.mode == "threaded";
   spdlog::info("fusing {} frames ({} pipeline, {} pacing, {} mode, {} m voxels, {} segmentation)",
                source->size() ? std::to_string(*source->size()) : std::string("?"), opt.mode,
@@ -291,12 +305,7 @@ void run_map(const GlobalOptions& global, const MapOptions& opt) {
       result = threaded ? pipeline.run(*source) : pipeline.run_sequential(*source);
     } catch (...) {
       // A stage failed: keep what was fused before the failure, then report it.
-      try {
-        checkpoint_map(pipeline.map(), out / "map.ot");
-        spdlog::error("the mapping failed; the map so far is in {}", (out / "map.ot").string());
-      } catch (const std::exception& e) {
-        spdlog::error("the mapping failed and its map could not be saved: {}", e.what());
-      }
+      save_map_after_failure(pipeline.map(), out);
       throw;
     }
   }
@@ -332,7 +341,10 @@ void run_map(const GlobalOptions& global, const MapOptions& opt) {
   // Everything below writes atomically (temp file + rename), so an interrupted run never
   // leaves a half-written map. The run has ended: the read lock is uncontended.
   pipeline.map().read([&](const SemanticOcTree& tree) {
-    tree.save(out / "map.ot");
+    {
+      const StopSignal::ExitDeferral whole_map;
+      tree.save(out / "map.ot");
+    }
     const ClassColours colours = class_colours(config.classes);
     export_color_octree(tree, colours, out / "map_color.ot");
     export_ply(tree, colours, out / "map.ply");

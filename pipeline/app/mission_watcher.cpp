@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "semex/core/atomic_file.hpp"
+#include "semex/core/errors.hpp"
 
 namespace semex::app {
 namespace {
@@ -18,7 +19,11 @@ constexpr std::chrono::milliseconds kPoll{20};
 
 void checkpoint_map(const pipeline::SharedMap& map, const std::filesystem::path& file) {
   std::ostringstream bytes;
-  map.read([&](const SemanticOcTree& tree) { tree.write(bytes); });
+  bool serialised = false;
+  map.read([&](const SemanticOcTree& tree) { serialised = tree.write(bytes) && bytes.good(); });
+  // A truncated stream must not replace the last good checkpoint.
+  if (!serialised) throw IoError(file, "the map could not be serialised");
+  const StopSignal::ExitDeferral whole_file;  // a second signal waits for the rename
   write_file_atomically(file, bytes.str());
 }
 
@@ -48,8 +53,18 @@ void MissionWatcher::watch() {
   std::unique_lock lock(mutex_);
   while (!cv_.wait_for(lock, kPoll, [this] { return done_; })) {
     if (stop_.requested()) {
-      spdlog::warn("stop requested: stopping the pipeline and writing what it has");
-      mission_.request_stop();
+      // The camera stops and what it captured is still fused (nothing is lost), for at most
+      // the pipeline's stop_timeout; then the stages stop where they are.
+      const auto drain = mission_.pipeline().config().stop_timeout();
+      spdlog::warn(
+          "stop requested: the camera stops; fusing the frames it captured (at most {} "
+          "ms), then writing the outputs",
+          std::chrono::duration_cast<std::chrono::milliseconds>(drain).count());
+      mission_.request_finish();
+      if (!cv_.wait_for(lock, drain, [this] { return done_; })) {
+        spdlog::warn("the frames in the pipeline took longer than stop_timeout_ms: stopping it");
+        mission_.request_stop();
+      }
       return;
     }
     const auto now = Clock::now();

@@ -1,9 +1,11 @@
 #pragma once
 // The companion thread of a threaded mission in the CLI (`semex run`, `semex profile`): turns
-// a stop signal into ThreadedMission::request_stop (the signal handler itself may only set a
-// flag, so this thread polls it), logs progress every 10 s, and every checkpoint_s saves
-// the map atomically, so a second signal (which exits at once) still leaves the last good
-// map on disk.
+// a stop signal into ThreadedMission::request_finish (the camera stops and the frames it
+// captured are still fused), and into request_stop when that takes longer than the pipeline's
+// stop_timeout (the signal handler itself may only set a flag, so this thread polls it);
+// logs progress every 10 s; and every checkpoint_s saves the map atomically, so a second
+// signal (which exits as soon as no map is being written) still leaves the last good map on
+// disk.
 
 #include <condition_variable>
 #include <filesystem>

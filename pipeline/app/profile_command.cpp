@@ -11,6 +11,7 @@
 
 #include "pipeline/app/app_config.hpp"
 #include "pipeline/app/mission_watcher.hpp"
+#include "pipeline/app/output_set.hpp"
 #include "pipeline/app/stop_signal.hpp"
 #include "pipeline/closed_loop/threaded_mission.hpp"
 #include "profiling/recorder/machine_load.hpp"
@@ -66,8 +67,8 @@ void run_profile(const GlobalOptions& global, const ProfileOptions& opt) {
   if (!(opt.duration_s > 0.0) || opt.duration_s > 24 * 3600.0) {
     throw UsageError("--duration must be in (0, 86400] seconds");
   }
-  if (opt.rate_hz < 0.0 || opt.rate_hz > 1000.0) {
-    throw UsageError("--rate must be in (0, 1000] Hz (0 or absent: camera.rate_hz)");
+  if (!(opt.rate_hz == 0.0 || (opt.rate_hz >= 0.01 && opt.rate_hz <= 1000.0))) {
+    throw UsageError("--rate must be in [0.01, 1000] Hz (0 or absent: camera.rate_hz)");
   }
   if (opt.iterations < 1) throw UsageError("--iterations must be >= 1");
   pipeline::PipelineConfig pc = config.pipeline;
@@ -79,6 +80,7 @@ void run_profile(const GlobalOptions& global, const ProfileOptions& opt) {
   // Map metrics per iteration read the whole map under the reader lock: a cost of the report,
   // not of the runtime, so a profile leaves them out.
   options.measure_each = false;
+  prepare_output_directory(opt.out_dir);
   pipeline::ThreadedMission mission(mission_config(config), pc, opt.seed, options);
   spdlog::info("profiling the threaded closed loop: {:.1f} Hz for {:.0f} s, segmentation {}",
                options.rate_hz, opt.duration_s, config.segmentation.backend);
@@ -88,7 +90,13 @@ void run_profile(const GlobalOptions& global, const ProfileOptions& opt) {
   {
     // No checkpoints: a profile measures the loop, not the disk.
     MissionWatcher watcher(mission, stop, fs::path(opt.out_dir) / "map.ot", 0.0);
-    result = mission.run();
+    try {
+      result = mission.run();
+    } catch (...) {
+      watcher.finish();
+      save_map_after_failure(mission.map(), opt.out_dir);  // what was mapped before it
+      throw;
+    }
   }
   const std::optional<profiling::MachineLoad> machine_load = load.measure();
   if (!machine_load) spdlog::warn("machine load unknown: {}", load.reason().value_or("?"));
@@ -126,11 +134,21 @@ void run_profile(const GlobalOptions& global, const ProfileOptions& opt) {
 
   const fs::path out(opt.out_dir);
   fs::create_directories(out);
-  write_file_atomically(out / "profile.json", profiling::profile_json(in).dump(2) + "\n");
-  write_file_atomically(out / "profile.md", profiling::profile_markdown(in));
-  p.trace().write(out / "trace.json");
-  profiling::write_profile_plots(out, in);
-  mission.map().read([&](const SemanticOcTree& tree) { tree.save(out / "map.ot"); });
+  // The map first; an output that fails costs none of the others (reported at the end).
+  OutputSet outputs(out);
+  outputs.write("map.ot", [&] {
+    const StopSignal::ExitDeferral whole_map;
+    mission.map().read([&](const SemanticOcTree& tree) { tree.save(out / "map.ot"); });
+  });
+  outputs.write("profile.json", [&] {
+    write_file_atomically(out / "profile.json", profiling::profile_json(in).dump(2) + "\n");
+  });
+  outputs.write("profile.md", [&] {
+    write_file_atomically(out / "profile.md", profiling::profile_markdown(in));
+  });
+  outputs.write("trace.json", [&] { p.trace().write(out / "trace.json"); });
+  outputs.write("plots", [&] { profiling::write_profile_plots(out, in); });
+  outputs.finish();
 
   const profiling::RecorderReport& r = in.recorder;
   spdlog::info(

@@ -9,6 +9,7 @@
 
 #include "pipeline/app/app_config.hpp"
 #include "pipeline/app/mission_watcher.hpp"
+#include "pipeline/app/output_set.hpp"
 #include "pipeline/app/run_report.hpp"
 #include "pipeline/app/stop_signal.hpp"
 #include "pipeline/closed_loop/threaded_mission.hpp"
@@ -56,13 +57,11 @@ void log_end(const char* mode, Termination termination, const IterationRecord& l
       out);
 }
 
-void run_sequential(const AppConfig& config, const RunOptions& opt, int iterations) {
-  const auto t0 = Clock::now();
-  ExplorationMission mission(mission_config(config), opt.seed);
-  const StopSignal stop;
-  std::vector<IterationRecord> records;
+// The sequential mission's iterations until its end, the limit or a stop request.
+void fly_sequential(ExplorationMission& mission, const StopSignal& stop,
+                    std::vector<IterationRecord>& records, int iterations, Clock::time_point t0) {
   records.push_back(mission.start());
-  const std::size_t vessel = class_index(config.classes, "vessel");
+  const std::size_t vessel = class_index(mission.config().classes, "vessel");
   const bool tty = isatty(fileno(stdout)) != 0;
   auto progress = [&](const IterationRecord& r) {
     const double wall = seconds_since(t0);
@@ -87,12 +86,35 @@ void run_sequential(const AppConfig& config, const RunOptions& opt, int iteratio
     if (i % (tty ? 10 : 25) == 0) progress(r);
   }
   mission.finish(Termination::kIterations);
+}
+
+void run_sequential(const AppConfig& config, const RunOptions& opt, int iterations) {
+  // First, so a signal during the setup is a clean stop too, not the default kill.
+  const StopSignal stop;
+  const auto t0 = Clock::now();
+  prepare_output_directory(opt.out_dir);
+  ExplorationMission mission(mission_config(config), opt.seed);
+  std::vector<IterationRecord> records;
+  try {
+    fly_sequential(mission, stop, records, iterations, t0);
+  } catch (...) {
+    // Keep what was mapped before the failure.
+    try {
+      const StopSignal::ExitDeferral whole_map;
+      mission.map().save(fs::path(opt.out_dir) / "map.ot");
+      spdlog::error("the mission failed; the map so far is in {}/map.ot", opt.out_dir);
+    } catch (const std::exception& e) {
+      spdlog::error("the mission failed and its map could not be saved: {}", e.what());
+    }
+    throw;
+  }
   RunInfo info;
   info.seed = opt.seed;
   info.wall_s = seconds_since(t0);
   info.mode = "sequential";
   write_run_outputs(outcome_of(mission), records, info, opt.out_dir);
-  log_end("sequential", mission.termination(), records.back(), info.wall_s, vessel, opt.out_dir);
+  log_end("sequential", mission.termination(), records.back(), info.wall_s,
+          class_index(config.classes, "vessel"), opt.out_dir);
 }
 
 void run_threaded(const AppConfig& config, const RunOptions& opt, int iterations) {
@@ -105,6 +127,7 @@ void run_threaded(const AppConfig& config, const RunOptions& opt, int iterations
     if (!pacing) throw UsageError("--pacing must be real_time or fast, got '" + opt.pacing + "'");
     pc.pacing = *pacing;
   }
+  prepare_output_directory(opt.out_dir);
   pipeline::ThreadedMissionOptions options;
   options.iterations = iterations;
   pipeline::ThreadedMission mission(mission_config(config), pc, opt.seed, options);
@@ -117,14 +140,7 @@ void run_threaded(const AppConfig& config, const RunOptions& opt, int iterations
       result = mission.run();
     } catch (...) {
       watcher.finish();
-      // Keep what was mapped before the failure.
-      try {
-        fs::create_directories(opt.out_dir);
-        checkpoint_map(mission.map(), fs::path(opt.out_dir) / "map.ot");
-        spdlog::error("the mission failed; the map so far is in {}/map.ot", opt.out_dir);
-      } catch (const std::exception& e) {
-        spdlog::error("the mission failed and its map could not be saved: {}", e.what());
-      }
+      save_map_after_failure(mission.map(), opt.out_dir);  // what was mapped before it
       throw;
     }
   }

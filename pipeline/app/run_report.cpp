@@ -1,11 +1,14 @@
 #include "pipeline/app/run_report.hpp"
 
 #include <algorithm>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgproc.hpp>
 #include <sstream>
 
 #include "pipeline/app/json_number.hpp"
+#include "pipeline/app/output_set.hpp"
+#include "pipeline/app/stop_signal.hpp"
 #include "semex/core/atomic_file.hpp"
 #include "semex/core/errors.hpp"
 #include "semex/core/number_text.hpp"
@@ -21,8 +24,10 @@ namespace {
 
 namespace fs = std::filesystem;
 
+// NaN (null in the summary) for no samples: a run stopped before its first plan has no
+// planning time, not one of 0 ms.
 double median(std::vector<double> v) {
-  if (v.empty()) return 0.0;
+  if (v.empty()) return std::numeric_limits<double>::quiet_NaN();
   std::sort(v.begin(), v.end());
   const std::size_t n = v.size();
   return n % 2 == 1 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
@@ -97,29 +102,13 @@ MissionOutcome outcome_of(const ExplorationMission& mission) {
           mission.frames_fused(), mission.rejected(), mission.stuck_events()};
 }
 
-void write_run_outputs(const MissionOutcome& mission, const std::vector<IterationRecord>& records,
-                       const RunInfo& info, const fs::path& out) {
-  fs::create_directories(out);
+namespace {
+
+// coverage.png and entropy.png.
+void write_plots(const MissionOutcome& mission, const std::vector<IterationRecord>& records,
+                 const ClassColours& colours, const fs::path& out) {
   const MissionConfig& c = mission.config;
   const ClassSet& classes = c.classes;
-
-  std::string csv = metrics_csv_header(classes) + "\n";
-  for (const IterationRecord& r : records) csv += metrics_csv_row(r) + "\n";
-  write_file_atomically(out / "metrics.csv", csv);
-
-  std::string traj =
-      "# semex run: vehicle body pose T_W_B at every camera frame\n"
-      "# timestamp tx ty tz qx qy qz qw\n";
-  for (const StampedPose& p : mission.trajectory) traj += format_pose_line(p.stamp, p.T_W_B) + "\n";
-  write_file_atomically(out / "trajectory.txt", traj);
-
-  mission.map.save(out / "map.ot");
-  const ClassColours colours = class_colours(classes);
-  export_color_octree(mission.map, colours, out / "map_color.ot");
-  export_ply(mission.map, colours, out / "map.ply");
-  write_png_atomically(out / "map.png", map_picture(mission));
-
-  // Plots.
   const std::vector<double> it =
       column(records, [](const IterationRecord& r) { return static_cast<double>(r.iteration); });
   std::vector<PlotSeries> coverage;
@@ -170,8 +159,12 @@ void write_run_outputs(const MissionOutcome& mission, const std::vector<Iteratio
                     {},
                     plot_palette(2)}},
                   ent_opt);
+}
 
-  // Summary.
+void write_summary(const MissionOutcome& mission, const std::vector<IterationRecord>& records,
+                   const RunInfo& info, const fs::path& out) {
+  const MissionConfig& c = mission.config;
+  const ClassSet& classes = c.classes;
   const IterationRecord& last = records.back();
   nlohmann::json s;
   s["iterations"] = last.iteration;
@@ -201,9 +194,9 @@ void write_run_outputs(const MissionOutcome& mission, const std::vector<Iteratio
       mapping_per_frame.push_back(r.mapping_ms / static_cast<double>(r.frames));
     }
   }
-  s["planning_ms_median"] = median(planning);
-  s["mapping_ms_median"] = median(mapping);
-  s["mapping_ms_per_frame_median"] = median(mapping_per_frame);
+  s["planning_ms_median"] = number_or_null(median(planning));
+  s["mapping_ms_median"] = number_or_null(median(mapping));
+  s["mapping_ms_per_frame_median"] = number_or_null(median(mapping_per_frame));
   s["frames_fused"] = mission.frames_fused;
   s["rejected"] = mission.rejected;
   s["stuck_events"] = mission.stuck_events;
@@ -215,6 +208,42 @@ void write_run_outputs(const MissionOutcome& mission, const std::vector<Iteratio
   s["wall_s"] = info.wall_s;
   if (!info.pipeline.empty()) s["pipeline"] = info.pipeline;
   write_file_atomically(out / "summary.json", s.dump(2) + "\n");
+}
+
+}  // namespace
+
+void write_run_outputs(const MissionOutcome& mission, const std::vector<IterationRecord>& records,
+                       const RunInfo& info, const fs::path& out) {
+  fs::create_directories(out);
+  const ClassColours colours = class_colours(mission.config.classes);
+  // The map first (what a flight exists for; a second signal waits for its rename), then the
+  // summary; an output that fails is reported at the end and costs none of the others.
+  OutputSet outputs(out);
+  outputs.write("map.ot", [&] {
+    const StopSignal::ExitDeferral whole_map;
+    mission.map.save(out / "map.ot");
+  });
+  outputs.write("summary.json", [&] { write_summary(mission, records, info, out); });
+  outputs.write("metrics.csv", [&] {
+    std::string csv = metrics_csv_header(mission.config.classes) + "\n";
+    for (const IterationRecord& r : records) csv += metrics_csv_row(r) + "\n";
+    write_file_atomically(out / "metrics.csv", csv);
+  });
+  outputs.write("trajectory.txt", [&] {
+    std::string traj =
+        "# semex run: vehicle body pose T_W_B at every camera frame\n"
+        "# timestamp tx ty tz qx qy qz qw\n";
+    for (const StampedPose& p : mission.trajectory) {
+      traj += format_pose_line(p.stamp, p.T_W_B) + "\n";
+    }
+    write_file_atomically(out / "trajectory.txt", traj);
+  });
+  outputs.write("map_color.ot",
+                [&] { export_color_octree(mission.map, colours, out / "map_color.ot"); });
+  outputs.write("map.ply", [&] { export_ply(mission.map, colours, out / "map.ply"); });
+  outputs.write("map.png", [&] { write_png_atomically(out / "map.png", map_picture(mission)); });
+  outputs.write("coverage.png, entropy.png", [&] { write_plots(mission, records, colours, out); });
+  outputs.finish();
 }
 
 }  // namespace semex::app

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "pipeline/app/app_config.hpp"
+#include "pipeline/app/output_set.hpp"
 #include "pipeline/app/stop_signal.hpp"
 #include "pipeline/closed_loop/threaded_mission.hpp"
 #include "pipeline/faults/bad_probs_segmenter.hpp"
@@ -249,6 +250,12 @@ void run_stress(const GlobalOptions& global, const StressOptions& opt) {
   const pipeline::FaultPlan& plan = *plan_storage;
 
   const double rate_hz = config.camera.rate_hz * opt.rate_multiplier;
+  if (rate_hz < 0.01) {
+    throw UsageError(
+        fmt::format("--rate-multiplier {} gives {} Hz: the capture rate must be at "
+                    "least 0.01 Hz",
+                    opt.rate_multiplier, rate_hz));
+  }
   if (plan.enabled(FaultKind::kPoseJump) &&
       stress.faults.pose_jump_m * rate_hz <= config.pipeline.capture_checks.max_speed_mps) {
     spdlog::warn("pose_jump: {} m at {} Hz is within the validator's speed bound",
@@ -293,6 +300,7 @@ void run_stress(const GlobalOptions& global, const StressOptions& opt) {
   options.measure_each = false;
   pipeline::PipelineConfig pc = config.pipeline;
   pc.pacing = pipeline::CapturePacing::kRealTime;
+  prepare_output_directory(opt.out_dir);
   pipeline::ThreadedMission mission(mission_config(config), pc, opt.seed, std::move(options));
   pipeline::StagedPipeline& pipe = mission.pipeline();
   monitor = std::make_unique<pipeline::StressMonitor>(stress.bounds, RecorderQueueProbe(pipe));
@@ -319,6 +327,7 @@ void run_stress(const GlobalOptions& global, const StressOptions& opt) {
     } catch (...) {
       stopper.finish();
       monitor->stop();
+      save_map_after_failure(mission.map(), opt.out_dir);  // what was mapped before it
       throw;
     }
     returned = Clock::now();
@@ -337,6 +346,7 @@ void run_stress(const GlobalOptions& global, const StressOptions& opt) {
   std::size_t nodes = 0;
   std::vector<pipeline::Invariant> invariants = monitor->invariants();
   pipe.map().read([&](const SemanticOcTree& tree) {
+    const StopSignal::ExitDeferral whole_map;
     tree.save(map_file);  // atomic: a temporary beside it, renamed
     nodes = tree.size();
     invariants.push_back(pipeline::check_map_file(map_file, tree));

@@ -107,6 +107,10 @@ void ThreadedMission::request_stop() {
   finished_cv_.notify_all();
 }
 
+void ThreadedMission::request_finish() {
+  flight_->end();  // the camera's next frame is none: the stages finish what they hold
+}
+
 void ThreadedMission::planning_thread() {
   try {
     planning_->run();

@@ -6,7 +6,8 @@
 // the fusion stage's MapUpdate notices on the fusion_to_planning edge, reading the map under
 // the reader lock). The mission ends when the planner is done or stuck, after the iteration
 // limit or the time limit (the camera stops and the pipeline drains: nothing is in flight),
-// or on request_stop (a signal: frames still queued are counted in flight).
+// on request_finish (a signal: the same drain), or on request_stop (frames still queued are
+// counted in flight).
 //
 // Not deterministic: what the planner sees depends on thread timing. The sequential
 // ExplorationMission is the deterministic reference; with fast pacing the planner waits for
@@ -71,6 +72,10 @@ class ThreadedMission {
   [[nodiscard]] ThreadedMissionResult run();
   // Any thread, not a signal handler: stop at once (within the pipeline's stop_timeout).
   void request_stop();
+  // Any thread, not a signal handler: the camera stops, and the frames it has captured are
+  // still segmented and fused (the pipeline drains, as at the time limit); the mission ends
+  // stopped. A request_stop after it ends the drain at once.
+  void request_finish();
 
   // After run(): the iteration records (0: the initial turn), the flown trajectory, the map.
   [[nodiscard]] const std::vector<IterationRecord>& records() const { return planning_->records(); }

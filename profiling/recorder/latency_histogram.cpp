@@ -86,15 +86,19 @@ LatencySummary LatencyHistogram::summary() const {
 }
 
 void to_json(nlohmann::json& j, const LatencySummary& s) {
+  // No samples, no latency: null, not a latency of 0 ms.
+  const auto value = [&](double ns) {
+    return s.count == 0 ? nlohmann::json(nullptr) : nlohmann::json(ms(ns));
+  };
   j = nlohmann::json{{"count", s.count},
                      {"kept", s.kept},
                      {"sampled", s.sampled},
-                     {"min_ms", ms(static_cast<double>(s.min_ns))},
-                     {"mean_ms", ms(s.mean_ns)},
-                     {"p50_ms", ms(s.p50_ns)},
-                     {"p95_ms", ms(s.p95_ns)},
-                     {"p99_ms", ms(s.p99_ns)},
-                     {"max_ms", ms(static_cast<double>(s.max_ns))}};
+                     {"min_ms", value(static_cast<double>(s.min_ns))},
+                     {"mean_ms", value(s.mean_ns)},
+                     {"p50_ms", value(s.p50_ns)},
+                     {"p95_ms", value(s.p95_ns)},
+                     {"p99_ms", value(s.p99_ns)},
+                     {"max_ms", value(static_cast<double>(s.max_ns))}};
 }
 
 }  // namespace semex::profiling

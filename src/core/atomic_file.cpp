@@ -1,8 +1,11 @@
 #include "semex/core/atomic_file.hpp"
 
+#include <fcntl.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <chrono>
+#include <cstring>
 #include <fstream>
 #include <random>
 #include <thread>
@@ -22,6 +25,16 @@ std::filesystem::path temporary_for(const std::filesystem::path& file) {
                                "-" + std::to_string(tag) + file.extension().string());
 }
 
+// Forces `path`'s data (a file) or entries (a directory) to the disk: without it a power cut
+// soon after the rename can leave the new name on an empty file. Returns 0 or an errno.
+int sync_to_disk(const std::filesystem::path& path, bool directory) {
+  const int fd = ::open(path.c_str(), (directory ? O_DIRECTORY : 0) | O_RDONLY | O_CLOEXEC);
+  if (fd < 0) return errno;
+  const int failed = ::fsync(fd) == 0 ? 0 : errno;
+  ::close(fd);
+  return failed;
+}
+
 }  // namespace
 
 void replace_file_atomically(const std::filesystem::path& file,
@@ -34,12 +47,22 @@ void replace_file_atomically(const std::filesystem::path& file,
     std::filesystem::remove(tmp, ec);
     throw;
   }
+  if (const int failed = sync_to_disk(tmp, /*directory=*/false); failed != 0) {
+    std::filesystem::remove(tmp, ec);
+    throw IoError(file,
+                  std::string("cannot flush the temporary file to disk: ") + std::strerror(failed));
+  }
   std::filesystem::rename(tmp, file, ec);
   if (ec) {
     std::error_code ignored;
     std::filesystem::remove(tmp, ignored);
     throw IoError(file, "cannot rename the temporary file into place: " + ec.message());
   }
+  // The rename is done and readers see the new file; a directory that cannot be synced (some
+  // file systems refuse) leaves it as durable as the file system makes renames, so it is
+  // not an error.
+  const auto dir = file.parent_path().empty() ? std::filesystem::path(".") : file.parent_path();
+  (void)sync_to_disk(dir, /*directory=*/true);
 }
 
 void write_file_atomically(const std::filesystem::path& file, std::string_view bytes) {
@@ -47,7 +70,7 @@ void write_file_atomically(const std::filesystem::path& file, std::string_view b
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
     if (!out) throw IoError(file, "cannot open for writing");
     out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-    out.flush();
+    out.close();  // its errors (a deferred write) count: the destructor would swallow them
     if (!out) throw IoError(file, "write failed (disk full?)");
   });
 }

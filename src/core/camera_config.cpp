@@ -22,7 +22,9 @@ void CameraConfig::validate() const {
   // 1 km: past any RGB-D sensor, and a ray cast that long through the map is a typo's cost.
   check_field(std::isfinite(max_range) && max_range > min_range && max_range <= 1000.0, "max_range",
               "must be greater than min_range and at most 1000 m");
-  check_field(rate_hz > 0.0 && rate_hz <= 1000.0, "rate_hz", "must be in (0, 1000]");
+  // 0.01 Hz (a frame every 100 s) at the least: a period far longer overflowed the camera's
+  // nanosecond clock and it ran flat out.
+  check_field(rate_hz >= 0.01 && rate_hz <= 1000.0, "rate_hz", "must be in [0.01, 1000] Hz");
   check_field(depth_noise_lambda_a >= 0.0 && depth_noise_lambda_a < 1.0, "depth_noise_lambda_a",
               "must be in [0, 1)");
   check_field(mount_translation.allFinite(), "mount.translation", "must be finite");

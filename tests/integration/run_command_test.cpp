@@ -174,6 +174,33 @@ TEST_F(RunCommand, ThreadedFastPacingFliesTheSequentialTrajectory) {
   EXPECT_EQ(read(t / "trajectory.txt"), read(q / "trajectory.txt"));
 }
 
+TEST_F(RunCommand, AnOutputThatCannotBeWrittenCostsNeitherTheMapNorTheOthers) {
+  for (const char* mode : {"threaded", "sequential"}) {
+    SCOPED_TRACE(mode);
+    const fs::path out = dir_ / mode;
+    // A directory where metrics.csv should go: its rename fails.
+    fs::create_directories(out / "metrics.csv" / "in_the_way");
+    EXPECT_EQ(run(kSmall + "run --mode " + mode + " --iterations 1 --checkpoint-s 0 --out " +
+                  out.string()),
+              1)
+        << log();
+    EXPECT_NE(log().find("metrics.csv"), std::string::npos) << log();
+    EXPECT_NO_THROW((void)SemanticOcTree::load(out / "map.ot", 5));
+    for (const char* name : {"summary.json", "trajectory.txt", "map_color.ot", "map.ply", "map.png",
+                             "coverage.png", "entropy.png"}) {
+      EXPECT_TRUE(fs::exists(out / name)) << name;
+    }
+  }
+}
+
+TEST_F(RunCommand, AnUnwritableOutputDirectoryFailsBeforeTheFlight) {
+  const fs::path file = dir_ / "a_file";
+  std::ofstream(file) << "x";
+  EXPECT_EQ(run(kSmall + "run --iterations 50 --out " + (file / "out").string()), 1) << log();
+  EXPECT_NE(log().find((file / "out").string()), std::string::npos) << log();
+  EXPECT_EQ(log().find("threaded pipeline"), std::string::npos) << "it flew first: " << log();
+}
+
 TEST_F(RunCommand, BadModeOrPacingIsAUsageErrorNamingTheOption) {
   EXPECT_EQ(run(kSmall + "run --mode bogus --iterations 1 --out " + dir_.string()), 2);
   EXPECT_NE(log().find("--mode"), std::string::npos) << log();

@@ -16,6 +16,7 @@
 #include <cmath>
 #include <condition_variable>
 #include <cstdint>
+#include <functional>
 #include <iostream>
 #include <memory>
 #include <mutex>
@@ -236,17 +237,26 @@ TEST(ThreadedMissionTest, BeforePlanHookRunsAtEachPlanInsideItsServiceTime) {
   EXPECT_GT(completed_at_call[1], completed_at_call[0]);
 }
 
-// -- (c) a stop from another thread -------------------------------------------------------------
+// -- (c) a stop or a finish from another thread ------------------------------------------------
 
-TEST(ThreadedMissionTest, RequestStopFromAnotherThreadEndsPromptlyAndCountsInFlight) {
-  constexpr std::uint64_t kStopAt = 20;    // fusion holds this frame until the stop
-  constexpr std::uint64_t kQueuedTo = 26;  // frames captured beyond it before the stop
+// A fast-paced mission whose fusion holds frame `hold_at` until frames up to `queued_to` are
+// captured (the initial turn has ~80 at 10 Hz), then `act` runs on another thread, and the
+// held frame goes on once it has returned: none of the queued frames is fused before it.
+struct ActedMission {
+  std::unique_ptr<ThreadedMission> mission;
+  ThreadedMissionResult result;
+  std::uint64_t captured_when_acted = 0;  // 0: `act` never ran
+  Clock::time_point acted{};
+  Clock::time_point returned{};
+};
+
+ActedMission run_acting_while_fusion_holds(std::uint64_t hold_at, std::uint64_t queued_to,
+                                           const std::function<void(ThreadedMission&)>& act) {
   std::mutex m;
   std::condition_variable cv;
   std::uint64_t captured_id = 0;
-  bool stop_wanted = false;
-  bool stop_done = false;
-
+  bool act_wanted = false;
+  bool act_done = false;
   PipelineHooks hooks;
   hooks.after_stage[static_cast<int>(Stage::kCapture)] = [&](std::uint64_t id, FrameOutcome) {
     {
@@ -256,40 +266,46 @@ TEST(ThreadedMissionTest, RequestStopFromAnotherThreadEndsPromptlyAndCountsInFli
     cv.notify_all();
   };
   hooks.after_stage[static_cast<int>(Stage::kFusion)] = [&](std::uint64_t id, FrameOutcome) {
-    if (id != kStopAt) return;
+    if (id != hold_at) return;
     std::unique_lock lock(m);
-    // Frames are queued behind this one (the initial turn has ~80 at 10 Hz)...
-    cv.wait_for(lock, std::chrono::seconds(10), [&] { return captured_id >= kQueuedTo; });
-    stop_wanted = true;
+    cv.wait_for(lock, std::chrono::seconds(10), [&] { return captured_id >= queued_to; });
+    act_wanted = true;
     cv.notify_all();
-    // ...and none of them is fused before the stop.
-    cv.wait_for(lock, std::chrono::seconds(10), [&] { return stop_done; });
+    cv.wait_for(lock, std::chrono::seconds(10), [&] { return act_done; });
   };
-
   PipelineConfig pc;
   pc.pacing = CapturePacing::kFast;
   ThreadedMissionOptions options;
   options.iterations = 300;
   options.hooks = hooks;
-  ThreadedMission mission(small_mission(), pc, 4, options);
-
-  Clock::time_point requested{};
-  std::thread stopper([&] {
+  ActedMission out;
+  out.mission = std::make_unique<ThreadedMission>(small_mission(), pc, 4, options);
+  std::thread actor([&] {
     std::unique_lock lock(m);
-    if (!cv.wait_for(lock, std::chrono::seconds(30), [&] { return stop_wanted; })) return;
+    if (!cv.wait_for(lock, std::chrono::seconds(30), [&] { return act_wanted; })) return;
+    out.captured_when_acted = captured_id;
     lock.unlock();
-    requested = Clock::now();
-    mission.request_stop();
+    out.acted = Clock::now();
+    act(*out.mission);
     lock.lock();
-    stop_done = true;
+    act_done = true;
     cv.notify_all();
   });
-  const ThreadedMissionResult result = mission.run();
-  const Clock::time_point returned = Clock::now();
-  stopper.join();
+  out.result = out.mission->run();
+  out.returned = Clock::now();
+  actor.join();
+  return out;
+}
 
-  ASSERT_NE(requested, Clock::time_point{}) << "the stop was never requested";
-  EXPECT_LT(std::chrono::duration<double>(returned - requested).count(), 1.0);
+TEST(ThreadedMissionTest, RequestStopFromAnotherThreadEndsPromptlyAndCountsInFlight) {
+  constexpr std::uint64_t kStopAt = 20;    // fusion holds this frame until the stop
+  constexpr std::uint64_t kQueuedTo = 26;  // frames captured beyond it before the stop
+  const ActedMission run = run_acting_while_fusion_holds(
+      kStopAt, kQueuedTo, [](ThreadedMission& mission) { mission.request_stop(); });
+  const ThreadedMissionResult& result = run.result;
+
+  ASSERT_GE(run.captured_when_acted, kQueuedTo) << "the stop was never requested";
+  EXPECT_LT(std::chrono::duration<double>(run.returned - run.acted).count(), 1.0);
   EXPECT_EQ(result.termination, Termination::kStopped);
   EXPECT_TRUE(result.pipeline.stopped);
   EXPECT_FALSE(result.pipeline.stop_timed_out);
@@ -300,11 +316,29 @@ TEST(ThreadedMissionTest, RequestStopFromAnotherThreadEndsPromptlyAndCountsInFli
   EXPECT_EQ(c.in_flight_at_stop, c.captured - c.completed - c.dropped_total() - c.rejected_total());
   EXPECT_GE(c.in_flight_at_stop, kQueuedTo - kStopAt);
   // The mission was still in its initial turn: one open record, measured at the end.
-  ASSERT_FALSE(mission.records().empty());
-  EXPECT_EQ(mission.records().front().action, "turn");
+  const std::vector<IterationRecord>& records = run.mission->records();
+  ASSERT_FALSE(records.empty());
+  EXPECT_EQ(records.front().action, "turn");
   // Frames 0..20 were fused; the planner may have stopped before taking the last notices.
-  EXPECT_GT(mission.records().front().frames, 0u);
-  EXPECT_LE(mission.records().front().frames, kStopAt + 1);
+  EXPECT_GT(records.front().frames, 0u);
+  EXPECT_LE(records.front().frames, kStopAt + 1);
+}
+
+TEST(ThreadedMissionTest, RequestFinishFusesEveryFrameCapturedBeforeIt) {
+  // As above, but a signal's request: the camera stops and the frames queued behind frame 20
+  // are still fused, none counted in flight.
+  const ActedMission run = run_acting_while_fusion_holds(
+      20, 26, [](ThreadedMission& mission) { mission.request_finish(); });
+  const ThreadedMissionResult& result = run.result;
+
+  ASSERT_GE(run.captured_when_acted, 26u) << "the finish was never requested";
+  EXPECT_EQ(result.termination, Termination::kStopped);
+  EXPECT_FALSE(result.pipeline.stop_timed_out);
+  expect_balanced(result);
+  const FrameCounts& c = result.pipeline.counts;
+  EXPECT_EQ(c.in_flight_at_stop, 0u);
+  EXPECT_EQ(c.completed, c.captured - c.dropped_total() - c.rejected_total());
+  EXPECT_GT(c.completed, run.captured_when_acted);  // ids from 0: 0..captured_when_acted
 }
 
 // -- (d) a lossy fusion_to_planning edge --------------------------------------------------------

@@ -11,8 +11,10 @@ namespace semex {
 
 // Calls write(tmp) to produce the content at a temporary path unique to this call (beside
 // `file`, keeping its extension so encoders that look at it still work), then renames it
-// over `file`. If write throws or the rename fails, the temporary is removed and `file` is
-// untouched; a rename failure throws IoError naming `file`.
+// over `file`. The temporary's data is synced to the disk before the rename and the directory
+// after it, so a power cut leaves the old file or the whole new one. If write throws, the
+// sync or the rename fails, the temporary is removed and `file` is untouched; a sync or
+// rename failure throws IoError naming `file`.
 void replace_file_atomically(const std::filesystem::path& file,
                              const std::function<void(const std::filesystem::path& tmp)>& write);
 

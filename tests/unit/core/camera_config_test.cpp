@@ -158,6 +158,9 @@ TEST(CameraConfigTest, EveryOutOfRangeValueNamesItsKeyPath) {
       {"camera: {min_range: -0.1}", "camera.min_range"},
       {"camera: {min_range: 2.0, max_range: 2.0}", "camera.max_range"},
       {"camera: {rate_hz: 0}", "camera.rate_hz"},
+      // A period past the camera clock's nanoseconds (it overflowed and ran flat out).
+      {"camera: {rate_hz: 1.0e-12}", "camera.rate_hz"},
+      {"camera: {rate_hz: 0.001}", "camera.rate_hz"},
       {"camera: {rate_hz: 1001}", "camera.rate_hz"},
       {"camera: {depth_noise_lambda_a: -0.001}", "camera.depth_noise_lambda_a"},
       {"camera: {depth_noise_lambda_a: 1.0}", "camera.depth_noise_lambda_a"},

@@ -84,8 +84,13 @@ TEST(ReplaySourceTest, BadRateIsRejected) {
   const test::TempDir tmp;
   write_sequence(tmp.path() / "seq", 2);
   ReplayOptions options;
-  options.rate = 0.0;
-  EXPECT_THROW(ReplaySource(tmp.path() / "seq", options), InvalidField);
+  for (const double rate : {0.0, 1e-12, -1.0, 1001.0}) {
+    options.rate = rate;
+    // 1e-12: each frame's due time in nanoseconds overflowed, and the replay ran flat out.
+    EXPECT_THROW(ReplaySource(tmp.path() / "seq", options), InvalidField) << rate;
+  }
+  options.rate = kMinReplayRate;
+  EXPECT_NO_THROW(ReplaySource(tmp.path() / "seq", options));
 }
 
 TEST(ReplaySourceTest, RealTimePacingIsNeverEarly) {
@@ -107,7 +112,7 @@ TEST(ReplaySourceTest, StopEndsAPacedWait) {
   write_sequence(tmp.path() / "seq", 3);
   ReplayOptions options;
   options.pacing = ReplayPacing::kRealTime;
-  options.rate = 1e-4;  // frame 1 would be due after 1000 s
+  options.rate = 0.001;  // frame 1 would be due after 100 s
   ReplaySource source(tmp.path() / "seq", options);
   ASSERT_NE(source.next(), nullptr);  // frame 0 is due at once
   // Whether the stop lands before or during the wait, next() returns nullptr.

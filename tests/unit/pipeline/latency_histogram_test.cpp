@@ -72,6 +72,15 @@ TEST(LatencyHistogramTest, EmptySummaryIsZero) {
   EXPECT_DOUBLE_EQ(h.percentile(0.5), 0.0);
 }
 
+TEST(LatencyHistogramTest, EmptySummaryIsNullInJson) {
+  // No samples is no latency, not one of 0 ms (summary.json, stress.json).
+  const nlohmann::json j = LatencyHistogram().summary();
+  EXPECT_EQ(j.at("count").get<std::uint64_t>(), 0u);
+  for (const char* key : {"min_ms", "mean_ms", "p50_ms", "p95_ms", "p99_ms", "max_ms"}) {
+    EXPECT_TRUE(j.at(key).is_null()) << key;
+  }
+}
+
 TEST(LatencyHistogramTest, PastTheCapKeepsAUniformSampleAndExactExtremes) {
   LatencyHistogram h(4);
   for (std::int64_t v = 1; v <= 1000; ++v) h.add(v);

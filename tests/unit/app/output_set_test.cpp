@@ -1,0 +1,90 @@
+// OutputSet writes every output it can and reports the ones it could not; the output
+// directory is checked before a mission, and the temporaries of killed writers are swept.
+
+#include "pipeline/app/output_set.hpp"
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <stdexcept>
+#include <string>
+
+#include "semex/core/errors.hpp"
+#include "support/temp_dir.hpp"
+
+namespace semex::app {
+namespace {
+
+namespace fs = std::filesystem;
+
+TEST(OutputSet, AFailedOutputCostsNoneOfTheOthersAndIsReportedAtTheEnd) {
+  const test::TempDir tmp;
+  OutputSet outputs(tmp.path());
+  int later = 0;
+  outputs.write("map.ot", [] {});
+  outputs.write("metrics.csv", [] { throw IoError("metrics.csv", "disk full"); });
+  outputs.write("map.ply", [&] { ++later; });
+  outputs.write("plots", [] { throw std::runtime_error("no font"); });
+  EXPECT_EQ(later, 1);
+  EXPECT_EQ(outputs.written(), (std::vector<std::string>{"map.ot", "map.ply"}));
+  ASSERT_EQ(outputs.failures().size(), 2u);
+  try {
+    outputs.finish();
+    FAIL() << "finish() did not throw";
+  } catch (const IoError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find(tmp.path().string()), std::string::npos) << what;
+    EXPECT_NE(what.find("2 of 4"), std::string::npos) << what;
+    EXPECT_NE(what.find("metrics.csv"), std::string::npos) << what;
+    EXPECT_NE(what.find("disk full"), std::string::npos) << what;
+    EXPECT_NE(what.find("no font"), std::string::npos) << what;
+  }
+}
+
+TEST(OutputSet, FinishIsQuietWhenEverythingWasWritten) {
+  const test::TempDir tmp;
+  OutputSet outputs(tmp.path());
+  outputs.write("a", [] {});
+  EXPECT_NO_THROW(outputs.finish());
+}
+
+TEST(PrepareOutputDirectory, CreatesItAndLeavesNoFileBehind) {
+  const test::TempDir tmp;
+  const fs::path dir = tmp.path() / "a" / "b";
+  prepare_output_directory(dir);
+  EXPECT_TRUE(fs::is_directory(dir));
+  EXPECT_TRUE(fs::is_empty(dir));
+}
+
+TEST(PrepareOutputDirectory, AFileInTheWayIsAnErrorNamingThePath) {
+  const test::TempDir tmp;
+  const fs::path file = tmp.write("taken", "x");
+  for (const fs::path& dir : {file, file / "below"}) {
+    try {
+      prepare_output_directory(dir);
+      FAIL() << "no error for " << dir;
+    } catch (const IoError& e) {
+      EXPECT_NE(std::string(e.what()).find(dir.string()), std::string::npos) << e.what();
+    }
+  }
+}
+
+TEST(PrepareOutputDirectory, RemovesTheTemporariesOfWritersThatAreGoneAndKeepsTheRest) {
+  const test::TempDir tmp;
+  // A pid past the kernel's pid_max (at most 2^22): no process has it.
+  const std::string gone = ".map.tmp4194305-1234.ot";
+  const std::string live = ".map.tmp" + std::to_string(::getpid()) + "-99.ot";
+  tmp.write(gone, "half a map");
+  tmp.write(live, "being written");
+  tmp.write("map.ot", "the map");
+  tmp.write(".hidden", "not ours");
+  prepare_output_directory(tmp.path());
+  EXPECT_FALSE(fs::exists(tmp.path() / gone));
+  EXPECT_TRUE(fs::exists(tmp.path() / live));
+  EXPECT_TRUE(fs::exists(tmp.path() / "map.ot"));
+  EXPECT_TRUE(fs::exists(tmp.path() / ".hidden"));
+}
+
+}  // namespace
+}  // namespace semex::app
