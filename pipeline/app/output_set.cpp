@@ -4,7 +4,7 @@
 #include <spdlog/spdlog.h>
 
 #include <cerrno>
-#include <regex>
+#include <string>
 
 #include "pipeline/app/mission_watcher.hpp"
 #include "semex/core/atomic_file.hpp"
@@ -15,12 +15,31 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// The temporaries of semex/core/atomic_file.cpp: ".<stem>.tmp<pid>-<tag><ext>".
+// Digits at `at` in `name` (at least one, at most `most`); their end, or npos.
+std::size_t digits_end(const std::string& name, std::size_t at, std::size_t most) {
+  std::size_t end = at;
+  while (end < name.size() && end - at < most && name[end] >= '0' && name[end] <= '9') ++end;
+  const bool more = end < name.size() && name[end] >= '0' && name[end] <= '9';
+  return end == at || more ? std::string::npos : end;
+}
+
+// The temporaries of semex/core/atomic_file.cpp: ".<stem>.tmp<pid>-<tag><ext>" (ext: empty or
+// a dot and no further dot), of a process that no longer runs.
 bool is_orphaned_temporary(const std::string& name) {
-  static const std::regex kTemporary(R"(^\..+\.tmp([0-9]{1,10})-[0-9]+(\.[^.]*)?$)");
-  std::smatch m;
-  if (!std::regex_match(name, m, kTemporary)) return false;
-  const long long pid = std::stoll(m[1].str());
+  if (name.size() < 2 || name[0] != '.') return false;
+  const std::size_t tmp = name.rfind(".tmp");
+  if (tmp == std::string::npos || tmp == 0) return false;
+  const std::size_t pid_end = digits_end(name, tmp + 4, 10);
+  if (pid_end == std::string::npos || pid_end >= name.size() || name[pid_end] != '-') {
+    return false;
+  }
+  const std::size_t tag_end = digits_end(name, pid_end + 1, 20);
+  if (tag_end == std::string::npos) return false;
+  if (tag_end < name.size() &&
+      (name[tag_end] != '.' || name.find('.', tag_end + 1) != std::string::npos)) {
+    return false;
+  }
+  const long long pid = std::stoll(name.substr(tmp + 4, pid_end - tmp - 4));
   if (pid <= 0 || pid > 0x7fffffff) return false;
   // No such process: its writer is gone. EPERM means it runs (under another user).
   return ::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH;

@@ -79,11 +79,22 @@ TEST(PrepareOutputDirectory, RemovesTheTemporariesOfWritersThatAreGoneAndKeepsTh
   tmp.write(live, "being written");
   tmp.write("map.ot", "the map");
   tmp.write(".hidden", "not ours");
+  tmp.write(".map.tmp4194305-12x.ot", "not a temporary's name");
+  tmp.write(".map.tmp4194305-12.o.t", "nor this");
+  tmp.write(".tmp4194305-12.ot", "nor this: no stem");
   prepare_output_directory(tmp.path());
   EXPECT_FALSE(fs::exists(tmp.path() / gone));
   EXPECT_TRUE(fs::exists(tmp.path() / live));
   EXPECT_TRUE(fs::exists(tmp.path() / "map.ot"));
   EXPECT_TRUE(fs::exists(tmp.path() / ".hidden"));
+  for (const char* kept :
+       {".map.tmp4194305-12x.ot", ".map.tmp4194305-12.o.t", ".tmp4194305-12.ot"}) {
+    EXPECT_TRUE(fs::exists(tmp.path() / kept)) << kept;
+  }
+  // One without an extension, as atomic_file writes for such a file.
+  tmp.write(".notes.tmp4194305-7", "half");
+  prepare_output_directory(tmp.path());
+  EXPECT_FALSE(fs::exists(tmp.path() / ".notes.tmp4194305-7"));
 }
 
 }  // namespace
