@@ -177,7 +177,10 @@ void StagedPipeline::request_stop() {
 void StagedPipeline::request_finish() {
   const std::lock_guard lock(done_mutex_);
   if (source_ == nullptr) return;
-  finish_requested_.store(true, std::memory_order_release);
+  // Its own stamp, not stop_requested_ns_: a request_stop after it still gets its whole
+  // stop_timeout; the stop latency counts from the earlier of the two.
+  std::int64_t none = 0;
+  (void)finish_requested_ns_.compare_exchange_strong(none, steady_now_ns());
   source_->request_stop();  // its next() is none: each stage ends once its queue is empty
 }
 
@@ -598,12 +601,15 @@ PipelineResult StagedPipeline::finish_run(bool threaded, FrameSource& source,
   result.check = check_counts(result.counts);
   result.unreadable = source.unreadable();
   result.relocalisations = validator_ ? validator_->relocalisations() : 0;
-  result.stopped = stop_requested() || finish_requested_.load(std::memory_order_acquire);
+  const std::int64_t finish_ns = finish_requested_ns_.load();
+  result.stopped = stop_requested() || finish_ns != 0;
   result.wall = std::chrono::steady_clock::now() - started;
   if (result.stopped) {
     const std::lock_guard lock(done_mutex_);
-    const std::int64_t asked = stop_requested_ns_.load();
-    if (last_stage_ended_ns_ > asked) {
+    const std::int64_t stop_ns = stop_requested_ns_.load();
+    const std::int64_t asked =
+        stop_ns == 0 ? finish_ns : (finish_ns == 0 ? stop_ns : std::min(stop_ns, finish_ns));
+    if (asked > 0 && last_stage_ended_ns_ > asked) {
       result.stop_latency = std::chrono::nanoseconds(last_stage_ended_ns_ - asked);
     }
   }

@@ -263,7 +263,7 @@ class StagedPipeline {
   std::array<std::atomic<bool>, kEdgeCount> producer_done_{};
 
   std::atomic<bool> stop_{false};
-  std::atomic<bool> finish_requested_{false};
+  std::atomic<std::int64_t> finish_requested_ns_{0};  // 0: no request_finish
   std::atomic<bool> started_{false};
   std::atomic<bool> source_ended_{false};
   std::atomic<std::int64_t> stop_requested_ns_{0};

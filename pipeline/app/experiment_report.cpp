@@ -287,6 +287,10 @@ std::optional<std::string> run_incomplete_reason(const fs::path& dir) {
     if (doc.is_object() && doc.contains("termination") && doc["termination"] == "stopped") {
       return "stopped before its end (termination \"stopped\")";
     }
+    if (doc.is_object() && doc.contains("outputs_failed") && doc["outputs_failed"].is_array() &&
+        !doc["outputs_failed"].empty()) {
+      return "some outputs could not be written: " + doc["outputs_failed"].dump();
+    }
   } catch (const IoError& e) {
     return e.what();
   }

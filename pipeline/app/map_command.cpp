@@ -339,17 +339,22 @@ void run_map(const GlobalOptions& global, const MapOptions& opt) {
   report["pipeline"] = result.to_json();
 
   // Everything below writes atomically (temp file + rename), so an interrupted run never
-  // leaves a half-written map. The run has ended: the read lock is uncontended.
+  // leaves a half-written map; the map first, and an output that fails costs none of the
+  // others (all are reported at the end). The run has ended: the read lock is uncontended.
+  OutputSet outputs(out);
   pipeline.map().read([&](const SemanticOcTree& tree) {
-    {
+    outputs.write("map.ot", [&] {
       const StopSignal::ExitDeferral whole_map;
       tree.save(out / "map.ot");
-    }
+    });
     const ClassColours colours = class_colours(config.classes);
-    export_color_octree(tree, colours, out / "map_color.ot");
-    export_ply(tree, colours, out / "map.ply");
+    outputs.write("map_color.ot",
+                  [&] { export_color_octree(tree, colours, out / "map_color.ot"); });
+    outputs.write("map.ply", [&] { export_ply(tree, colours, out / "map.ply"); });
     const Aabb& ws = config.scene.workspace;
-    write_map_pictures(tree, colours, Eigen::AlignedBox3f(ws.min, ws.max), out);
+    outputs.write("map_perspective.png, map_top.png", [&] {
+      write_map_pictures(tree, colours, Eigen::AlignedBox3f(ws.min, ws.max), out);
+    });
     report["nodes"] = tree.size();
     report["bytes"] = tree.memoryUsage();
     const double p_occ = config.mapping.occupied_threshold;
@@ -362,7 +367,10 @@ void run_map(const GlobalOptions& global, const MapOptions& opt) {
           compare_fusion_with_frames(frame_votes, tree, gt, p_occ).to_json();
     }
   });
-  write_file_atomically(out / "map_report.json", report.dump(2) + "\n");
+  if (!outputs.failures().empty()) report["outputs_failed"] = outputs.failures();
+  outputs.write("map_report.json",
+                [&] { write_file_atomically(out / "map_report.json", report.dump(2) + "\n"); });
+  outputs.finish();
   if (!result.check.balanced) {
     throw Error("frame accounting unbalanced (the outputs in " + out.string() +
                 " were written): " + result.check.description);
@@ -416,8 +424,8 @@ void add_map_command(CLI::App& app, const GlobalOptions& global) {
                   "--sequence only: fast (each frame as soon as the pipeline takes it, the "
                   "default) or stamps (each frame at its recorded stamp, in real time)");
   cmd->add_option("--rate", opt->rate,
-                  "--pacing stamps only: replay speed, a multiplier > 0 of real time (2 = twice "
-                  "as fast as recorded; default 1)");
+                  "--pacing stamps only: replay speed, a multiplier of real time in [0.001, 1000] "
+                  "(2 = twice as fast as recorded; default 1)");
   cmd->add_option("--seed", opt->seed,
                   "Seed of the simulated depth noise and of the oracle's confusion")
       ->capture_default_str();

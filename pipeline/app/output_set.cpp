@@ -4,6 +4,7 @@
 #include <spdlog/spdlog.h>
 
 #include <cerrno>
+#include <chrono>
 #include <string>
 
 #include "pipeline/app/mission_watcher.hpp"
@@ -45,6 +46,16 @@ bool is_orphaned_temporary(const std::string& name) {
   return ::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH;
 }
 
+// A writer in another pid namespace (a container sharing the volume) has a pid this process
+// cannot see: only a temporary nobody has touched for this long is taken for an orphan.
+constexpr std::chrono::minutes kOrphanAge{10};
+
+bool older_than(const fs::path& file, std::chrono::minutes age) {
+  std::error_code ec;
+  const fs::file_time_type written = fs::last_write_time(file, ec);
+  return !ec && fs::file_time_type::clock::now() - written > age;
+}
+
 }  // namespace
 
 void prepare_output_directory(const fs::path& dir) {
@@ -60,7 +71,8 @@ void prepare_output_directory(const fs::path& dir) {
   fs::remove(dir / ".semex_write_check", ec);
   for (const fs::directory_entry& entry : fs::directory_iterator(dir, ec)) {
     const std::string name = entry.path().filename().string();
-    if (entry.is_regular_file(ec) && is_orphaned_temporary(name)) {
+    if (entry.is_regular_file(ec) && is_orphaned_temporary(name) &&
+        older_than(entry.path(), kOrphanAge)) {
       spdlog::info("removing {}, left by a writer that was killed mid-write",
                    entry.path().string());
       fs::remove(entry.path(), ec);

@@ -14,7 +14,7 @@ namespace semex::app {
 // Creates `dir` if missing and writes and removes a file in it, so a mission does not fly to
 // its end with nowhere to put its map. Also removes the temporaries that writers killed
 // mid-write (by a second signal) left there: `.<stem>.tmp<pid>-<tag><ext>` of a process that
-// no longer runs. Throws IoError naming `dir`.
+// no longer runs, untouched for 10 minutes. Throws IoError naming `dir`.
 void prepare_output_directory(const std::filesystem::path& dir);
 
 class OutputSet {

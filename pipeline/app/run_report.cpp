@@ -162,7 +162,8 @@ void write_plots(const MissionOutcome& mission, const std::vector<IterationRecor
 }
 
 void write_summary(const MissionOutcome& mission, const std::vector<IterationRecord>& records,
-                   const RunInfo& info, const fs::path& out) {
+                   const RunInfo& info, const std::vector<std::string>& outputs_failed,
+                   const fs::path& out) {
   const MissionConfig& c = mission.config;
   const ClassSet& classes = c.classes;
   const IterationRecord& last = records.back();
@@ -207,6 +208,7 @@ void write_summary(const MissionOutcome& mission, const std::vector<IterationRec
   s["yaw_mode"] = to_string(c.planner.yaw_mode);
   s["wall_s"] = info.wall_s;
   if (!info.pipeline.empty()) s["pipeline"] = info.pipeline;
+  s["outputs_failed"] = outputs_failed;  // "name: reason"; a run with any is not complete
   write_file_atomically(out / "summary.json", s.dump(2) + "\n");
 }
 
@@ -216,14 +218,18 @@ void write_run_outputs(const MissionOutcome& mission, const std::vector<Iteratio
                        const RunInfo& info, const fs::path& out) {
   fs::create_directories(out);
   const ClassColours colours = class_colours(mission.config.classes);
-  // The map first (what a flight exists for; a second signal waits for its rename), then the
-  // summary; an output that fails is reported at the end and costs none of the others.
+  // summary.json says a run is complete (`semex experiment` resumes by it): a stale one
+  // must not outlive a rewrite that fails.
+  std::error_code ec;
+  fs::remove(out / "summary.json", ec);
+  // The map first (what a flight exists for; a second signal waits for its rename), the
+  // summary last, listing what could not be written; an output that fails costs none of the
+  // others, and all failures are reported at the end.
   OutputSet outputs(out);
   outputs.write("map.ot", [&] {
     const StopSignal::ExitDeferral whole_map;
     mission.map.save(out / "map.ot");
   });
-  outputs.write("summary.json", [&] { write_summary(mission, records, info, out); });
   outputs.write("metrics.csv", [&] {
     std::string csv = metrics_csv_header(mission.config.classes) + "\n";
     for (const IterationRecord& r : records) csv += metrics_csv_row(r) + "\n";
@@ -243,6 +249,8 @@ void write_run_outputs(const MissionOutcome& mission, const std::vector<Iteratio
   outputs.write("map.ply", [&] { export_ply(mission.map, colours, out / "map.ply"); });
   outputs.write("map.png", [&] { write_png_atomically(out / "map.png", map_picture(mission)); });
   outputs.write("coverage.png, entropy.png", [&] { write_plots(mission, records, colours, out); });
+  const std::vector<std::string> failed = outputs.failures();
+  outputs.write("summary.json", [&] { write_summary(mission, records, info, failed, out); });
   outputs.finish();
 }
 

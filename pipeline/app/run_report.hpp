@@ -41,8 +41,10 @@ struct MissionOutcome {
 
 [[nodiscard]] MissionOutcome outcome_of(const ExplorationMission& mission);
 
-// Writes every output of the mission into `out` (created if missing). summary.json gets the
-// info's mode and, when not empty, its pipeline report.
+// Writes every output of the mission into `out` (created if missing): map.ot first,
+// summary.json last (with the info's mode, its pipeline report when not empty, and
+// "outputs_failed"); an output that fails costs none of the others, and the failures are
+// thrown together at the end (IoError naming `out`).
 void write_run_outputs(const MissionOutcome& mission, const std::vector<IterationRecord>& records,
                        const RunInfo& info, const std::filesystem::path& out);
 

@@ -108,7 +108,10 @@ void ThreadedMission::request_stop() {
 }
 
 void ThreadedMission::request_finish() {
-  flight_->end();  // the camera's next frame is none: the stages finish what they hold
+  flight_->end();  // no more paths
+  // The camera stops (a paced wait for its next frame ends at once, however slow its rate),
+  // and the stages finish what they hold; the result says it was stopped.
+  pipeline_->request_finish();
 }
 
 void ThreadedMission::planning_thread() {

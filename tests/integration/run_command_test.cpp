@@ -137,6 +137,7 @@ TEST_F(RunCommand, RunsThreadedByDefaultAndReportsBalancedAccounting) {
   const nlohmann::json s = nlohmann::json::parse(read(out / "summary.json"));
   EXPECT_EQ(s["mode"], "threaded");
   ASSERT_TRUE(s.contains("pipeline")) << s.dump(2);
+  EXPECT_TRUE(s["outputs_failed"].empty());
   const nlohmann::json& p = s["pipeline"];
   ASSERT_TRUE(p.is_object());
   EXPECT_EQ(p["termination"], "iterations");

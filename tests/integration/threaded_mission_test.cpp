@@ -333,7 +333,12 @@ TEST(ThreadedMissionTest, RequestFinishFusesEveryFrameCapturedBeforeIt) {
 
   ASSERT_GE(run.captured_when_acted, 26u) << "the finish was never requested";
   EXPECT_EQ(result.termination, Termination::kStopped);
+  EXPECT_TRUE(result.pipeline.stopped);
   EXPECT_FALSE(result.pipeline.stop_timed_out);
+  // From the request to the last stage's end: within the run, not since the clock's epoch.
+  EXPECT_GT(result.pipeline.stop_latency.count(), 0);
+  EXPECT_LT(std::chrono::duration<double>(result.pipeline.stop_latency).count(),
+            std::chrono::duration<double>(run.returned - run.acted).count() + 1e-3);
   expect_balanced(result);
   const FrameCounts& c = result.pipeline.counts;
   EXPECT_EQ(c.in_flight_at_stop, 0u);

@@ -11,6 +11,8 @@
 #include <fstream>
 #include <iterator>
 #include <limits>
+#include <nlohmann/json.hpp>
+#include <optional>
 
 #include "semex/core/errors.hpp"
 #include "support/error_message.hpp"
@@ -251,6 +253,22 @@ TEST_F(ExperimentReportTest, IncompleteStoppedAndUnreadableRunsAreIssuesNotData)
   EXPECT_TRUE(r.has_failures());
   EXPECT_TRUE(run_incomplete_reason(root_ / "runs/A/seed_3").has_value());
   EXPECT_FALSE(run_incomplete_reason(root_ / "runs/A/seed_0").has_value());
+}
+
+TEST_F(ExperimentReportTest, ARunWhoseOutputsFailedIsNotComplete) {
+  // `semex run` lists in summary.json what it could not write: such a run is run again.
+  write_run(temp_, "exp", "A", 5, metrics_csv(kSeed0), summary_json(1, 1));
+  const fs::path summary = root_ / "runs/A/seed_5/summary.json";
+  nlohmann::json doc = nlohmann::json::parse(test::read_text(summary));
+  EXPECT_FALSE(run_incomplete_reason(summary.parent_path()).has_value());
+  doc["outputs_failed"] = {"map.png: cannot encode"};
+  temp_.write("exp/runs/A/seed_5/summary.json", doc.dump());
+  const std::optional<std::string> reason = run_incomplete_reason(summary.parent_path());
+  ASSERT_TRUE(reason.has_value());
+  EXPECT_NE(reason->find("map.png"), std::string::npos) << *reason;
+  doc["outputs_failed"] = nlohmann::json::array();
+  temp_.write("exp/runs/A/seed_5/summary.json", doc.dump());
+  EXPECT_FALSE(run_incomplete_reason(summary.parent_path()).has_value());
 }
 
 TEST_F(ExperimentReportTest, MergedRootsTakeEachRunOnceAndPreferTheCompleteCopy) {

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <filesystem>
 #include <stdexcept>
 #include <string>
@@ -75,16 +76,24 @@ TEST(PrepareOutputDirectory, RemovesTheTemporariesOfWritersThatAreGoneAndKeepsTh
   // A pid past the kernel's pid_max (at most 2^22): no process has it.
   const std::string gone = ".map.tmp4194305-1234.ot";
   const std::string live = ".map.tmp" + std::to_string(::getpid()) + "-99.ot";
-  tmp.write(gone, "half a map");
-  tmp.write(live, "being written");
+  const auto an_hour_ago = fs::file_time_type::clock::now() - std::chrono::hours(1);
+  const auto aged = [&](const std::string& name, const std::string& text) {
+    fs::last_write_time(tmp.write(name, text), an_hour_ago);
+  };
+  aged(gone, "half a map");
+  aged(live, "being written");
+  // Its writer may run in another pid namespace: too fresh to be taken for an orphan.
+  const std::string fresh = ".map.tmp4194305-5678.ot";
+  tmp.write(fresh, "being written elsewhere");
   tmp.write("map.ot", "the map");
   tmp.write(".hidden", "not ours");
-  tmp.write(".map.tmp4194305-12x.ot", "not a temporary's name");
-  tmp.write(".map.tmp4194305-12.o.t", "nor this");
-  tmp.write(".tmp4194305-12.ot", "nor this: no stem");
+  aged(".map.tmp4194305-12x.ot", "not a temporary's name");
+  aged(".map.tmp4194305-12.o.t", "nor this");
+  aged(".tmp4194305-12.ot", "nor this: no stem");
   prepare_output_directory(tmp.path());
   EXPECT_FALSE(fs::exists(tmp.path() / gone));
   EXPECT_TRUE(fs::exists(tmp.path() / live));
+  EXPECT_TRUE(fs::exists(tmp.path() / fresh));
   EXPECT_TRUE(fs::exists(tmp.path() / "map.ot"));
   EXPECT_TRUE(fs::exists(tmp.path() / ".hidden"));
   for (const char* kept :
@@ -92,7 +101,7 @@ TEST(PrepareOutputDirectory, RemovesTheTemporariesOfWritersThatAreGoneAndKeepsTh
     EXPECT_TRUE(fs::exists(tmp.path() / kept)) << kept;
   }
   // One without an extension, as atomic_file writes for such a file.
-  tmp.write(".notes.tmp4194305-7", "half");
+  aged(".notes.tmp4194305-7", "half");
   prepare_output_directory(tmp.path());
   EXPECT_FALSE(fs::exists(tmp.path() / ".notes.tmp4194305-7"));
 }
