@@ -8,6 +8,7 @@
 #include <string>
 
 #include "pipeline/app/mission_watcher.hpp"
+#include "pipeline/app/stop_signal.hpp"
 #include "semex/core/atomic_file.hpp"
 #include "semex/core/errors.hpp"
 
@@ -101,14 +102,29 @@ void OutputSet::finish() const {
                           " outputs (the others were written): " + list);
 }
 
-void save_map_after_failure(const pipeline::SharedMap& map, const fs::path& dir) {
+namespace {
+
+void save_after_failure(const fs::path& dir, const std::function<void(const fs::path&)>& save) {
   try {
     fs::create_directories(dir);
-    checkpoint_map(map, dir / "map.ot");
+    save(dir / "map.ot");
     spdlog::error("stopped by a failure; the map so far is in {}", (dir / "map.ot").string());
   } catch (const std::exception& e) {
     spdlog::error("stopped by a failure, and the map could not be saved: {}", e.what());
   }
+}
+
+}  // namespace
+
+void save_map_after_failure(const pipeline::SharedMap& map, const fs::path& dir) {
+  save_after_failure(dir, [&](const fs::path& file) { checkpoint_map(map, file); });
+}
+
+void save_map_after_failure(const SemanticOcTree& map, const fs::path& dir) {
+  save_after_failure(dir, [&](const fs::path& file) {
+    const StopSignal::ExitDeferral whole_map;
+    map.save(file);
+  });
 }
 
 }  // namespace semex::app

@@ -40,5 +40,7 @@ class OutputSet {
 // The map as it is, after a mission failed (a stage threw): saved to dir/map.ot, the outcome
 // logged. Never throws: it runs while another error is on its way up.
 void save_map_after_failure(const pipeline::SharedMap& map, const std::filesystem::path& dir);
+// The same for the sequential mission's own map.
+void save_map_after_failure(const SemanticOcTree& map, const std::filesystem::path& dir);
 
 }  // namespace semex::app

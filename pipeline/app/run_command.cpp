@@ -98,14 +98,7 @@ void run_sequential(const AppConfig& config, const RunOptions& opt, int iteratio
   try {
     fly_sequential(mission, stop, records, iterations, t0);
   } catch (...) {
-    // Keep what was mapped before the failure.
-    try {
-      const StopSignal::ExitDeferral whole_map;
-      mission.map().save(fs::path(opt.out_dir) / "map.ot");
-      spdlog::error("the mission failed; the map so far is in {}/map.ot", opt.out_dir);
-    } catch (const std::exception& e) {
-      spdlog::error("the mission failed and its map could not be saved: {}", e.what());
-    }
+    save_map_after_failure(mission.map(), opt.out_dir);  // what was mapped before it
     throw;
   }
   RunInfo info;
