@@ -30,3 +30,14 @@ planner:
   backoff_distance: 2.0    # m flown back along the path when stuck
   max_stuck: 5             # consecutive stuck plans before the mission ends "stuck"
   prior_radius: 2          # semantic_prior: neighbourhood (voxels) of an unknown voxel's prior
+  # Global re-positioning when the local tree finds no view above gain_threshold: fly to
+  # the best viewpoint of the frontier clusters through the mapped free space.
+  global:
+    enabled: true
+    cluster_size: 2.4        # m, frontier cells are grouped in cubes of this edge
+    standoffs: [2.5, 4.0]    # m, horizontal distance of a cluster's candidate viewpoints
+    azimuths: 8              # bearings around the cluster
+    height_offsets: [0.0, -1.5, 1.5]  # m above the cluster's centroid (clamped to bounds)
+    clusters_per_round: 8    # clusters whose viewpoints are scored at a time
+    distance_lambda: 0.05    # 1/m: utility = view gain * exp(-lambda * flight distance)
+    max_failures: 2          # a goal reached or abandoned this often is set aside

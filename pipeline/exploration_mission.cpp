@@ -16,8 +16,8 @@ const char* to_string(Termination t) {
   switch (t) {
     case Termination::kRunning:
       return "running";
-    case Termination::kDone:
-      return "done";
+    case Termination::kComplete:
+      return "complete";
     case Termination::kStuck:
       return "stuck";
     case Termination::kIterations:
@@ -67,6 +67,27 @@ std::vector<Waypoint> turn_on_spot(const Waypoint& from, double degrees) {
   return path;
 }
 
+void log_global_plan(int iteration, const PlanStep& step) {
+  if (!step.global_planned) return;
+  const GlobalPlan& g = step.global;
+  if (g.found) {
+    spdlog::info(
+        "iteration {}: the local tree found nothing; global re-positioning to ({:.1f}, {:.1f}, "
+        "{:.1f}), view gain {:.0f}, {:.1f} m away ({} clusters, {} viewpoints scored, {:.1f} ms)",
+        iteration, g.goal.position.x(), g.goal.position.y(), g.goal.position.z(), g.view_gain,
+        g.path_length, g.clusters, g.evaluated, static_cast<double>(g.total_ns) / 1e6);
+  } else {
+    spdlog::info("iteration {}: no reachable viewpoint of {} frontier clusters gains enough",
+                 iteration, g.clusters);
+  }
+}
+
+void log_complete(int iteration, double gain_threshold) {
+  spdlog::info(
+      "iteration {}: no reachable view gains more than {} unknown voxels: exploration complete",
+      iteration, gain_threshold);
+}
+
 void measure_map(const SemanticOcTree& tree, const MissionConfig& config,
                  const GroundTruthSurface& ground_truth, IterationRecord& r) {
   const MapMetrics m = compute_map_metrics(tree, config.scene.workspace, ground_truth,
@@ -107,7 +128,7 @@ void ExplorationMission::map_frame(const StampedPose& pose, IterationRecord& rec
   renderer_.render_frame(pose.T_W_B, frame_noise_seed(seed_, frame.id), frame);
   record.render_ms += ms_since(t_render);
   trajectory_.push_back(pose);
-  grid_.mark_flown(pose.T_W_B.translation(), planner_.check_half_extents());
+  grid_.mark_flown(pose.T_W_B.translation(), planner_.local().check_half_extents());
 
   const auto t_map = Clock::now();
   const SegmentationResult seg = segmenter_->segment(frame);
@@ -200,24 +221,25 @@ IterationRecord ExplorationMission::iterate() {
     measure(r);
     return r;
   }
-  const PlanResult plan = planner_.plan(grid_, vehicle_.position(), vehicle_.yaw());
-  r.planning_ms = static_cast<double>(plan.total_ns) / 1e6;
-  r.nodes = plan.nodes;
-  r.best_gain = plan.best_gain;
-  switch (plan.status) {
-    case PlanStatus::kPlanned:
+  const PlanStep step = planner_.step(grid_, vehicle_.position(), vehicle_.yaw());
+  r.planning_ms = static_cast<double>(step.total_ns) / 1e6;
+  r.nodes = step.local.nodes;
+  r.best_gain = step.local.best_gain;
+  log_global_plan(r.iteration, step);
+  switch (step.kind) {
+    case StepKind::kLocal:
+    case StepKind::kGlobal:
       stuck_in_a_row_ = 0;
-      r.action = "planned";
-      r.view_gain = plan.next_view_gain;
-      (void)fly({plan.next}, r, true);
+      r.action = to_string(step.kind);
+      r.view_gain = step.view_gain;
+      (void)fly({step.next}, r, true);
       break;
-    case PlanStatus::kDone:
-      r.action = "done";
-      termination_ = Termination::kDone;
-      spdlog::info("iteration {}: no view gains more than {} unknown voxels: exploration done",
-                   r.iteration, config_.planner.gain_threshold);
+    case StepKind::kComplete:
+      r.action = to_string(step.kind);
+      termination_ = Termination::kComplete;
+      log_complete(r.iteration, config_.planner.gain_threshold);
       break;
-    case PlanStatus::kStuck: {
+    case StepKind::kStuck: {
       ++stuck_events_;
       if (++stuck_in_a_row_ > config_.planner.max_stuck) {
         r.action = "stuck";
@@ -231,7 +253,7 @@ IterationRecord ExplorationMission::iterate() {
       const bool turn = path.empty();
       spdlog::warn("iteration {}: no collision-free extension; {}", r.iteration,
                    turn ? "turning on the spot" : "backing off along the flown path");
-      planner_.clear_branch();
+      planner_.after_backoff();
       r.action = "backoff";
       if (turn) {
         (void)fly(turn_on_spot(90.0), r, true);

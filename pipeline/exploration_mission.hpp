@@ -6,10 +6,11 @@
 //
 // One iteration: plan from the vehicle's pose, fly the first edge of the best branch while
 // the camera renders at its rate, and fuse every frame of that flight. start() flies the
-// initial turn on the spot, so the planner begins with its surroundings mapped. When the
-// planner is stuck the vehicle backs off along its flown path (or turns on the spot when
-// there is none) and the mission ends "stuck" after max_stuck attempts in a row; it ends
-// "done" when no view is worth flying to. Deterministic for a seed.
+// initial turn on the spot, so the planner begins with its surroundings mapped. The
+// ExplorationPlanner decides each step: a local edge, an edge of a global re-positioning
+// flight, the end ("complete": no reachable view is worth flying to), or stuck; then the
+// vehicle backs off along its flown path (or turns on the spot when there is none) and the
+// mission ends "stuck" after max_stuck attempts in a row. Deterministic for a seed.
 
 #include <cstdint>
 #include <map>
@@ -22,7 +23,7 @@
 #include "semex/mapping/map_fuser.hpp"
 #include "semex/mapping/mapping_config.hpp"
 #include "semex/planning/exploration_grid.hpp"
-#include "semex/planning/nbv_planner.hpp"
+#include "semex/planning/exploration_planner.hpp"
 #include "semex/planning/planner_config.hpp"
 #include "semex/projection/cloud_projector.hpp"
 #include "semex/projection/projection_config.hpp"
@@ -53,16 +54,19 @@ struct MissionConfig {
 [[nodiscard]] Waypoint mission_start_pose(const PlannerConfig& planner);
 // Turns of at most 90 degrees each, adding up to `degrees`, at `from`'s position.
 [[nodiscard]] std::vector<Waypoint> turn_on_spot(const Waypoint& from, double degrees);
+// The log lines both loops write about a step: a global plan made, the mission complete.
+void log_global_plan(int iteration, const PlanStep& step);
+void log_complete(int iteration, double gain_threshold);
 
 // kTimeLimit: a threaded run's wall-clock duration (semex profile --duration) ran out.
-enum class Termination { kRunning, kDone, kStuck, kIterations, kStopped, kTimeLimit };
+enum class Termination { kRunning, kComplete, kStuck, kIterations, kStopped, kTimeLimit };
 
 [[nodiscard]] const char* to_string(Termination t);
 
 // One row of metrics.csv.
 struct IterationRecord {
   int iteration = 0;        // 0: the initial turn
-  std::string action;       // "turn", "planned", "backoff", "done", "stuck"
+  std::string action;       // "turn", "planned", "global", "backoff", "complete", "stuck"
   double sim_time_s = 0.0;  // vehicle time at the end of the iteration
   double path_length_m = 0.0;
   double occupancy_entropy = 0.0;  // nats, over the workspace
@@ -96,7 +100,8 @@ class ExplorationMission {
 
   // Renders the start pose and turns on the spot (planner.initial_turn_deg). Record 0.
   [[nodiscard]] IterationRecord start();
-  // One plan-fly-map iteration. Sets termination() to kDone or kStuck when the mission ends.
+  // One plan-fly-map iteration. Sets termination() to kComplete or kStuck when the mission
+  // ends.
   [[nodiscard]] IterationRecord iterate();
   // Ends the mission from outside (iteration limit, stop signal).
   void finish(Termination why) {
@@ -133,7 +138,7 @@ class ExplorationMission {
   MapFuser fuser_;
   std::unique_ptr<SemanticOcTree> tree_;
   ExplorationGrid grid_;
-  NbvPlanner planner_;
+  ExplorationPlanner planner_;
   Vehicle vehicle_;
   GroundTruthSurface ground_truth_;
 

@@ -60,7 +60,7 @@ void PlanningStage::take(std::unique_ptr<MapUpdate> update) {
 void PlanningStage::refresh_grid() {
   // The vehicle's box has been at every pose flown so far: free space for the planner.
   for (const StampedPose& p : flight_.trajectory_since(trajectory_seen_)) {
-    grid_.mark_flown(p.T_W_B.translation(), planner_.check_half_extents());
+    grid_.mark_flown(p.T_W_B.translation(), planner_.local().check_half_extents());
     ++trajectory_seen_;
   }
   const std::int64_t t0 = steady_now_ns();
@@ -68,7 +68,7 @@ void PlanningStage::refresh_grid() {
     map_.read([&](const SemanticOcTree& tree) { grid_.rebuild(tree); });
     // rebuild() forgets the flown cells: mark the whole trajectory again.
     for (const StampedPose& p : flight_.trajectory_since(0)) {
-      grid_.mark_flown(p.T_W_B.translation(), planner_.check_half_extents());
+      grid_.mark_flown(p.T_W_B.translation(), planner_.local().check_half_extents());
     }
     stale_ = false;
     pending_.clear();
@@ -164,25 +164,26 @@ void PlanningStage::plan() {
   const PathEnd end = flight_.path_end();
   const std::int64_t t0 = steady_now_ns();
   if (options_.before_plan) options_.before_plan(iteration_);
-  const PlanResult plan =
-      arena_->execute([&] { return planner_.plan(grid_, end.pose.position, end.pose.yaw); });
-  open_.planning_ms = static_cast<double>(plan.total_ns) / 1e6;
-  open_.nodes = plan.nodes;
-  open_.best_gain = plan.best_gain;
-  switch (plan.status) {
-    case PlanStatus::kPlanned:
+  const PlanStep step =
+      arena_->execute([&] { return planner_.step(grid_, end.pose.position, end.pose.yaw); });
+  open_.planning_ms = static_cast<double>(step.total_ns) / 1e6;
+  open_.nodes = step.local.nodes;
+  open_.best_gain = step.local.best_gain;
+  log_global_plan(open_.iteration, step);
+  switch (step.kind) {
+    case StepKind::kLocal:
+    case StepKind::kGlobal:
       stuck_in_a_row_ = 0;
-      open_.action = "planned";
-      open_.view_gain = plan.next_view_gain;
-      flight_.extend({plan.next}, true);
+      open_.action = to_string(step.kind);
+      open_.view_gain = step.view_gain;
+      flight_.extend({step.next}, true);
       break;
-    case PlanStatus::kDone:
-      open_.action = "done";
-      end_mission(Termination::kDone);
-      spdlog::info("iteration {}: no view gains more than {} unknown voxels: exploration done",
-                   open_.iteration, config_.planner.gain_threshold);
+    case StepKind::kComplete:
+      open_.action = to_string(step.kind);
+      end_mission(Termination::kComplete);
+      log_complete(open_.iteration, config_.planner.gain_threshold);
       break;
-    case PlanStatus::kStuck: {
+    case StepKind::kStuck: {
       ++stuck_events_;
       if (++stuck_in_a_row_ > config_.planner.max_stuck) {
         open_.action = "stuck";
@@ -196,7 +197,7 @@ void PlanningStage::plan() {
       const std::vector<Waypoint> path = backoff_path(flown, d);
       spdlog::warn("iteration {}: no collision-free extension; {}", open_.iteration,
                    path.empty() ? "turning on the spot" : "backing off along the flown path");
-      planner_.clear_branch();
+      planner_.after_backoff();
       open_.action = "backoff";
       if (path.empty()) {
         flight_.extend(semex::turn_on_spot(end.pose, 90.0), true);
@@ -217,7 +218,7 @@ void PlanningStage::plan() {
     recorder_.record_capture_to_plan(std::chrono::nanoseconds(published - newest_captured_ns_));
   }
   profiling::TraceEvent e;
-  e.name = std::string("plan ") + to_string(plan.status);
+  e.name = std::string("plan ") + to_string(step.kind);
   e.category = "stage";
   e.tid = profiling::ChromeTrace::stage_tid(Stage::kPlanning);
   e.start_ns = t0;

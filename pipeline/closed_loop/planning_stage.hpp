@@ -13,11 +13,11 @@
 // the end of its path, from that end pose, so the next edge is appended before the vehicle
 // stops; under fast pacing, once the vehicle hovers at the end of its path and every frame
 // captured so far has been mapped (then the plan sees what the sequential mission would).
-// Outcomes as ExplorationMission::iterate: planned (append the first edge), done (the
-// mission ends), stuck (back off along the flown path, or turn on the spot; the mission ends
-// after planner.max_stuck in a row). The iteration limit ends the mission too. Ending means
-// FlightController::end() once the vehicle has flown its path: the camera stops and the
-// pipeline drains what it holds.
+// Outcomes as ExplorationMission::iterate (one ExplorationPlanner step): planned or global
+// (append the edge), complete (the mission ends), stuck (back off along the flown path, or turn on
+// the spot; the mission ends after planner.max_stuck in a row). The iteration limit ends the
+// mission too. Ending means FlightController::end() once the vehicle has flown its path: the camera
+// stops and the pipeline drains what it holds.
 //
 // Records: record i (ExplorationMission's metrics.csv row) holds plan i's figures, the frames
 // of the flight of its edge, and the map measured when that flight is over (at plan i + 1,
@@ -51,7 +51,7 @@
 #include "profiling/recorder/chrome_trace.hpp"
 #include "profiling/recorder/stage_recorder.hpp"
 #include "semex/planning/exploration_grid.hpp"
-#include "semex/planning/nbv_planner.hpp"
+#include "semex/planning/exploration_planner.hpp"
 #include "semex/sim/ground_truth.hpp"
 
 namespace semex::pipeline {
@@ -123,7 +123,7 @@ class PlanningStage {
   profiling::StageRecorder& recorder_;
   profiling::ChromeTrace& trace_;
   ExplorationGrid grid_;
-  NbvPlanner planner_;
+  ExplorationPlanner planner_;
   GroundTruthSurface ground_truth_;
   FrameQueue<std::unique_ptr<MapUpdate>> updates_;
   // The planner's parallel gain evaluation runs in an arena of stages.planning.tbb_threads.

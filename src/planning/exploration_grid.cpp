@@ -69,6 +69,9 @@ ExplorationGrid::ExplorationGrid(const Eigen::Vector3d& min, const Eigen::Vector
     prior_sum_.resize(cells);
     prior_count_.resize(cells);
   }
+  for (double w : model_.weights()) class_relevance_.push_back(num_classes_ * w);
+  surface_class_.resize(cells);
+  frontier_slot_.resize(cells);
   reset();
 }
 
@@ -79,7 +82,68 @@ void ExplorationGrid::reset() {
   std::fill(relevance_.begin(), relevance_.end(), 0.0f);
   std::fill(prior_sum_.begin(), prior_sum_.end(), 0.0);
   std::fill(prior_count_.begin(), prior_count_.end(), std::uint16_t{0});
+  std::fill(surface_class_.begin(), surface_class_.end(), kNoSurface);
+  std::fill(frontier_slot_.begin(), frontier_slot_.end(), -1);
+  frontier_.clear();
   known_count_ = 0;
+}
+
+std::uint8_t ExplorationGrid::adjacent_surface_class(const Eigen::Vector3i& cell) const {
+  std::uint8_t best = kNoSurface;
+  double best_relevance = -1.0;
+  const Eigen::Vector3i lo = (cell.array() - 1).max(0);
+  const Eigen::Vector3i hi = (cell.array() + 1).min(dims_.array() - 1);
+  for (int z = lo.z(); z <= hi.z(); ++z) {
+    for (int y = lo.y(); y <= hi.y(); ++y) {
+      std::size_t i = index({lo.x(), y, z});
+      for (int x = lo.x(); x <= hi.x(); ++x, ++i) {
+        const std::uint8_t c = surface_class_[i];
+        // Lower class ids win ties: the order of the scan does not matter.
+        if (c != kNoSurface && (class_relevance_[c] > best_relevance ||
+                                (class_relevance_[c] == best_relevance && c < best))) {
+          best = c;
+          best_relevance = class_relevance_[c];
+        }
+      }
+    }
+  }
+  return best;
+}
+
+double ExplorationGrid::adjacent_surface_relevance(const Eigen::Vector3i& cell) const {
+  const std::uint8_t c = adjacent_surface_class(cell);
+  return c == kNoSurface ? 1.0 : class_relevance_[c];
+}
+
+void ExplorationGrid::update_unknown_frontier_gain(std::size_t i, const Eigen::Vector3i& cell) {
+  gain_[i] = static_cast<float>(model_.unknown_voxel_gain(adjacent_surface_relevance(cell)));
+}
+
+void ExplorationGrid::update_frontier(std::size_t i, const Eigen::Vector3i& cell) {
+  bool frontier = false;
+  if (!(flags_[i] & kKnown)) {
+    for (int a = 0; a < 3 && !frontier; ++a) {
+      for (int s = -1; s <= 1 && !frontier; s += 2) {
+        Eigen::Vector3i n = cell;
+        n[a] += s;
+        frontier = in_grid(n) && known_free(index(n));
+      }
+    }
+  }
+  if (frontier == ((flags_[i] & kFrontier) != 0)) return;
+  if (frontier) {
+    flags_[i] |= kFrontier;
+    frontier_slot_[i] = static_cast<std::int32_t>(frontier_.size());
+    frontier_.push_back(static_cast<std::uint32_t>(i));
+  } else {
+    flags_[i] &= static_cast<std::uint8_t>(~kFrontier);
+    const auto slot = static_cast<std::size_t>(frontier_slot_[i]);
+    const std::uint32_t moved = frontier_.back();
+    frontier_[slot] = moved;
+    frontier_slot_[moved] = static_cast<std::int32_t>(slot);
+    frontier_.pop_back();
+    frontier_slot_[i] = -1;
+  }
 }
 
 bool ExplorationGrid::cell_of(const Eigen::Vector3d& p, Eigen::Vector3i& cell) const {
@@ -129,7 +193,7 @@ void ExplorationGrid::spread_prior(const Eigen::Vector3i& cell, double delta_sum
 void ExplorationGrid::set_cell(std::size_t i, const Eigen::Vector3i& cell,
                                const SemanticOcTreeNode* node) {
   const std::uint8_t old_flags = flags_[i];
-  std::uint8_t f = old_flags & kFlown;
+  std::uint8_t f = old_flags & (kFlown | kFrontier);
   ClassArray probs{};
   if (node != nullptr) {
     const float lo = node->getLogOdds();
@@ -158,7 +222,57 @@ void ExplorationGrid::set_cell(std::size_t i, const Eigen::Vector3i& cell,
       spread_prior(cell, new_rho - old_rho, dcount);
     }
   }
-  if (f & kClassified) {
+  // A classified surface: its most likely class, which the unknown cells around it take as
+  // their relevance under semantic_frontier.
+  std::uint8_t surface = kNoSurface;
+  if ((f & kOccupied) && (f & kClassified)) {
+    surface = static_cast<std::uint8_t>(
+        std::max_element(probs.begin(), probs.begin() + num_classes_) - probs.begin());
+  }
+  const bool frontier_gain = model_.kind() == GainKind::kSemanticFrontier;
+  if (surface != surface_class_[i]) {
+    surface_class_[i] = surface;
+    if (frontier_gain) {
+      const Eigen::Vector3i lo = (cell.array() - 1).max(0);
+      const Eigen::Vector3i hi = (cell.array() + 1).min(dims_.array() - 1);
+      for (int z = lo.z(); z <= hi.z(); ++z) {
+        for (int y = lo.y(); y <= hi.y(); ++y) {
+          for (int x = lo.x(); x <= hi.x(); ++x) {
+            const Eigen::Vector3i n(x, y, z);
+            const std::size_t j = index(n);
+            if (!(flags_[j] & kKnown)) update_unknown_frontier_gain(j, n);
+          }
+        }
+      }
+    }
+  }
+  if ((old_flags ^ f) & (kKnown | kLikelyOccupied)) {
+    update_frontier(i, cell);
+    for (int a = 0; a < 3; ++a) {
+      for (int s = -1; s <= 1; s += 2) {
+        Eigen::Vector3i n = cell;
+        n[a] += s;
+        if (in_grid(n)) update_frontier(index(n), n);
+      }
+    }
+  }
+
+  if (frontier_gain) {
+    if (f & kKnown) {
+      // Known cells: only the occupancy entropy a view can still remove, weighted by the
+      // cell's own class when it is a classified surface; free space borrows no class.
+      const double rho =
+          surface != kNoSurface
+              ? class_relevance(
+                    std::span<const float>(probs.data(), static_cast<std::size_t>(num_classes_)),
+                    model_.weights())
+              : 1.0;
+      gain_[i] = static_cast<float>(
+          model_.known_voxel_gain(probability_of_log_odds(log_odds_[i]), {}, false, rho));
+    } else {
+      update_unknown_frontier_gain(i, cell);
+    }
+  } else if (f & kClassified) {
     const double p = probability_of_log_odds(log_odds_[i]);
     gain_[i] = static_cast<float>(model_.known_voxel_gain(
         p, std::span<const float>(probs.data(), static_cast<std::size_t>(num_classes_)), true,

@@ -79,12 +79,17 @@ double VoxelGainModel::known_voxel_gain(double p, std::span<const float> probabi
           classes_observed ? class_relevance(probabilities, weights_) : prior_relevance;
       return reducible_occupancy_entropy(p) * rho;
     }
+    case GainKind::kSemanticFrontier:
+      // The grid passes the cell's relevance: its own class's for a classified surface, 1
+      // for anything else.
+      return reducible_occupancy_entropy(p) * prior_relevance;
   }
   return 0.0;
 }
 
 double VoxelGainModel::unknown_voxel_gain(double prior_relevance) const {
-  return kind_ == GainKind::kSemanticPrior ? prior_relevance : 1.0;
+  return kind_ == GainKind::kSemanticPrior || kind_ == GainKind::kSemanticFrontier ? prior_relevance
+                                                                                   : 1.0;
 }
 
 }  // namespace semex

@@ -19,6 +19,8 @@ std::string_view to_string(GainKind kind) {
       return "semantic";
     case GainKind::kSemanticPrior:
       return "semantic_prior";
+    case GainKind::kSemanticFrontier:
+      return "semantic_frontier";
   }
   return "semantic";
 }
@@ -60,6 +62,27 @@ void PlannerConfig::validate() const {
               "must be >= 0");
   check_field(max_stuck >= 1 && max_stuck <= 1000, "max_stuck", "must be in [1, 1000]");
   check_field(prior_radius >= 0 && prior_radius <= 8, "prior_radius", "must be in [0, 8]");
+  check_field(global.cluster_size >= 0.1 && global.cluster_size <= 50.0, "global.cluster_size",
+              "must be in [0.1, 50] metres");
+  check_field(!global.standoffs.empty(), "global.standoffs", "must list at least one distance");
+  for (double d : global.standoffs) {
+    check_field(std::isfinite(d) && d >= 0.0 && d <= gain_range, "global.standoffs",
+                "distances must be in [0, gain_range]");
+  }
+  check_field(global.azimuths >= 1 && global.azimuths <= 64, "global.azimuths",
+              "must be in [1, 64]");
+  check_field(!global.height_offsets.empty(), "global.height_offsets",
+              "must list at least one offset (0: the cluster's height)");
+  for (double h : global.height_offsets) {
+    check_field(std::isfinite(h) && std::fabs(h) <= 50.0, "global.height_offsets",
+                "offsets must be in [-50, 50] metres");
+  }
+  check_field(global.clusters_per_round >= 1 && global.clusters_per_round <= 10000,
+              "global.clusters_per_round", "must be in [1, 10000]");
+  check_field(std::isfinite(global.distance_lambda) && global.distance_lambda >= 0.0,
+              "global.distance_lambda", "must be >= 0");
+  check_field(global.max_failures >= 1 && global.max_failures <= 100, "global.max_failures",
+              "must be in [1, 100]");
   check_field(start_position.allFinite() && (start_position.array() >= bounds_min.array()).all() &&
                   (start_position.array() <= bounds_max.array()).all(),
               "start", "position must lie inside the bounds");
@@ -99,6 +122,18 @@ PlannerConfig PlannerConfig::from_config(const ConfigReader& root, int num_class
     st.get("position", c.start_position).get("yaw_deg", c.start_yaw_deg);
     st.finish();
   }
+  if (r.has("global")) {
+    ConfigReader g = r.child("global");
+    g.get("enabled", c.global.enabled)
+        .get("cluster_size", c.global.cluster_size)
+        .get("standoffs", c.global.standoffs)
+        .get("azimuths", c.global.azimuths)
+        .get("height_offsets", c.global.height_offsets)
+        .get("clusters_per_round", c.global.clusters_per_round)
+        .get("distance_lambda", c.global.distance_lambda)
+        .get("max_failures", c.global.max_failures);
+    g.finish();
+  }
   if (r.has("bounds")) {
     ConfigReader b = r.child("bounds");
     b.require("min", c.bounds_min).require("max", c.bounds_max);
@@ -112,8 +147,12 @@ PlannerConfig PlannerConfig::from_config(const ConfigReader& root, int num_class
     c.gain = GainKind::kSemantic;
   } else if (gain == "semantic_prior") {
     c.gain = GainKind::kSemanticPrior;
+  } else if (gain == "semantic_frontier") {
+    c.gain = GainKind::kSemanticFrontier;
   } else {
-    r.fail("gain", "must be bircher, occupancy, semantic or semantic_prior, got '" + gain + "'");
+    r.fail("gain",
+           "must be bircher, occupancy, semantic, semantic_prior or semantic_frontier, got '" +
+               gain + "'");
   }
   if (yaw == "random") {
     c.yaw_mode = YawMode::kRandom;

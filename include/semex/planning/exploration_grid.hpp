@@ -90,6 +90,22 @@ class ExplorationGrid {
   [[nodiscard]] std::size_t known_count() const { return known_count_; }
   [[nodiscard]] const VoxelGainModel& model() const { return model_; }
 
+  // -- surfaces and frontier ----------------------------------------------------------------
+  // The most likely class of a cell that is occupied and classified (a mapped surface), or
+  // kNoSurface.
+  static constexpr std::uint8_t kNoSurface = 0xff;
+  [[nodiscard]] std::uint8_t surface_class(std::size_t i) const { return surface_class_[i]; }
+  // The frontier: unknown cells with a known-free face neighbour (p < 0.5), the boundary
+  // the camera can push into. Kept up to date by rebuild() and refresh(), in no particular
+  // order (sort it where an order matters).
+  [[nodiscard]] bool is_frontier(std::size_t i) const { return (flags_[i] & kFrontier) != 0; }
+  [[nodiscard]] const std::vector<std::uint32_t>& frontier() const { return frontier_; }
+  // The mapped surface an unknown cell continues: of the surfaces among its 26 neighbours,
+  // the one whose class weighs most (class relevance K * w_c); kNoSurface when none.
+  [[nodiscard]] std::uint8_t adjacent_surface_class(const Eigen::Vector3i& cell) const;
+  // K * w_c of adjacent_surface_class(cell), 1 (indifferent) when it touches no surface.
+  [[nodiscard]] double adjacent_surface_relevance(const Eigen::Vector3i& cell) const;
+
  private:
   static constexpr std::uint8_t kKnown = 1;
   static constexpr std::uint8_t kOccupied = 2;        // p >= occupied_threshold
@@ -97,6 +113,7 @@ class ExplorationGrid {
   static constexpr std::uint8_t kFlown = 8;
   static constexpr std::uint8_t kClassified = 16;   // classes observed: own rho, no prior
   static constexpr std::uint8_t kContributes = 32;  // occupied + classified: feeds the prior
+  static constexpr std::uint8_t kFrontier = 64;
 
   void reset();
   // Sets cell i from a node (nullptr: unknown), updating the prior around it.
@@ -104,6 +121,13 @@ class ExplorationGrid {
   void spread_prior(const Eigen::Vector3i& cell, double delta_sum, int delta_count);
   void update_prior_gain(std::size_t i);
   [[nodiscard]] double prior_of(std::size_t i) const;
+  // The gain of unknown cell i under semantic_frontier, from the surfaces around it.
+  void update_unknown_frontier_gain(std::size_t i, const Eigen::Vector3i& cell);
+  // Re-decides whether cell i is on the frontier, and adds it to or removes it from the list.
+  void update_frontier(std::size_t i, const Eigen::Vector3i& cell);
+  [[nodiscard]] bool known_free(std::size_t i) const {
+    return (flags_[i] & (kKnown | kLikelyOccupied)) == kKnown;
+  }
 
   Eigen::Vector3i dims_;
   Eigen::Vector3d origin_;
@@ -123,6 +147,10 @@ class ExplorationGrid {
   std::vector<float> relevance_;
   std::vector<double> prior_sum_;  // double: it sums signed deltas over a whole mission
   std::vector<std::uint16_t> prior_count_;
+  std::vector<double> class_relevance_;      // K * w_c per class
+  std::vector<std::uint8_t> surface_class_;  // kNoSurface unless a classified surface
+  std::vector<std::uint32_t> frontier_;      // the frontier cells' indices
+  std::vector<std::int32_t> frontier_slot_;  // each cell's place in frontier_, -1 if none
 };
 
 }  // namespace semex

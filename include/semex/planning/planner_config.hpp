@@ -14,11 +14,13 @@ namespace semex {
 class ConfigReader;
 
 enum class GainKind {
-  kBircher,        // 1 per unknown voxel (Bircher et al. 2016)
-  kOccupancy,      // occupancy entropy H_o
-  kSemantic,       // H_o * sum_k w_k H_s,k (the paper)
-  kSemanticPrior,  // ours: semantic entropy times the expected class relevance, with a
-                   // class prior for unknown voxels from their observed neighbours
+  kBircher,           // 1 per unknown voxel (Bircher et al. 2016)
+  kOccupancy,         // occupancy entropy H_o
+  kSemantic,          // H_o * sum_k w_k H_s,k (the paper)
+  kSemanticPrior,     // semantic entropy times the expected class relevance, with a
+                      // class prior for unknown voxels from their observed neighbours
+  kSemanticFrontier,  // ours: unknown voxels weighted by the class of the mapped surface they
+                      // continue; known voxels only by the entropy a view can still remove
 };
 
 [[nodiscard]] std::string_view to_string(GainKind kind);
@@ -29,6 +31,26 @@ enum class YawMode {
 };
 
 [[nodiscard]] std::string_view to_string(YawMode mode);
+
+// Global re-positioning: when the local tree finds no view worth flying to, fly to the
+// best viewpoint of the frontier anywhere in the mapped free space (GlobalPlanner).
+struct GlobalPlannerConfig {
+  bool enabled = true;
+  double cluster_size = 2.4;  // m, frontier cells are grouped in cubes of this edge
+  // Candidate viewpoints of a cluster: at these horizontal distances (m) from its centroid,
+  // at `azimuths` evenly spread bearings, at the centroid's height plus each offset (m,
+  // clamped to the bounds), looking at the centroid.
+  std::vector<double> standoffs{2.5, 4.0};
+  int azimuths = 8;
+  std::vector<double> height_offsets{0.0, -1.5, 1.5};
+  // Clusters whose viewpoints are scored at a time, most promising first.
+  int clusters_per_round = 8;
+  // Utility of a viewpoint: view gain * exp(-distance_lambda * flight distance).
+  double distance_lambda = 0.05;
+  // A viewpoint reached or abandoned this many times (and the ones within a metre of it)
+  // is set aside.
+  int max_failures = 2;
+};
 
 struct PlannerConfig {
   GainKind gain = GainKind::kSemanticPrior;
@@ -66,6 +88,7 @@ struct PlannerConfig {
   // kSemanticPrior: an unknown voxel's class prior is the mean class relevance of the
   // occupied voxels within this many voxels (a cube of 2r+1 per side).
   int prior_radius = 2;
+  GlobalPlannerConfig global;
   // The mission: where the vehicle starts (body position, m; yaw about W z, degrees) and
   // how many planning iterations it flies at most (`semex run --iterations` overrides).
   Eigen::Vector3d start_position{13.0, 3.0, 3.0};

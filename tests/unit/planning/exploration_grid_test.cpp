@@ -190,5 +190,137 @@ TEST(ExplorationGridTest, SemanticPriorIsTheMeanRelevanceOfOccupiedNeighbours) {
   EXPECT_NEAR(g.gain(g.index({4, 4, 2})), g.model().reducible_occupancy_entropy(p) * 2.9, 1e-3);
 }
 
+// The frontier by brute force: unknown cells with a known cell of p < 0.5 as a face
+// neighbour.
+std::vector<std::uint32_t> brute_force_frontier(const ExplorationGrid& g) {
+  std::vector<std::uint32_t> out;
+  const Eigen::Vector3i& d = g.dims();
+  for (int z = 0; z < d.z(); ++z) {
+    for (int y = 0; y < d.y(); ++y) {
+      for (int x = 0; x < d.x(); ++x) {
+        const std::size_t i = g.index({x, y, z});
+        if (g.known(i)) continue;
+        bool frontier = false;
+        for (int a = 0; a < 3; ++a) {
+          for (int s = -1; s <= 1; s += 2) {
+            Eigen::Vector3i n(x, y, z);
+            n[a] += s;
+            if (!g.in_grid(n)) continue;
+            const std::size_t j = g.index(n);
+            frontier = frontier || (g.known(j) && g.log_odds(j) < 0.0f);
+          }
+        }
+        if (frontier) out.push_back(static_cast<std::uint32_t>(i));
+      }
+    }
+  }
+  return out;
+}
+
+std::vector<std::uint32_t> sorted(std::vector<std::uint32_t> v) {
+  std::sort(v.begin(), v.end());
+  return v;
+}
+
+TEST(ExplorationGridTest, FrontierIsTheUnknownCellsFacingKnownFreeSpace) {
+  auto tree = test::empty_tree();
+  // One free voxel in the middle: its six face neighbours are the frontier.
+  test::set_free_box(*tree, {2.25, 2.25, 1.25}, {2.25, 2.25, 1.25});
+  ExplorationGrid g = make_grid();
+  g.rebuild(*tree);
+  const std::vector<std::uint32_t> expected =
+      sorted({static_cast<std::uint32_t>(g.index({3, 4, 2})),
+              static_cast<std::uint32_t>(g.index({5, 4, 2})),
+              static_cast<std::uint32_t>(g.index({4, 3, 2})),
+              static_cast<std::uint32_t>(g.index({4, 5, 2})),
+              static_cast<std::uint32_t>(g.index({4, 4, 1})),
+              static_cast<std::uint32_t>(g.index({4, 4, 3}))});
+  EXPECT_EQ(sorted(g.frontier()), expected);
+  EXPECT_TRUE(g.is_frontier(g.index({3, 4, 2})));
+  EXPECT_FALSE(g.is_frontier(g.index({3, 3, 2})));  // only an edge neighbour
+  // An occupied voxel is not free space: it makes no frontier.
+  auto occupied = test::empty_tree();
+  test::set_occupied(*occupied, {2.25, 2.25, 1.25});
+  g.rebuild(*occupied);
+  EXPECT_TRUE(g.frontier().empty());
+}
+
+TEST(ExplorationGridTest, IncrementalFrontierAndFrontierGainsEqualARebuild) {
+  auto tree = test::empty_tree();
+  ExplorationGrid incremental = make_grid(GainKind::kSemanticFrontier);
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (int round = 0; round < 6; ++round) {
+    std::vector<VoxelUpdate> updates;
+    for (int i = 0; i < 80; ++i) {
+      const Eigen::Vector3d p(u(rng) * 5.0, u(rng) * 4.0, u(rng) * 3.0);
+      const octomap::OcTreeKey k = test::key_at(p);
+      const double r = u(rng);
+      if (r < 0.3) {
+        // Occupied with a class that changes from round to round.
+        const int c = static_cast<int>(u(rng) * 5.0) % 5;
+        std::vector<float> probs(5, 0.05f);
+        probs[static_cast<std::size_t>(c)] = 0.8f;
+        test::set_occupied(*tree, p, {probs[0], probs[1], probs[2], probs[3], probs[4]});
+      } else {
+        tree->updateNode(k, r < 0.9 ? -0.4f : 1.5f);  // freer, or back towards occupied
+      }
+      updates.push_back({morton_code(k), 0.0f, -1});
+    }
+    incremental.refresh(*tree, updates);
+    EXPECT_EQ(sorted(incremental.frontier()), brute_force_frontier(incremental)) << round;
+  }
+  ExplorationGrid full = make_grid(GainKind::kSemanticFrontier);
+  full.rebuild(*tree);
+  EXPECT_EQ(sorted(incremental.frontier()), sorted(full.frontier()));
+  for (std::size_t i = 0; i < full.cell_count(); ++i) {
+    ASSERT_EQ(incremental.surface_class(i), full.surface_class(i)) << i;
+    ASSERT_EQ(incremental.is_frontier(i), full.is_frontier(i)) << i;
+    ASSERT_FLOAT_EQ(incremental.gain(i), full.gain(i)) << i;
+  }
+}
+
+TEST(ExplorationGridTest, FrontierGainWeighsUnknownCellsByTheSurfaceTheyContinue) {
+  auto tree = test::empty_tree();
+  // Weights (0.1, 0.1, 0.6, 0.1, 0.1) of 5 classes: relevance 5 * w = 3 for the vessel
+  // (class 2), 0.5 for the wall (class 3).
+  test::set_occupied(*tree, {2.25, 2.25, 1.25}, {0.01f, 0.01f, 0.96f, 0.01f, 0.01f});
+  test::set_occupied(*tree, {0.25, 0.25, 0.25}, {0.01f, 0.01f, 0.01f, 0.96f, 0.01f});
+  // Free space beside the hull, converged at the lower clamp, and a little less sure.
+  tree->updateNode(test::key_at({2.75, 2.25, 1.25}), -5.0f);
+  tree->updateNode(test::key_at({1.75, 2.25, 1.25}), -0.4f);
+  ExplorationGrid g = make_grid(GainKind::kSemanticFrontier);
+  g.rebuild(*tree);
+  EXPECT_EQ(g.surface_class(g.index({4, 4, 2})), 2);
+  EXPECT_EQ(g.surface_class(g.index({0, 0, 0})), 3);
+  EXPECT_EQ(g.surface_class(g.index({5, 4, 2})), ExplorationGrid::kNoSurface);  // free
+  EXPECT_FLOAT_EQ(g.gain(g.index({4, 5, 3})), 3.0f);  // unknown, a diagonal neighbour of hull
+  EXPECT_FLOAT_EQ(g.gain(g.index({1, 1, 1})), 0.5f);  // unknown beside the wall
+  EXPECT_FLOAT_EQ(g.gain(g.index({8, 6, 4})), 1.0f);  // unknown, no surface near
+  // Known free cells borrow no class: the converged one gives nothing, the other only its
+  // removable entropy.
+  EXPECT_NEAR(g.gain(g.index({5, 4, 2})), 0.0, 1e-3);
+  const double p_free = probability_of_log_odds(-0.4);
+  EXPECT_NEAR(g.gain(g.index({3, 4, 2})), g.model().reducible_occupancy_entropy(p_free), 1e-6);
+  // The hull voxel: its removable entropy times its own class relevance
+  // 5 * (0.6 * 0.96 + 0.1 * 0.04) = 2.9.
+  const double p_hull = probability_of_log_odds(2.0);
+  EXPECT_NEAR(g.gain(g.index({4, 4, 2})), g.model().reducible_occupancy_entropy(p_hull) * 2.9,
+              1e-4);
+  // An unknown cell touching both keeps the most relevant: the hull's.
+  EXPECT_EQ(g.adjacent_surface_class({4, 5, 3}), 2);
+  EXPECT_DOUBLE_EQ(g.adjacent_surface_relevance({8, 6, 4}), 1.0);
+}
+
+TEST(ExplorationGridTest, FrontierGainWithUniformWeightsCountsEveryUnknownCellOnce) {
+  auto tree = test::empty_tree();
+  test::set_occupied(*tree, {2.25, 2.25, 1.25}, {0.01f, 0.01f, 0.96f, 0.01f, 0.01f});
+  ExplorationGrid g({0, 0, 0}, {5, 4, 3}, kRes, 0.7,
+                    VoxelGainModel(GainKind::kSemanticFrontier, {0.2, 0.2, 0.2, 0.2, 0.2}), 0);
+  g.rebuild(*tree);
+  EXPECT_FLOAT_EQ(g.gain(g.index({4, 5, 3})), 1.0f);
+  EXPECT_FLOAT_EQ(g.gain(g.index({8, 6, 4})), 1.0f);
+}
+
 }  // namespace
 }  // namespace semex
