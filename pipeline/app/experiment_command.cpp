@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <fstream>
+#include <iostream>
 #include <iterator>
 #include <map>
 #include <memory>
@@ -226,18 +227,64 @@ std::vector<std::string> run_arguments(const GlobalOptions& global, const Experi
   return args;
 }
 
+std::string shell_quote(std::string_view word) {
+  std::string q = "'";
+  for (char c : word) {
+    if (c == '\'') {
+      q += "'\\''";
+    } else {
+      q += c;
+    }
+  }
+  return q + "'";
+}
+
+namespace {
+
+fs::path this_executable() {
+  std::error_code ec;
+  fs::path program = fs::read_symlink("/proc/self/exe", ec);
+  if (ec) throw Error("cannot find this executable (/proc/self/exe): " + ec.message());
+  return program;
+}
+
+}  // namespace
+
+std::vector<std::string> experiment_job_commands(const GlobalOptions& global,
+                                                 const ExperimentOptions& options) {
+  validate(options);
+  const std::vector<ExperimentMethod> methods =
+      options.methods.empty() ? experiment_methods() : select_methods(options.methods);
+  const std::vector<std::uint64_t> seeds = parse_seed_spec(options.seeds);
+  const fs::path program =
+      fs::absolute(options.program.empty() ? this_executable() : options.program);
+  GlobalOptions absolute = global;
+  if (!absolute.config_file.empty()) absolute.config_file = fs::absolute(global.config_file);
+  std::vector<std::string> commands;
+  for (const ExperimentMethod& method : methods) {
+    for (std::uint64_t seed : seeds) {
+      const fs::path dir = fs::absolute(run_directory(options.out, method.name, seed));
+      if (!run_incomplete_reason(dir)) continue;
+      std::string line =
+          "mkdir -p " + shell_quote(dir.string()) + " && " + shell_quote(program.string());
+      for (const std::string& a : run_arguments(absolute, method, seed, options.iterations, dir)) {
+        line += ' ';
+        line += shell_quote(a);
+      }
+      line += " > " + shell_quote((dir / "log.txt").string()) + " 2>&1";
+      commands.push_back(std::move(line));
+    }
+  }
+  return commands;
+}
+
 ExperimentOutcome run_experiment(const GlobalOptions& global, const ExperimentOptions& options,
                                  const std::function<bool()>& stop_requested) {
   validate(options);
   const std::vector<ExperimentMethod> methods =
       options.methods.empty() ? experiment_methods() : select_methods(options.methods);
   const std::vector<std::uint64_t> seeds = parse_seed_spec(options.seeds);
-  fs::path program = options.program;
-  if (program.empty()) {
-    std::error_code ec;
-    program = fs::read_symlink("/proc/self/exe", ec);
-    if (ec) throw Error("cannot find this executable (/proc/self/exe): " + ec.message());
-  }
+  const fs::path program = options.program.empty() ? this_executable() : options.program;
 
   ExperimentOutcome outcome;
   std::vector<PlannedRun> to_run;
@@ -429,6 +476,11 @@ void add_experiment_command(CLI::App& app, const GlobalOptions& global) {
   cmd->add_option("--jobs", opt->jobs, "Runs at a time")->capture_default_str();
   cmd->add_option("--methods", opt->methods,
                   "Comma list of methods (default all): " + known_method_names());
+  auto print_jobs = std::make_shared<bool>(false);
+  cmd->add_flag("--print-jobs", *print_jobs,
+                "Run nothing: print one self-contained sh command per (method, seed) not yet "
+                "complete, for GNU parallel, a Slurm array or xargs; then `semex experiment "
+                "merge --out DIR` writes the report");
 
   auto merge = std::make_shared<MergeOptions>();
   CLI::App* merge_cmd = cmd->add_subcommand(
@@ -441,9 +493,16 @@ void add_experiment_command(CLI::App& app, const GlobalOptions& global) {
 
   // CLI11 runs a subcommand's callback before its parent's: after `merge` there is nothing
   // left for `experiment` itself to do.
-  cmd->callback([&global, opt, out, merge_cmd] {
+  cmd->callback([&global, opt, out, merge_cmd, print_jobs] {
     if (merge_cmd->parsed()) return;
     opt->out = *out;
+    if (*print_jobs) {
+      for (const std::string& line : experiment_job_commands(global, *opt)) {
+        std::cout << line << '\n';
+      }
+      std::cout.flush();
+      return;
+    }
     run_experiment_command(global, *opt);
   });
 }

@@ -50,6 +50,9 @@ inline constexpr std::size_t kMaxSeeds = 100000;
                                                      std::uint64_t seed, int iterations,
                                                      const std::filesystem::path& run_dir);
 
+// A word for sh: in single quotes, each ' as '\''.
+[[nodiscard]] std::string shell_quote(std::string_view word);
+
 struct ExperimentOptions {
   std::filesystem::path out;
   std::string seeds = "0-9";
@@ -58,6 +61,15 @@ struct ExperimentOptions {
   std::string methods;            // empty: all
   std::filesystem::path program;  // the `semex` to run; empty: this executable
 };
+
+// `--print-jobs`: one self-contained sh command per (method, seed) that is not complete yet,
+// in the order run_experiment would start them: it makes the run's folder and runs the
+// child `semex run` there with its log in log.txt, with absolute paths (the program, the
+// config, the folder), so it runs from any directory, on any machine that sees the same
+// paths: GNU parallel (locally or with --sshlogin), a Slurm array job (one line per task),
+// or xargs. `semex experiment merge --out DIR` then writes the report.
+[[nodiscard]] std::vector<std::string> experiment_job_commands(const GlobalOptions& global,
+                                                               const ExperimentOptions& options);
 
 struct ExperimentOutcome {
   std::size_t planned = 0;           // (method, seed) pairs asked for

@@ -71,40 +71,39 @@ ExplorationGrid::ExplorationGrid(const Eigen::Vector3d& min, const Eigen::Vector
   }
   for (double w : model_.weights()) class_relevance_.push_back(num_classes_ * w);
   surface_class_.resize(cells);
+  surface_count_.resize(cells * static_cast<std::size_t>(num_classes_));
   frontier_slot_.resize(cells);
+  open_relevance_ = 1.0;
+  if (model_.lowest_open_relevance()) {
+    open_relevance_ = *std::min_element(class_relevance_.begin(), class_relevance_.end());
+  }
   reset();
 }
 
 void ExplorationGrid::reset() {
   std::fill(flags_.begin(), flags_.end(), std::uint8_t{0});
   std::fill(log_odds_.begin(), log_odds_.end(), 0.0f);
-  std::fill(gain_.begin(), gain_.end(), static_cast<float>(model_.unknown_voxel_gain(1.0)));
+  // An unknown cell near no surface: indifferent (1), or semantic_frontier's open relevance.
+  const double open = model_.kind() == GainKind::kSemanticFrontier ? open_relevance_ : 1.0;
+  std::fill(gain_.begin(), gain_.end(), static_cast<float>(model_.unknown_voxel_gain(open)));
   std::fill(relevance_.begin(), relevance_.end(), 0.0f);
   std::fill(prior_sum_.begin(), prior_sum_.end(), 0.0);
   std::fill(prior_count_.begin(), prior_count_.end(), std::uint16_t{0});
   std::fill(surface_class_.begin(), surface_class_.end(), kNoSurface);
+  std::fill(surface_count_.begin(), surface_count_.end(), std::uint16_t{0});
   std::fill(frontier_slot_.begin(), frontier_slot_.end(), -1);
   frontier_.clear();
   known_count_ = 0;
 }
 
 std::uint8_t ExplorationGrid::adjacent_surface_class(const Eigen::Vector3i& cell) const {
+  const std::uint16_t* counts =
+      &surface_count_[index(cell) * static_cast<std::size_t>(num_classes_)];
   std::uint8_t best = kNoSurface;
-  double best_relevance = -1.0;
-  const Eigen::Vector3i lo = (cell.array() - 1).max(0);
-  const Eigen::Vector3i hi = (cell.array() + 1).min(dims_.array() - 1);
-  for (int z = lo.z(); z <= hi.z(); ++z) {
-    for (int y = lo.y(); y <= hi.y(); ++y) {
-      std::size_t i = index({lo.x(), y, z});
-      for (int x = lo.x(); x <= hi.x(); ++x, ++i) {
-        const std::uint8_t c = surface_class_[i];
-        // Lower class ids win ties: the order of the scan does not matter.
-        if (c != kNoSurface && (class_relevance_[c] > best_relevance ||
-                                (class_relevance_[c] == best_relevance && c < best))) {
-          best = c;
-          best_relevance = class_relevance_[c];
-        }
-      }
+  for (int k = 0; k < num_classes_; ++k) {
+    // Lower class ids win ties (the strict >).
+    if (counts[k] > 0 && (best == kNoSurface || class_relevance_[k] > class_relevance_[best])) {
+      best = static_cast<std::uint8_t>(k);
     }
   }
   return best;
@@ -112,7 +111,7 @@ std::uint8_t ExplorationGrid::adjacent_surface_class(const Eigen::Vector3i& cell
 
 double ExplorationGrid::adjacent_surface_relevance(const Eigen::Vector3i& cell) const {
   const std::uint8_t c = adjacent_surface_class(cell);
-  return c == kNoSurface ? 1.0 : class_relevance_[c];
+  return c == kNoSurface ? open_relevance_ : class_relevance_[c];
 }
 
 void ExplorationGrid::update_unknown_frontier_gain(std::size_t i, const Eigen::Vector3i& cell) {
@@ -231,17 +230,20 @@ void ExplorationGrid::set_cell(std::size_t i, const Eigen::Vector3i& cell,
   }
   const bool frontier_gain = model_.kind() == GainKind::kSemanticFrontier;
   if (surface != surface_class_[i]) {
+    const std::uint8_t before = surface_class_[i];
     surface_class_[i] = surface;
-    if (frontier_gain) {
-      const Eigen::Vector3i lo = (cell.array() - 1).max(0);
-      const Eigen::Vector3i hi = (cell.array() + 1).min(dims_.array() - 1);
-      for (int z = lo.z(); z <= hi.z(); ++z) {
-        for (int y = lo.y(); y <= hi.y(); ++y) {
-          for (int x = lo.x(); x <= hi.x(); ++x) {
-            const Eigen::Vector3i n(x, y, z);
-            const std::size_t j = index(n);
-            if (!(flags_[j] & kKnown)) update_unknown_frontier_gain(j, n);
-          }
+    const int r = prior_radius_;
+    const Eigen::Vector3i lo = (cell.array() - r).max(0);
+    const Eigen::Vector3i hi = (cell.array() + r).min(dims_.array() - 1);
+    const auto k = static_cast<std::size_t>(num_classes_);
+    for (int z = lo.z(); z <= hi.z(); ++z) {
+      for (int y = lo.y(); y <= hi.y(); ++y) {
+        for (int x = lo.x(); x <= hi.x(); ++x) {
+          const Eigen::Vector3i n(x, y, z);
+          const std::size_t j = index(n);
+          if (before != kNoSurface) --surface_count_[j * k + before];
+          if (surface != kNoSurface) ++surface_count_[j * k + surface];
+          if (frontier_gain && !(flags_[j] & kKnown)) update_unknown_frontier_gain(j, n);
         }
       }
     }

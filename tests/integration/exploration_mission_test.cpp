@@ -1,11 +1,14 @@
 // The sequential mission's endings on the real shipyard (small camera, a few iterations):
 // stuck handling backs off (turning on the spot when there is no flown path) and ends the
-// mission after max_stuck attempts; a mission with nothing worth seeing ends "done".
+// mission after max_stuck attempts; a local tree that finds nothing hands over to global
+// re-positioning, flown an edge an iteration; a mission with nothing worth seeing anywhere
+// ends "complete".
 
 #include "pipeline/exploration_mission.hpp"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <string>
 #include <vector>
 
@@ -46,7 +49,7 @@ TEST(ExplorationMissionTest, StuckBacksOffThenEndsAfterMaxStuckAttempts) {
   EXPECT_EQ(m.frames_fused(), frames);
 }
 
-TEST(ExplorationMissionTest, NothingWorthSeeingIsDone) {
+TEST(ExplorationMissionTest, NothingWorthSeeingIsComplete) {
   MissionConfig c = small_sequential_mission({});
   c.planner.gain_threshold = 1e9;
   // A small tree that surely grows to its cutoff (samples near the vehicle): "done" needs a
@@ -57,9 +60,36 @@ TEST(ExplorationMissionTest, NothingWorthSeeingIsDone) {
   ExplorationMission m(c, 1);
   (void)m.start();
   const IterationRecord r = m.iterate();
-  EXPECT_EQ(r.action, "done");
-  EXPECT_EQ(m.termination(), Termination::kDone);
+  EXPECT_EQ(r.action, "complete");
+  EXPECT_EQ(m.termination(), Termination::kComplete);
   EXPECT_GT(r.nodes, 1u);
+}
+
+// A local tree confined to 0.6 m around the vehicle sees nothing new after the initial
+// turn, and a threshold of 30 voxels is beyond it: the global step takes over.
+std::vector<std::string> confined_local_tree() {
+  return {"planner.sample_radius=0.6", "planner.max_nodes=30", "planner.initial_nodes=10",
+          "planner.gain_threshold=30"};
+}
+
+TEST(ExplorationMissionTest, ALocalTreeThatFindsNothingRepositionsGloballyAnEdgeAnIteration) {
+  const MissionConfig c = small_sequential_mission(confined_local_tree());
+  ExplorationMission m(c, 3);
+  IterationRecord last = m.start();
+  std::vector<std::string> actions;
+  for (int i = 0; i < 6; ++i) {
+    const IterationRecord r = m.iterate();
+    actions.push_back(r.action);
+    if (r.action == "global") {
+      EXPECT_GT(r.frames, 0u);
+      EXPECT_GT(r.view_gain, c.planner.gain_threshold);  // the goal's
+      EXPECT_LE(r.path_length_m - last.path_length_m, c.planner.extension_range + 1e-6);
+    }
+    last = r;
+  }
+  EXPECT_EQ(actions.front(), "global");
+  EXPECT_GE(std::count(actions.begin(), actions.end(), "global"), 3);
+  EXPECT_EQ(m.termination(), Termination::kRunning);
 }
 
 TEST(ExplorationMissionTest, PlannedIterationsFlyAndMapAndRecordTheirCost) {

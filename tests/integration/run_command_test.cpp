@@ -130,6 +130,27 @@ TEST_F(RunCommand, ExperimentRunsRealMissionsAndWritesThePapersTables) {
   EXPECT_TRUE(fs::exists(out / "coverage_vessel.png"));
 }
 
+TEST_F(RunCommand, PrintedJobsUnderGnuParallelMakeTheReportThatJobs2Makes) {
+  ASSERT_EQ(std::system("command -v parallel > /dev/null 2>&1"), 0)
+      << "GNU parallel is missing (tools/setup installs Debian's parallel)";
+  const std::string sweep = " --seeds 0-1 --iterations 2 --methods bircher,occupancy";
+  const fs::path pool = dir_ / "pool";
+  const fs::path jobs = dir_ / "jobs";
+  ASSERT_EQ(run(kSmall + "experiment --out " + pool.string() + sweep + " --jobs 2"), 0) << log();
+  ASSERT_EQ(run(kSmall + "experiment --out " + jobs.string() + sweep +
+                " --print-jobs | parallel --will-cite -j 2 --halt now,fail=1"),
+            0)
+      << log();
+  ASSERT_EQ(run("experiment merge --out " + jobs.string()), 0) << log();
+  // Everything but the timings (planning and mapping ms) is the flights' own.
+  for (const char* file :
+       {"coverage.csv", "gain.csv", "occupancy.csv", "target_coverage.csv", "curves.csv"}) {
+    EXPECT_EQ(read(jobs / file), read(pool / file)) << file;
+  }
+  ASSERT_EQ(run(kSmall + "experiment --out " + jobs.string() + sweep + " --print-jobs"), 0);
+  EXPECT_EQ(log(), "");  // nothing left to run
+}
+
 TEST_F(RunCommand, RunsThreadedByDefaultAndReportsBalancedAccounting) {
   const fs::path out = dir_ / "threaded";
   ASSERT_EQ(run(kSmall + "run --iterations 2 --seed 2 --checkpoint-s 0 --out " + out.string()), 0)

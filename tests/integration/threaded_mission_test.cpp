@@ -105,7 +105,7 @@ void expect_same_mission(const MissionConfig& c, std::uint64_t seed, int iterati
   EXPECT_EQ(result.pipeline.counts.dropped_total(), 0u);
   EXPECT_EQ(result.grid_rebuilds, 0u);
   const bool sequential_ended =
-      seq.records.back().action == "done" || seq.records.back().action == "stuck";
+      seq.records.back().action == "complete" || seq.records.back().action == "stuck";
   if (!sequential_ended) {
     EXPECT_EQ(result.termination, Termination::kIterations);
   }
@@ -153,6 +153,15 @@ void expect_same_mission(const MissionConfig& c, std::uint64_t seed, int iterati
 
 TEST(ThreadedMissionTest, FastPacingWithBlockEdgesFliesTheSequentialMission) {
   expect_same_mission(small_mission(), 3, 4, 1e-6);
+}
+
+TEST(ThreadedMissionTest, FastPacingFliesTheSequentialMissionThroughGlobalRepositioning) {
+  // A local tree confined to 0.6 m finds nothing above 30 voxels after the initial turn:
+  // the global step plans and flies its path an edge an iteration, in both loops alike.
+  expect_same_mission(small_mission({"planner.gain=semantic_frontier", "planner.sample_radius=0.6",
+                                     "planner.max_nodes=30", "planner.initial_nodes=10",
+                                     "planner.gain_threshold=30"}),
+                      3, 6, 0.0);
 }
 
 TEST(ThreadedMissionTest, FastPacingFliesTheSequentialMissionWithTheOccupancyGain) {

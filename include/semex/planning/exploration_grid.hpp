@@ -100,10 +100,12 @@ class ExplorationGrid {
   // order (sort it where an order matters).
   [[nodiscard]] bool is_frontier(std::size_t i) const { return (flags_[i] & kFrontier) != 0; }
   [[nodiscard]] const std::vector<std::uint32_t>& frontier() const { return frontier_; }
-  // The mapped surface an unknown cell continues: of the surfaces among its 26 neighbours,
-  // the one whose class weighs most (class relevance K * w_c); kNoSurface when none.
+  // The mapped surface a cell continues: of the surfaces within prior_radius cells (a cube
+  // of 2r + 1 a side), the one whose class weighs most (class relevance K * w_c);
+  // kNoSurface when none.
   [[nodiscard]] std::uint8_t adjacent_surface_class(const Eigen::Vector3i& cell) const;
-  // K * w_c of adjacent_surface_class(cell), 1 (indifferent) when it touches no surface.
+  // K * w_c of adjacent_surface_class(cell); for a cell near no surface, 1 (indifferent) or,
+  // when the model says so, the lowest class relevance.
   [[nodiscard]] double adjacent_surface_relevance(const Eigen::Vector3i& cell) const;
 
  private:
@@ -149,6 +151,9 @@ class ExplorationGrid {
   std::vector<std::uint16_t> prior_count_;
   std::vector<double> class_relevance_;      // K * w_c per class
   std::vector<std::uint8_t> surface_class_;  // kNoSurface unless a classified surface
+  // Per cell and class: the surfaces of that class within prior_radius (K per cell).
+  std::vector<std::uint16_t> surface_count_;
+  double open_relevance_ = 1.0;              // relevance of a cell near no surface
   std::vector<std::uint32_t> frontier_;      // the frontier cells' indices
   std::vector<std::int32_t> frontier_slot_;  // each cell's place in frontier_, -1 if none
 };

@@ -299,5 +299,55 @@ TEST_F(ExperimentCliTest, MergeCombinesRunsFromSeveralDirectories) {
             2);
 }
 
+// -- --print-jobs ------------------------------------------------------------------------------
+
+TEST(ExperimentJobs, ShellQuoteKeepsEveryWordWhole) {
+  EXPECT_EQ(shell_quote("a b"), "'a b'");
+  EXPECT_EQ(shell_quote("it's"), "'it'\\''s'");
+  EXPECT_EQ(shell_quote(""), "''");
+  EXPECT_EQ(shell_quote("$HOME;`x`"), "'$HOME;`x`'");
+}
+
+TEST_F(ExperimentCommandTest, PrintedJobsRunAnywhereAndMergeIntoTheReportThePoolWrites) {
+  options_.methods = "semantic_uniform,semantic_vessel";
+  options_.seeds = "0-1";
+  // The pool's report, for comparison.
+  ExperimentOptions pool = options_;
+  pool.out = temp_.path() / "pool";
+  pool.jobs = 2;
+  ASSERT_EQ(run_experiment(global_, pool, [] { return false; }).completed, 4u);
+
+  const std::vector<std::string> jobs = experiment_job_commands(global_, options_);
+  ASSERT_EQ(jobs.size(), 4u);
+  const std::string dir = fs::absolute(out_ / "runs/semantic_vessel/seed_1").string();
+  EXPECT_EQ(jobs[3].rfind("mkdir -p '" + dir + "' && '" + fs::absolute(program_).string() + "'", 0),
+            0u)
+      << jobs[3];
+  EXPECT_NE(jobs[3].find("'--config' '" + fs::absolute("my.yaml").string() + "'"),
+            std::string::npos)
+      << jobs[3];
+  EXPECT_NE(jobs[3].find("'--set' 'camera.hfov_deg=80'"), std::string::npos) << jobs[3];
+  EXPECT_NE(jobs[3].find("'run' '--mode' 'sequential' '--seed' '1' '--iterations' '3'"),
+            std::string::npos)
+      << jobs[3];
+  const std::string log = " > '" + dir + "/log.txt' 2>&1";
+  ASSERT_GT(jobs[3].size(), log.size());
+  EXPECT_EQ(jobs[3].substr(jobs[3].size() - log.size()), log) << jobs[3];
+
+  // Run from another directory, as a job runner would, then merge; complete runs are not
+  // printed again.
+  for (const std::string& job : jobs) {
+    ASSERT_EQ(std::system(("cd / && " + job).c_str()), 0) << job;
+  }
+  EXPECT_TRUE(experiment_job_commands(global_, options_).empty());
+  const std::string merge = std::string(SEMEX_CLI_PATH) + " experiment merge --out " +
+                            out_.string() + " > " + (temp_.path() / "merge.log").string() + " 2>&1";
+  ASSERT_EQ(std::system(merge.c_str()), 0) << test::read_text(temp_.path() / "merge.log");
+  for (const char* file : {"experiment.md", "runs.csv", "coverage.csv", "gain.csv", "occupancy.csv",
+                           "timing.csv", "target_coverage.csv", "curves.csv"}) {
+    EXPECT_EQ(test::read_text(out_ / file), test::read_text(pool.out / file)) << file;
+  }
+}
+
 }  // namespace
 }  // namespace semex::app

@@ -312,6 +312,19 @@ TEST(ExplorationGridTest, FrontierGainWeighsUnknownCellsByTheSurfaceTheyContinue
   EXPECT_DOUBLE_EQ(g.adjacent_surface_relevance({8, 6, 4}), 1.0);
 }
 
+TEST(ExplorationGridTest, FrontierGainCanCountOpenUnknownSpaceAsTheLeastRelevantClass) {
+  auto tree = test::empty_tree();
+  test::set_occupied(*tree, {2.25, 2.25, 1.25}, {0.01f, 0.01f, 0.96f, 0.01f, 0.01f});
+  ExplorationGrid g({0, 0, 0}, {5, 4, 3}, kRes, 0.7,
+                    VoxelGainModel(GainKind::kSemanticFrontier, {0.1, 0.1, 0.6, 0.1, 0.1}, 0.12,
+                                   0.97, /*lowest_open_relevance=*/true),
+                    1);
+  EXPECT_FLOAT_EQ(g.gain(g.index({8, 6, 4})), 0.5f);  // before any map: 5 * 0.1
+  g.rebuild(*tree);
+  EXPECT_FLOAT_EQ(g.gain(g.index({8, 6, 4})), 0.5f);
+  EXPECT_FLOAT_EQ(g.gain(g.index({4, 5, 3})), 3.0f);  // beside the hull
+}
+
 TEST(ExplorationGridTest, FrontierGainWithUniformWeightsCountsEveryUnknownCellOnce) {
   auto tree = test::empty_tree();
   test::set_occupied(*tree, {2.25, 2.25, 1.25}, {0.01f, 0.01f, 0.96f, 0.01f, 0.01f});
