@@ -2,11 +2,15 @@
 //
 // Flies the default mission (semantic gain, seed 0) for --states iterations and keeps the
 // map and vehicle pose after each one. Then, for every gain (bircher, occupancy, semantic,
-// semantic_prior), it builds the planner's grid of each state (not timed: in a run the
-// mapping stage keeps it up to date) and times --plans plans from the state's pose with
-// different seeds. Prints one JSON object: per gain `median_ms`, `p95_ms`, `nodes_median`,
-// `samples_median`, `gain_ms_median` (of which view gains), and `ratio_semantic_to_bircher`
-// (median over median, same run). The default settings are those of config/planner.yaml.
+// semantic_prior, semantic_frontier), it builds the planner's grid of each state (not timed:
+// in a run the mapping stage keeps it up to date) and times --plans plans from the state's
+// pose with different seeds. Prints one JSON object: per gain `median_ms`, `p95_ms`,
+// `nodes_median`, `samples_median`, `gain_ms_median` (of which view gains), and
+// `ratio_semantic_to_bircher` (median over median, same run); and `global`: a global
+// re-positioning plan (GlobalPlanner, the configured gain) from each state, timed --plans
+// times with a fresh planner: `median_ms`, `p95_ms`, `found` (share of states with a goal),
+// `settled_median` (Dijkstra cells), `evaluated_median` (view gains). The default settings
+// are those of config/planner.yaml.
 //
 //   ./build/profiling/semex_bench_plan [--states 40] [--plans 5] [--config FILE] [--set k=v]...
 
@@ -21,6 +25,7 @@
 #include "pipeline/app/app_config.hpp"
 #include "pipeline/exploration_mission.hpp"
 #include "semex/core/errors.hpp"
+#include "semex/planning/global_planner.hpp"
 
 namespace {
 
@@ -74,24 +79,30 @@ int main(int argc, char** argv) {
     const semex::Aabb& ws = config.scene.workspace;
     const semex::ViewFrustum frustum = semex::ViewFrustum::of_camera(
         config.camera.intrinsics(), config.camera.T_B_C(), config.planner.gain_range);
-    for (semex::GainKind kind : {semex::GainKind::kBircher, semex::GainKind::kOccupancy,
-                                 semex::GainKind::kSemantic, semex::GainKind::kSemanticPrior}) {
+    // The planner's grid of a state (not timed), with the cells the vehicle's box has been
+    // in marked as the mission marks them.
+    const auto grid_of = [&](const MapState& s, const semex::PlannerConfig& pc) {
+      semex::ExplorationGrid grid(
+          ws.min.cast<double>(), ws.max.cast<double>(), config.mapping.resolution,
+          config.mapping.occupied_threshold,
+          semex::VoxelGainModel(pc.gain, pc.class_weights, config.mapping.clamp_min,
+                                config.mapping.clamp_max, pc.lowest_open_relevance),
+          pc.prior_radius);
+      grid.rebuild(*s.tree);
+      const semex::NbvPlanner probe(pc, frustum, config.vehicle.body_half_extents, 0);
+      for (std::size_t i = 0; i < s.poses; ++i) {
+        grid.mark_flown(mission.trajectory()[i].T_W_B.translation(), probe.check_half_extents());
+      }
+      return grid;
+    };
+    for (semex::GainKind kind :
+         {semex::GainKind::kBircher, semex::GainKind::kOccupancy, semex::GainKind::kSemantic,
+          semex::GainKind::kSemanticPrior, semex::GainKind::kSemanticFrontier}) {
       semex::PlannerConfig pc = config.planner;
       pc.gain = kind;
       std::vector<double> ms, gain_ms, nodes, samples;
       for (const MapState& s : snapshots) {
-        semex::ExplorationGrid grid(
-            ws.min.cast<double>(), ws.max.cast<double>(), config.mapping.resolution,
-            config.mapping.occupied_threshold,
-            semex::VoxelGainModel(kind, pc.class_weights, config.mapping.clamp_min,
-                                  config.mapping.clamp_max),
-            pc.prior_radius);
-        grid.rebuild(*s.tree);
-        // The cells the vehicle's box has been in, as the mission marks them.
-        const semex::NbvPlanner probe(pc, frustum, config.vehicle.body_half_extents, 0);
-        for (std::size_t i = 0; i < s.poses; ++i) {
-          grid.mark_flown(mission.trajectory()[i].T_W_B.translation(), probe.check_half_extents());
-        }
+        const semex::ExplorationGrid grid = grid_of(s, pc);
         for (int k = 0; k < plans; ++k) {
           semex::NbvPlanner planner(pc, frustum, config.vehicle.body_half_extents,
                                     static_cast<std::uint64_t>(k) + 1);
@@ -108,6 +119,31 @@ int main(int argc, char** argv) {
                                                   {"gain_ms_median", median_of(gain_ms)},
                                                   {"nodes_median", median_of(nodes)},
                                                   {"samples_median", median_of(samples)}};
+    }
+    {
+      const semex::PlannerConfig& pc = config.planner;
+      std::vector<double> ms, settled, evaluated;
+      std::size_t found = 0;
+      for (const MapState& s : snapshots) {
+        const semex::ExplorationGrid grid = grid_of(s, pc);
+        const semex::NbvPlanner local(pc, frustum, config.vehicle.body_half_extents, 0);
+        for (int k = 0; k < plans; ++k) {
+          semex::GlobalPlanner global(local);  // fresh: no clusters remembered as spent
+          const semex::GlobalPlan g = global.plan(grid, s.position);
+          ms.push_back(static_cast<double>(g.total_ns) / 1e6);
+          settled.push_back(static_cast<double>(g.settled));
+          evaluated.push_back(static_cast<double>(g.evaluated));
+          if (k == 0 && g.found) ++found;
+        }
+      }
+      std::sort(ms.begin(), ms.end());
+      out["global"] = {
+          {"gain", std::string(semex::to_string(pc.gain))},
+          {"median_ms", semex::bench::percentile(ms, 0.5)},
+          {"p95_ms", semex::bench::percentile(ms, 0.95)},
+          {"found", static_cast<double>(found) / std::max<std::size_t>(1, snapshots.size())},
+          {"settled_median", median_of(settled)},
+          {"evaluated_median", median_of(evaluated)}};
     }
     out["ratio_semantic_to_bircher"] =
         out["semantic"]["median_ms"].get<double>() / out["bircher"]["median_ms"].get<double>();

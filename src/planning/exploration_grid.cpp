@@ -261,8 +261,9 @@ void ExplorationGrid::set_cell(std::size_t i, const Eigen::Vector3i& cell,
 
   if (frontier_gain) {
     if (f & kKnown) {
-      // Known cells: only the occupancy entropy a view can still remove, weighted by the
-      // cell's own class when it is a classified surface; free space borrows no class.
+      // Known cells: only the occupancy entropy a view can still remove (none once
+      // converged at a clamp), weighted by the cell's own class when it is a classified
+      // surface; free space borrows no class from the surfaces beside it.
       const double rho =
           surface != kNoSurface
               ? class_relevance(

@@ -289,6 +289,7 @@ TEST(ExplorationGridTest, FrontierGainWeighsUnknownCellsByTheSurfaceTheyContinue
   // Free space beside the hull, converged at the lower clamp, and a little less sure.
   tree->updateNode(test::key_at({2.75, 2.25, 1.25}), -5.0f);
   tree->updateNode(test::key_at({1.75, 2.25, 1.25}), -0.4f);
+  tree->updateNode(test::key_at({3.25, 0.25, 0.25}), 0.4f);  // p = 0.599, never classified
   ExplorationGrid g = make_grid(GainKind::kSemanticFrontier);
   g.rebuild(*tree);
   EXPECT_EQ(g.surface_class(g.index({4, 4, 2})), 2);
@@ -297,11 +298,13 @@ TEST(ExplorationGridTest, FrontierGainWeighsUnknownCellsByTheSurfaceTheyContinue
   EXPECT_FLOAT_EQ(g.gain(g.index({4, 5, 3})), 3.0f);  // unknown, a diagonal neighbour of hull
   EXPECT_FLOAT_EQ(g.gain(g.index({1, 1, 1})), 0.5f);  // unknown beside the wall
   EXPECT_FLOAT_EQ(g.gain(g.index({8, 6, 4})), 1.0f);  // unknown, no surface near
-  // Known free cells borrow no class: the converged one gives nothing, the other only its
-  // removable entropy.
+  // Known free cells borrow no class: the converged one gives nothing, the less sure one
+  // only its removable entropy; so does a likely, unclassified surface.
   EXPECT_NEAR(g.gain(g.index({5, 4, 2})), 0.0, 1e-3);
   const double p_free = probability_of_log_odds(-0.4);
   EXPECT_NEAR(g.gain(g.index({3, 4, 2})), g.model().reducible_occupancy_entropy(p_free), 1e-6);
+  const double p_likely = probability_of_log_odds(0.4);
+  EXPECT_NEAR(g.gain(g.index({6, 0, 0})), g.model().reducible_occupancy_entropy(p_likely), 1e-6);
   // The hull voxel: its removable entropy times its own class relevance
   // 5 * (0.6 * 0.96 + 0.1 * 0.04) = 2.9.
   const double p_hull = probability_of_log_odds(2.0);
