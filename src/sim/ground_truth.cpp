@@ -50,7 +50,9 @@ std::vector<std::size_t> GroundTruthSurface::count_per_class(int num_classes) co
   return counts;
 }
 
-GroundTruthSurface compute_surface_voxels(const Scene& scene, double resolution) {
+namespace {
+
+void check_resolution(const Scene& scene, double resolution) {
   if (!(resolution > 0.0) || !std::isfinite(resolution)) {
     throw Error("ground truth: resolution must be positive, got " + std::to_string(resolution));
   }
@@ -60,19 +62,30 @@ GroundTruthSurface compute_surface_voxels(const Scene& scene, double resolution)
     throw Error("ground truth: workspace too large for resolution " + std::to_string(resolution) +
                 " (voxel keys hold +-2^20 voxels per axis)");
   }
+}
+
+// The face samples both ground-truth functions keep, one block of triangles per task:
+// emit(local, key, class_id, point, normal) for every kept sample of a triangle (point: the
+// point just in front of the face), then finish(local, out) once per triangle. Blocks come
+// back in triangle order, so the result does not depend on the thread count.
+template <class T, class Emit, class Finish>
+std::vector<std::vector<T>> sample_faces(const Scene& scene, double resolution, Emit emit,
+                                         Finish finish) {
+  check_resolution(scene, resolution);
   const SceneGeometry& g = scene.geometry();
   const double spacing = resolution / 3.0;
   const int n_tris = static_cast<int>(g.triangles.size());
   constexpr int kBlock = 16;
   const int n_blocks = (n_tris + kBlock - 1) / kBlock;
-  std::vector<std::vector<Sample>> blocks(n_blocks);
+  std::vector<std::vector<T>> blocks(n_blocks);
   // Grow the workspace by a voxel so samples whose voxel centre is inside are not cut early.
   Aabb grown = scene.workspace;
   grown.min.array() -= static_cast<float>(resolution);
   grown.max.array() += static_cast<float>(resolution);
 
   tbb::parallel_for(0, n_blocks, [&](int b) {
-    std::vector<Sample>& out = blocks[b];
+    std::vector<T>& out = blocks[b];
+    std::vector<T> local;
     for (int tri = b * kBlock; tri < std::min(n_tris, (b + 1) * kBlock); ++tri) {
       const int object = g.triangle_object[tri];
       const int class_id = scene.objects[object].class_id;
@@ -93,7 +106,7 @@ GroundTruthSurface compute_surface_voxels(const Scene& scene, double resolution)
       // so no voxel the surface crosses by more than a sliver is missed.
       const int nu = std::max(1, static_cast<int>(std::ceil(e1.norm() / spacing)));
       const int nv = std::max(1, static_cast<int>(std::ceil(e2.norm() / spacing)));
-      std::vector<Sample> local;
+      local.clear();
       for (int i = 0; i <= nu; ++i) {
         const double s = static_cast<double>(i) / nu;
         for (int j = 0; j <= nv; ++j) {
@@ -107,20 +120,35 @@ GroundTruthSurface compute_surface_voxels(const Scene& scene, double resolution)
           const Eigen::Vector3i index = voxel_index(p, resolution);
           if (!centre_in_workspace(index, resolution, scene.workspace)) continue;
           if (scene.inside_solid(p.cast<float>(), object)) continue;
-          local.push_back({pack_index(index), class_id, 1});
+          emit(local, pack_index(index), class_id, p.cast<float>(), n);
         }
       }
-      // Merge repeated (voxel, class) samples of this triangle now, so blocks stay small.
-      std::sort(local.begin(), local.end());
-      for (const Sample& smp : local) {
-        if (!out.empty() && out.back().key == smp.key && out.back().class_id == smp.class_id) {
-          out.back().count += smp.count;
-        } else {
-          out.push_back(smp);
-        }
-      }
+      finish(local, out);
     }
   });
+  return blocks;
+}
+
+}  // namespace
+
+GroundTruthSurface compute_surface_voxels(const Scene& scene, double resolution) {
+  std::vector<std::vector<Sample>> blocks = sample_faces<Sample>(
+      scene, resolution,
+      [](std::vector<Sample>& local, std::uint64_t key, int class_id, const Eigen::Vector3f&,
+         const Eigen::Vector3f&) {
+        local.push_back({key, class_id, 1});
+      },
+      [](std::vector<Sample>& local, std::vector<Sample>& out) {
+        // Merge repeated (voxel, class) samples of this triangle now, so blocks stay small.
+        std::sort(local.begin(), local.end());
+        for (const Sample& smp : local) {
+          if (!out.empty() && out.back().key == smp.key && out.back().class_id == smp.class_id) {
+            out.back().count += smp.count;
+          } else {
+            out.push_back(smp);
+          }
+        }
+      });
 
   std::vector<Sample> all;
   std::size_t total = 0;
@@ -150,6 +178,34 @@ GroundTruthSurface compute_surface_voxels(const Scene& scene, double resolution)
     gt.voxels.push_back({unpack_index(key), best_class});
   }
   return gt;
+}
+
+std::vector<SurfaceSample> compute_surface_samples(const Scene& scene, double resolution) {
+  struct Keyed {
+    std::uint64_t key;
+    SurfaceSample sample;
+  };
+  std::vector<std::vector<Keyed>> blocks = sample_faces<Keyed>(
+      scene, resolution,
+      [](std::vector<Keyed>& local, std::uint64_t key, int class_id, const Eigen::Vector3f& p,
+         const Eigen::Vector3f& n) {
+        local.push_back({key, {unpack_index(key), p, n, class_id}});
+      },
+      [](std::vector<Keyed>& local, std::vector<Keyed>& out) {
+        out.insert(out.end(), local.begin(), local.end());
+      });
+  std::vector<Keyed> all;
+  std::size_t total = 0;
+  for (const auto& b : blocks) total += b.size();
+  all.reserve(total);
+  for (auto& b : blocks) all.insert(all.end(), b.begin(), b.end());
+  // Stable: within a voxel the samples stay in triangle order, whatever the thread count.
+  std::stable_sort(all.begin(), all.end(),
+                   [](const Keyed& a, const Keyed& b) { return a.key < b.key; });
+  std::vector<SurfaceSample> samples;
+  samples.reserve(all.size());
+  for (const Keyed& k : all) samples.push_back(k.sample);
+  return samples;
 }
 
 }  // namespace semex

@@ -50,4 +50,19 @@ struct GroundTruthSurface {
 // samples (ties: lower class id). Parallel over triangles (oneTBB); deterministic.
 [[nodiscard]] GroundTruthSurface compute_surface_voxels(const Scene& scene, double resolution);
 
+// One face sample that compute_surface_voxels keeps: the point 2 mm in front of the face,
+// the face's outward unit normal, its voxel and the class of its object.
+struct SurfaceSample {
+  Eigen::Vector3i index;
+  Eigen::Vector3f point;
+  Eigen::Vector3f normal;
+  int class_id = 0;
+};
+
+// Every face sample compute_surface_voxels counts, sorted by voxel index as its voxels are
+// (within a voxel in triangle order): the voxels they name are exactly that function's.
+// For tests of a voxel's visibility (observable_surface.hpp). Deterministic.
+[[nodiscard]] std::vector<SurfaceSample> compute_surface_samples(const Scene& scene,
+                                                                 double resolution);
+
 }  // namespace semex
