@@ -10,4 +10,5 @@ include:
   - mapping.yaml
   - planner.yaml
   - pipeline.yaml
+  - metrics.yaml
   - scenes/shipyard.yaml

@@ -14,6 +14,7 @@ include:
   - mapping.yaml
   - planner.yaml
   - pipeline.yaml
+  - metrics.yaml
   - scenes/shipyard_test.yaml
 planner:
   # This dock is 120 x 28 m (the default's 145 x 30): its bounds, as planner.yaml's, 0.5 m

@@ -68,15 +68,18 @@ std::vector<Waypoint> turn_on_spot(const Waypoint& from, double degrees) {
 }
 
 void measure_map(const SemanticOcTree& tree, const MissionConfig& config,
-                 const GroundTruthSurface& ground_truth, IterationRecord& r) {
-  const MapMetrics m = compute_map_metrics(tree, config.scene.workspace, ground_truth,
-                                           config.mapping.occupied_threshold);
+                 const MissionGroundTruth& ground_truth, IterationRecord& r) {
+  const MapMetrics m =
+      compute_map_metrics(tree, config.scene.workspace, ground_truth.surface,
+                          ground_truth.observable, config.mapping.occupied_threshold);
   r.occupancy_entropy = m.statistics.occupancy_entropy;
   r.semantic_entropy = m.statistics.semantic_entropy;
   r.occupied_total = m.statistics.occupied;
   r.occupied_per_class = m.statistics.occupied_per_class;
   r.coverage_total = m.surface.coverage;
   r.coverage_per_class = m.surface.coverage_per_class;
+  r.coverage_observable_total = m.observable->coverage;
+  r.coverage_observable_per_class = m.observable->coverage_per_class;
 }
 
 ExplorationMission::ExplorationMission(MissionConfig config, std::uint64_t seed)
@@ -91,7 +94,7 @@ ExplorationMission::ExplorationMission(MissionConfig config, std::uint64_t seed)
       planner_(config_.planner, make_view_frustum(config_), config_.vehicle.body_half_extents,
                seed),
       vehicle_(config_.vehicle, mission_start_pose(config_.planner)),
-      ground_truth_(compute_surface_voxels(config_.scene, config_.mapping.resolution)) {}
+      ground_truth_(load_mission_ground_truth(config_)) {}
 
 ExplorationMission::~ExplorationMission() = default;
 

@@ -21,6 +21,7 @@
 #include "semex/core/class_set.hpp"
 #include "semex/mapping/map_fuser.hpp"
 #include "semex/mapping/mapping_config.hpp"
+#include "semex/metrics/observability_config.hpp"
 #include "semex/planning/exploration_grid.hpp"
 #include "semex/planning/nbv_planner.hpp"
 #include "semex/planning/planner_config.hpp"
@@ -45,6 +46,7 @@ struct MissionConfig {
   MappingConfig mapping;
   PlannerConfig planner;
   int sky_class = 0;
+  ObservabilityConfig observability;  // metrics.observable
 };
 
 // Shared by the sequential mission and the threaded closed loop (closed_loop/).
@@ -74,6 +76,10 @@ struct IterationRecord {
   std::vector<std::uint64_t> occupied_per_class;
   double coverage_total = 0.0;  // ground-truth surface coverage
   std::vector<double> coverage_per_class;
+  // Coverage of the observable ground truth (the voxels some allowed pose sees); NaN for a
+  // class with no observable voxel.
+  double coverage_observable_total = 0.0;
+  std::vector<double> coverage_observable_per_class;
   double planning_ms = 0.0;
   double mapping_ms = 0.0;  // segmentation + projection + fusion + grid, all frames
   double render_ms = 0.0;   // the simulated camera (not part of mapping)
@@ -82,9 +88,21 @@ struct IterationRecord {
   [[nodiscard]] double entropy_total() const { return occupancy_entropy + semantic_entropy; }
 };
 
-// Fills the map metrics of `record` (entropies, occupied counts, coverage) from `tree`.
+// The ground truth a mission measures coverage against: every surface voxel, and those some
+// allowed pose sees.
+struct MissionGroundTruth {
+  GroundTruthSurface surface;
+  GroundTruthSurface observable;
+};
+
+// The surface voxels of the scene and the observable ones (from the cache in
+// config.observability's directory when it holds them, else computed and cached).
+[[nodiscard]] MissionGroundTruth load_mission_ground_truth(const MissionConfig& config);
+
+// Fills the map metrics of `record` (entropies, occupied counts, raw and observable
+// coverage) from `tree`.
 void measure_map(const SemanticOcTree& tree, const MissionConfig& config,
-                 const GroundTruthSurface& ground_truth, IterationRecord& record);
+                 const MissionGroundTruth& ground_truth, IterationRecord& record);
 
 class ExplorationMission {
  public:
@@ -135,7 +153,7 @@ class ExplorationMission {
   ExplorationGrid grid_;
   NbvPlanner planner_;
   Vehicle vehicle_;
-  GroundTruthSurface ground_truth_;
+  MissionGroundTruth ground_truth_;
 
   Termination termination_ = Termination::kRunning;
   int iteration_ = 0;

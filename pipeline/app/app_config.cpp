@@ -16,7 +16,7 @@ std::filesystem::path default_config_path() {
 
 AppConfig load_app_config(const std::filesystem::path& file,
                           const std::vector<std::string>& assignments) {
-  AppConfig c{ConfigDocument::load(file), {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, 0};
+  AppConfig c{ConfigDocument::load(file), {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, 0, {}};
   c.document.set_all(assignments);
   const ConfigReader root = c.document.reader();
   c.classes = ClassSet::from_config(root);
@@ -40,6 +40,7 @@ AppConfig load_app_config(const std::filesystem::path& file,
     c.planner = PlannerConfig::from_config(root, c.classes.size(), d);
   }
   c.pipeline = pipeline::PipelineConfig::from_config(root);
+  c.observability = ObservabilityConfig::from_config(root);
   root.finish();
   const Aabb& ws = c.scene.workspace;
   if ((c.planner.bounds_min.cast<float>().array() < ws.min.array()).any() ||
@@ -53,8 +54,8 @@ AppConfig load_app_config(const std::filesystem::path& file,
 }
 
 MissionConfig mission_config(const AppConfig& c) {
-  return {c.classes,    c.camera,  c.vehicle, c.scene,    c.segmentation,
-          c.projection, c.mapping, c.planner, c.sky_class};
+  return {c.classes,    c.camera,  c.vehicle, c.scene,     c.segmentation,
+          c.projection, c.mapping, c.planner, c.sky_class, c.observability};
 }
 
 }  // namespace semex::app

@@ -12,6 +12,7 @@
 #include "semex/core/class_set.hpp"
 #include "semex/core/config/config_document.hpp"
 #include "semex/mapping/mapping_config.hpp"
+#include "semex/metrics/observability_config.hpp"
 #include "semex/planning/planner_config.hpp"
 #include "semex/projection/projection_config.hpp"
 #include "semex/segmentation/segmentation_config.hpp"
@@ -34,6 +35,7 @@ struct AppConfig {
   PlannerConfig planner;
   pipeline::PipelineConfig pipeline;
   int sky_class = 0;
+  ObservabilityConfig observability;  // metrics.observable
 };
 
 // config/default.yaml of the working directory if there is one, else the source tree's.

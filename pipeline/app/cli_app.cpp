@@ -11,6 +11,7 @@
 #include "pipeline/app/experiment_command.hpp"
 #include "pipeline/app/global_options.hpp"
 #include "pipeline/app/map_command.hpp"
+#include "pipeline/app/observable_command.hpp"
 #include "pipeline/app/profile_command.hpp"
 #include "pipeline/app/record_command.hpp"
 #include "pipeline/app/render_command.hpp"
@@ -51,6 +52,7 @@ int run_cli(int argc, char** argv) {
   add_dataset_command(app, global);
   add_eval_seg_command(app, global);
   add_stress_command(app, global);
+  add_observable_command(app, global);
 
   try {
     app.parse(argc, argv);
@@ -74,7 +76,7 @@ int run_cli(int argc, char** argv) {
     std::cerr
         << app.help()
         << "\nerror: a subcommand is required (run, profile, map, record, render, experiment, "
-           "dataset, eval-seg, stress)\n";
+           "dataset, eval-seg, stress, observable)\n";
     return kExitUsage;
   }
   return kExitOk;

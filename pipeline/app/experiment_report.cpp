@@ -128,6 +128,7 @@ std::vector<std::string> curve_metrics(const std::vector<std::string>& classes) 
   std::vector<std::string> metrics;
   for (const std::string& c : classes) metrics.push_back("coverage_" + c);
   metrics.push_back("coverage_total");
+  metrics.push_back("coverage_observable_total");
   metrics.push_back("entropy_total");
   return metrics;
 }
@@ -175,7 +176,10 @@ const std::vector<double>& MetricsTable::column(std::string_view name) const {
 
 std::vector<std::string> MetricsTable::classes_of(std::string_view prefix) const {
   std::vector<std::string> classes;
+  // coverage_observable_<class> is another measure, not a class named observable_<class>.
+  const std::string observable = std::string(prefix) + "observable_";
   for (const std::string& name : names) {
+    if (name.rfind(observable, 0) == 0) continue;
     if (name.size() > prefix.size() && name.compare(0, prefix.size(), prefix) == 0) {
       std::string cls = name.substr(prefix.size());
       if (cls != "total") classes.push_back(std::move(cls));
@@ -347,6 +351,26 @@ RunData load_run(const RunLocation& where) {
     }
     run.final_coverage[cls] = value.is_null() ? kNan : value.get<double>();
   }
+  // Optional: runs written before the observable ground truth existed lack them.
+  if (summary.contains("coverage_observable_total")) {
+    const json& total = summary["coverage_observable_total"];
+    if (!total.is_number() && !total.is_null()) {
+      throw IoError(summary_file, "key 'coverage_observable_total' must be a number");
+    }
+    run.final_coverage_observable_total = total.is_null() ? kNan : total.get<double>();
+  }
+  if (summary.contains("coverage_observable")) {
+    const json& observable = summary["coverage_observable"];
+    if (!observable.is_object()) {
+      throw IoError(summary_file, "key 'coverage_observable' must be an object");
+    }
+    for (const auto& [cls, value] : observable.items()) {
+      if (!value.is_number() && !value.is_null()) {
+        throw IoError(summary_file, "key 'coverage_observable." + cls + "' must be a number");
+      }
+      run.final_coverage_observable[cls] = value.is_null() ? kNan : value.get<double>();
+    }
+  }
   return run;
 }
 
@@ -411,8 +435,12 @@ RunScalars run_scalars(const RunData& run, const std::vector<std::string>& class
     const auto final_coverage = run.final_coverage.find(c);
     s.coverage.push_back(final_coverage == run.final_coverage.end() ? kNan
                                                                     : final_coverage->second);
+    const auto observable = run.final_coverage_observable.find(c);
+    s.coverage_observable.push_back(
+        observable == run.final_coverage_observable.end() ? kNan : observable->second);
   }
   s.coverage_total = run.final_coverage_total;
+  s.coverage_observable_total = run.final_coverage_observable_total;
   s.best_target_coverage = kNan;
   if (const std::vector<double>* target = m.find("coverage_" + options.target_class)) {
     for (std::size_t i = 0; i < target->size(); ++i) {
@@ -460,9 +488,13 @@ ExperimentReport aggregate_runs(const std::vector<RunData>& runs, const ReportOp
     r.view_gain = gather([](const RunScalars& s) { return s.view_gain; });
     r.occupied_total = gather([](const RunScalars& s) { return s.occupied_total; });
     r.coverage_total = gather([](const RunScalars& s) { return s.coverage_total; });
+    r.coverage_observable_total =
+        gather([](const RunScalars& s) { return s.coverage_observable_total; });
     for (std::size_t c = 0; c < report.classes.size(); ++c) {
       r.occupied.push_back(gather([c](const RunScalars& s) { return s.occupied[c]; }));
       r.coverage.push_back(gather([c](const RunScalars& s) { return s.coverage[c]; }));
+      r.coverage_observable.push_back(
+          gather([c](const RunScalars& s) { return s.coverage_observable[c]; }));
     }
     std::vector<double> to_target;
     r.best_target_coverage = kNan;
@@ -579,6 +611,17 @@ std::string experiment_markdown(const ExperimentReport& report) {
     md << " " << stat_text(m.coverage_total, 3) << " |\n";
   }
 
+  md << "\n## (d2) Final coverage of the observable surface (fraction)\n\n";
+  md << "The ground-truth voxels some pose inside planner.bounds sees (`semex observable`): the "
+        "share of those a run can reach; n/a for a class with none, or for runs that predate "
+        "it.\n\n";
+  header(columns);
+  for (const MethodResult& m : report.methods) {
+    md << "| " << m.name << " | " << m.runs.size() << " |";
+    for (const Stat& s : m.coverage_observable) md << " " << stat_text(s, 3) << " |";
+    md << " " << stat_text(m.coverage_observable_total, 3) << " |\n";
+  }
+
   md << "\n## (e) Iterations to reach " << fixed(o.target_coverage * 100.0, 0) << " % of the "
      << o.target_class << "'s ground-truth surface\n\n";
   md << "First iteration with coverage_" << o.target_class
@@ -616,7 +659,9 @@ std::string experiment_markdown(const ExperimentReport& report) {
   for (const std::string& c : report.classes) {
     md << "![coverage of " << c << "](coverage_" << c << ".png)\n\n";
   }
-  md << "![total coverage](coverage_total.png)\n\n![entropy](entropy.png)\n";
+  md << "![total coverage](coverage_total.png)\n\n"
+        "![total coverage of the observable surface](coverage_observable_total.png)\n\n"
+        "![entropy](entropy.png)\n";
 
   if (!report.issues.empty()) {
     md << "\n## Runs not in the tables\n\n";
@@ -636,7 +681,9 @@ std::string runs_csv(const ExperimentReport& report) {
          "occupied_total";
   for (const std::string& c : report.classes) csv << ",occupied_" << c;
   for (const std::string& c : report.classes) csv << ",coverage_" << c;
-  csv << ",coverage_total,iterations_to_target,best_target_coverage\n";
+  csv << ",coverage_total,iterations_to_target,best_target_coverage";
+  for (const std::string& c : report.classes) csv << ",coverage_observable_" << c;
+  csv << ",coverage_observable_total\n";
   for (const MethodResult& m : report.methods) {
     for (const RunScalars& s : m.runs) {
       csv << m.name << "," << s.seed << "," << s.termination << "," << csv_number(s.iterations)
@@ -647,7 +694,9 @@ std::string runs_csv(const ExperimentReport& report) {
       for (double v : s.coverage) csv << "," << csv_number(v);
       csv << "," << csv_number(s.coverage_total) << ","
           << csv_number(s.iterations_to_target.value_or(kNan)) << ","
-          << csv_number(s.best_target_coverage) << "\n";
+          << csv_number(s.best_target_coverage);
+      for (double v : s.coverage_observable) csv << "," << csv_number(v);
+      csv << "," << csv_number(s.coverage_observable_total) << "\n";
     }
   }
   return csv.str();
@@ -691,11 +740,16 @@ std::string coverage_csv(const ExperimentReport& report) {
   csv << "method,runs";
   for (const std::string& c : report.classes)
     csv << ",coverage_" << c << "_mean,coverage_" << c << "_std";
-  csv << ",coverage_total_mean,coverage_total_std\n";
+  csv << ",coverage_total_mean,coverage_total_std";
+  for (const std::string& c : report.classes)
+    csv << ",coverage_observable_" << c << "_mean,coverage_observable_" << c << "_std";
+  csv << ",coverage_observable_total_mean,coverage_observable_total_std\n";
   for (const MethodResult& m : report.methods) {
     csv << m.name << "," << m.runs.size();
     for (const Stat& s : m.coverage) csv << "," << csv_stat(s);
-    csv << "," << csv_stat(m.coverage_total) << "\n";
+    csv << "," << csv_stat(m.coverage_total);
+    for (const Stat& s : m.coverage_observable) csv << "," << csv_stat(s);
+    csv << "," << csv_stat(m.coverage_observable_total) << "\n";
   }
   return csv.str();
 }
@@ -791,6 +845,11 @@ void write_experiment_report(const fs::path& out, const ExperimentReport& report
   total.y_min = 0.0;
   total.y_max = 1.0;
   write_curve_plot(out / "coverage_total.png", report, "coverage_total", true, total);
+  PlotOptions observable = total;
+  observable.title = "total coverage of the observable surface (mean over seeds, band: min..max)";
+  observable.y_label = "fraction of the observable surface";
+  write_curve_plot(out / "coverage_observable_total.png", report, "coverage_observable_total", true,
+                   observable);
   PlotOptions entropy;
   entropy.title = "total map entropy (mean over seeds)";
   entropy.y_label = "entropy (nats)";

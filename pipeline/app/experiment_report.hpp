@@ -8,6 +8,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
+#include <limits>
 #include <map>
 #include <optional>
 #include <string>
@@ -69,6 +70,10 @@ struct RunData {
   double path_length_m = 0.0;
   std::map<std::string, double> final_coverage;  // summary.json coverage{}
   double final_coverage_total = 0.0;
+  // summary.json coverage_observable{} and coverage_observable_total (NaN: a run written
+  // before they existed).
+  std::map<std::string, double> final_coverage_observable;
+  double final_coverage_observable_total = std::numeric_limits<double>::quiet_NaN();
 };
 
 // Reads metrics.csv and summary.json of a complete run. Throws IoError naming the file (and
@@ -106,6 +111,8 @@ struct RunScalars {
   std::vector<double> occupied;  // per report class
   std::vector<double> coverage;  // final, per report class (summary.json)
   double coverage_total = 0.0;
+  std::vector<double> coverage_observable;  // final, of the observable surface, per class
+  double coverage_observable_total = 0.0;
   std::optional<double> iterations_to_target;  // first iteration with coverage >= target
   double best_target_coverage = 0.0;           // NaN when the run has no target column
 };
@@ -122,6 +129,8 @@ struct MethodResult {
   std::vector<RunScalars> runs;
   Stat planning_ms, mapping_ms, view_gain, occupied_total, coverage_total;
   std::vector<Stat> occupied, coverage;  // per report class
+  Stat coverage_observable_total;
+  std::vector<Stat> coverage_observable;  // per report class
   std::size_t reached_target = 0;
   double median_iterations_to_target = 0.0;  // NaN when none reached
   double best_target_coverage = 0.0;         // max over runs

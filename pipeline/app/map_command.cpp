@@ -361,10 +361,12 @@ void run_map(const GlobalOptions& global, const MapOptions& opt) {
     if (opt.no_ground_truth) {
       report["metrics"] = compute_map_statistics(tree, ws, p_occ).to_json();
     } else {
-      const GroundTruthSurface gt = compute_surface_voxels(config.scene, config.mapping.resolution);
-      report["metrics"] = compute_map_metrics(tree, ws, gt, p_occ).to_json();
+      // Raw coverage and, beside it, the coverage of the voxels some pose inside
+      // planner.bounds sees (cached per scene and configuration).
+      const MissionGroundTruth gt = load_mission_ground_truth(mission_config(config));
+      report["metrics"] = compute_map_metrics(tree, ws, gt.surface, gt.observable, p_occ).to_json();
       report["fusion_versus_frames"] =
-          compare_fusion_with_frames(frame_votes, tree, gt, p_occ).to_json();
+          compare_fusion_with_frames(frame_votes, tree, gt.surface, p_occ).to_json();
     }
   });
   if (!outputs.failures().empty()) report["outputs_failed"] = outputs.failures();
@@ -389,6 +391,11 @@ void run_map(const GlobalOptions& global, const MapOptions& opt) {
         m["coverage"].get<double>(),
         m["class_accuracy"].is_number() ? m["class_accuracy"].get<double>() : 0.0,
         pixels_all.overall_accuracy(), pixels_returned.overall_accuracy());
+    if (m.contains("coverage_observable_total") && m["coverage_observable_total"].is_number()) {
+      spdlog::info("coverage of the observable surface {:.3f} ({} voxels some allowed pose sees)",
+                   m["coverage_observable_total"].get<double>(),
+                   m["observable_voxels"].get<std::uint64_t>());
+    }
     const auto& f = report["fusion_versus_frames"];
     if (f["fused_accuracy"].is_number()) {
       spdlog::info(

@@ -1,6 +1,7 @@
 #include "pipeline/app/run_report.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgproc.hpp>
@@ -80,6 +81,8 @@ std::string metrics_csv_header(const ClassSet& classes) {
   h += ",coverage_total";
   for (const SemanticClass& c : classes.all()) h += ",coverage_" + c.name;
   h += ",planning_ms,mapping_ms,frames,action,render_ms";
+  h += ",coverage_observable_total";
+  for (const SemanticClass& c : classes.all()) h += ",coverage_observable_" + c.name;
   return h;
 }
 
@@ -94,6 +97,8 @@ std::string metrics_csv_row(const IterationRecord& r) {
   for (double c : r.coverage_per_class) s << ',' << format_double(c);
   s << ',' << format_double(r.planning_ms) << ',' << format_double(r.mapping_ms) << ',' << r.frames
     << ',' << r.action << ',' << format_double(r.render_ms);
+  s << ',' << format_double(r.coverage_observable_total);
+  for (double c : r.coverage_observable_per_class) s << ',' << format_double(c);
   return s.str();
 }
 
@@ -129,6 +134,13 @@ void write_plots(const MissionOutcome& mission, const std::vector<IterationRecor
                       {},
                       {},
                       RgbColour{0, 0, 0}});
+  coverage.push_back(
+      {"total, observable",
+       it,
+       column(records, [](const IterationRecord& r) { return r.coverage_observable_total; }),
+       {},
+       {},
+       RgbColour{128, 128, 128}});
   PlotOptions cov_opt;
   cov_opt.title = "Ground-truth surface coverage (" + std::string(to_string(c.planner.gain)) + ")";
   cov_opt.x_label = "iteration";
@@ -179,6 +191,16 @@ void write_summary(const MissionOutcome& mission, const std::vector<IterationRec
   }
   s["coverage"] = cov;
   s["coverage_total"] = number_or_null(last.coverage_total);
+  // Against the voxels some allowed pose sees: null for a class with no observable voxel.
+  nlohmann::json cov_observable = nlohmann::json::object();
+  for (const SemanticClass& k : classes.all()) {
+    const auto i = static_cast<std::size_t>(k.id);
+    cov_observable[k.name] = number_or_null(i < last.coverage_observable_per_class.size()
+                                                ? last.coverage_observable_per_class[i]
+                                                : std::nan(""));
+  }
+  s["coverage_observable"] = cov_observable;
+  s["coverage_observable_total"] = number_or_null(last.coverage_observable_total);
   s["occupied"] = occ;
   s["occupied_total"] = last.occupied_total;
   s["entropy_final"] = last.entropy_total();

@@ -16,7 +16,8 @@ namespace semex::app {
 // The header of metrics.csv: iteration, sim_time_s, path_length_m, entropy_total,
 // occupancy_entropy, semantic_entropy, view_gain, best_gain, nodes, occupied_total,
 // occupied_<class>..., coverage_total, coverage_<class>..., planning_ms, mapping_ms, frames
-// (classes in id order), then action and render_ms.
+// (classes in id order), then action, render_ms, coverage_observable_total and
+// coverage_observable_<class>... (coverage of the voxels some allowed pose sees).
 [[nodiscard]] std::string metrics_csv_header(const ClassSet& classes);
 [[nodiscard]] std::string metrics_csv_row(const IterationRecord& r);
 

@@ -30,7 +30,7 @@ PlanningStage::PlanningStage(const MissionConfig& config, const PipelineConfig& 
       trace_(trace),
       grid_(make_exploration_grid(config)),
       planner_(config.planner, make_view_frustum(config), config.vehicle.body_half_extents, seed),
-      ground_truth_(compute_surface_voxels(config.scene, config.mapping.resolution)),
+      ground_truth_(load_mission_ground_truth(config)),
       updates_(pipeline.queue_options(Edge::kFusionToPlanning)) {
   options_.refresh_chunk = std::max<std::size_t>(options_.refresh_chunk, 1);
   const int n = pipeline.stage(Stage::kPlanning).tbb_threads;

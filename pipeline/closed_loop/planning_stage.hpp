@@ -124,7 +124,7 @@ class PlanningStage {
   profiling::ChromeTrace& trace_;
   ExplorationGrid grid_;
   NbvPlanner planner_;
-  GroundTruthSurface ground_truth_;
+  MissionGroundTruth ground_truth_;
   FrameQueue<std::unique_ptr<MapUpdate>> updates_;
   // The planner's parallel gain evaluation runs in an arena of stages.planning.tbb_threads.
   std::unique_ptr<tbb::task_arena> arena_;

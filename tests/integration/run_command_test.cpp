@@ -61,6 +61,9 @@ TEST_F(RunCommand, FliesTheMissionAndWritesEveryOutput) {
   EXPECT_EQ(csv.rfind("iteration,sim_time_s,path_length_m,entropy_total,", 0), 0u);
   EXPECT_NE(csv.find(",occupied_vessel,"), std::string::npos);
   EXPECT_NE(csv.find(",coverage_vessel,"), std::string::npos);
+  EXPECT_NE(csv.find(",coverage_observable_total,"), std::string::npos);
+  EXPECT_NE(csv.find(",coverage_observable_vessel,"), std::string::npos);
+  EXPECT_NE(csv.find(",coverage_observable_floor,"), std::string::npos);
   EXPECT_EQ(lines_of(csv), 1u + 5u);  // header, the initial turn, 4 iterations
   const nlohmann::json s = nlohmann::json::parse(read(out / "summary.json"));
   for (const char* key :
@@ -74,6 +77,16 @@ TEST_F(RunCommand, FliesTheMissionAndWritesEveryOutput) {
   EXPECT_EQ(s["gain"], "semantic_prior");
   EXPECT_GT(s["path_length_m"].get<double>(), 1.0);
   EXPECT_GT(s["occupied"]["floor"].get<int>(), 0);
+  // Coverage of the observable surface beside the raw one: per class (null for the sky,
+  // which has no surface voxel) and in total, never below the raw figure.
+  ASSERT_TRUE(s.contains("coverage_observable"));
+  ASSERT_TRUE(s["coverage_observable"].is_object());
+  EXPECT_TRUE(s["coverage_observable"]["sky"].is_null());
+  ASSERT_TRUE(s["coverage_observable"]["vessel"].is_number());
+  ASSERT_TRUE(s["coverage_observable_total"].is_number());
+  EXPECT_GE(s["coverage_observable_total"].get<double>(), s["coverage_total"].get<double>());
+  EXPECT_GE(s["coverage_observable"]["vessel"].get<double>(),
+            s["coverage"]["vessel"].get<double>());
   // The 360-degree turn and four legs at 10 Hz: dozens of frames, one pose line each.
   const std::string traj = read(out / "trajectory.txt");
   EXPECT_GT(lines_of(traj), 2u + 60u);

@@ -4,6 +4,7 @@
 // run reports.
 
 #include <nlohmann/json_fwd.hpp>
+#include <optional>
 
 #include "semex/mapping/semantic_octree.hpp"
 #include "semex/metrics/map_statistics.hpp"
@@ -16,10 +17,16 @@ namespace semex {
 struct MapMetrics {
   MapStatistics statistics;
   SurfaceCoverage surface;
+  // The same coverage against the observable ground truth (the voxels some allowed pose
+  // sees, sim/observable_surface.hpp), when one is given.
+  std::optional<SurfaceCoverage> observable;
 
   // One flat object: the keys of MapStatistics::to_json and SurfaceCoverage::to_json
   // (num_classes and occupied_threshold, shared, appear once). Flat so a run report or a
   // plot script reads "coverage" or "occupancy_entropy" without knowing the grouping.
+  // With the observable coverage also: observable_voxels, observable_voxels_per_class,
+  // covered_observable, covered_observable_per_class, coverage_observable_total and
+  // coverage_observable_per_class (NaN -> null, as the raw ones).
   // (The header only declares nlohmann::json; include <nlohmann/json.hpp> to use it.)
   [[nodiscard]] nlohmann::json to_json() const;
 };
@@ -28,6 +35,11 @@ struct MapMetrics {
 // Throws semex::Error as those do.
 [[nodiscard]] MapMetrics compute_map_metrics(const SemanticOcTree& tree, const Aabb& bounds,
                                              const GroundTruthSurface& gt,
+                                             double occupied_threshold = kDefaultOccupiedThreshold);
+// As above, with the coverage against `observable` (a subset of gt) too.
+[[nodiscard]] MapMetrics compute_map_metrics(const SemanticOcTree& tree, const Aabb& bounds,
+                                             const GroundTruthSurface& gt,
+                                             const GroundTruthSurface& observable,
                                              double occupied_threshold = kDefaultOccupiedThreshold);
 
 }  // namespace semex

@@ -79,10 +79,11 @@ TEST_F(ExperimentReportTest, ReadsMetricsByHeaderName) {
   const fs::path file = temp_.write("m.csv",
                                     "mapping_ms,iteration,planning_ms,view_gain,"
                                     "entropy_total,occupied_total,coverage_total,"
-                                    "coverage_vessel,occupied_vessel,action,render_ms\n"
-                                    "5,0,0,nan,9,1,0.1,0.2,1,turn,3\r\n"
+                                    "coverage_vessel,occupied_vessel,action,render_ms,"
+                                    "coverage_observable_total,coverage_observable_vessel\n"
+                                    "5,0,0,nan,9,1,0.1,0.2,1,turn,3,0.2,0.4\r\n"
                                     "\n"
-                                    "6,1,7,-nan,8,2,0.2,0.3,2,planned,4\n");
+                                    "6,1,7,-nan,8,2,0.2,0.3,2,planned,4,0.4,0.6\n");
   const MetricsTable t = read_metrics_csv(file);
   // A column beyond the contract may hold text: NaN there, not an error.
   EXPECT_TRUE(std::isnan(t.column("action")[0]));
@@ -91,7 +92,10 @@ TEST_F(ExperimentReportTest, ReadsMetricsByHeaderName) {
   EXPECT_EQ(t.column("mapping_ms"), (std::vector<double>{5, 6}));
   EXPECT_EQ(t.column("planning_ms"), (std::vector<double>{0, 7}));
   EXPECT_TRUE(std::isnan(t.column("view_gain")[1]));
+  // coverage_observable_<class> is a measure of its own, not a class "observable_vessel".
   EXPECT_EQ(t.classes_of("coverage_"), (std::vector<std::string>{"vessel"}));
+  EXPECT_EQ(t.classes_of("coverage_observable_"), (std::vector<std::string>{"vessel"}));
+  EXPECT_EQ(t.column("coverage_observable_vessel"), (std::vector<double>{0.4, 0.6}));
   EXPECT_EQ(t.find("nodes"), nullptr);
 }
 
@@ -322,6 +326,41 @@ TEST_F(ExperimentReportTest, WritesMarkdownTablesAndPlots) {
   EXPECT_NE(curves.find("\nA,coverage_vessel,1,2,0.45,0.4,0.5\n"), std::string::npos) << curves;
   const std::string runs = test::read_text(out / "runs.csv");
   EXPECT_NE(runs.find("\nA,1,stuck,2,12.5,140,190,6,10,"), std::string::npos) << runs;
+}
+
+TEST_F(ExperimentReportTest, ObservableCoverageGoesBesideTheRawOne) {
+  write_standard_runs();
+  // Seed 0 of A with the observable coverage in its summary; the others predate it.
+  std::string summary = summary_json(0.97, 0.6);
+  summary.replace(summary.rfind('}'), 1,
+                  ", \"coverage_observable\": {\"sky\": null, \"floor\": 0.2, \"vessel\": 0.99}, "
+                  "\"coverage_observable_total\": 0.8}");
+  temp_.write("exp/runs/A/seed_0/summary.json", summary);
+  const RunData run = load_run({"A", 0, root_ / "runs/A/seed_0"});
+  EXPECT_DOUBLE_EQ(run.final_coverage_observable_total, 0.8);
+  EXPECT_TRUE(std::isnan(run.final_coverage_observable.at("sky")));
+  const ExperimentReport r = collect_experiment({root_}, {});
+  const MethodResult& a = method(r, "A");
+  EXPECT_DOUBLE_EQ(a.coverage_observable_total.mean, 0.8);  // the old run is left out
+  EXPECT_EQ(a.coverage_observable_total.n, 1u);
+  EXPECT_DOUBLE_EQ(a.coverage_observable[2].mean, 0.99);
+  EXPECT_EQ(method(r, "B").coverage_observable_total.n, 0u);
+  const fs::path out = temp_.path() / "report";
+  write_experiment_report(out, r);
+  const std::string md = test::read_text(out / "experiment.md");
+  EXPECT_NE(md.find("Final coverage of the observable surface"), std::string::npos) << md;
+  EXPECT_NE(md.find("| A | 2 | n/a | 0.200 | 0.990 | 0.800 |"), std::string::npos) << md;
+  const std::string coverage = test::read_text(out / "coverage.csv");
+  const std::string head = coverage.substr(0, coverage.find('\n'));
+  EXPECT_NE(head.find(",coverage_observable_vessel_mean,coverage_observable_vessel_std,"),
+            std::string::npos)
+      << head;
+  EXPECT_NE(head.find(",coverage_observable_total_mean,coverage_observable_total_std"),
+            std::string::npos);
+  const std::string runs = test::read_text(out / "runs.csv");
+  EXPECT_NE(runs.find(",coverage_observable_vessel,coverage_observable_total\n"), std::string::npos)
+      << runs;
+  EXPECT_TRUE(fs::is_regular_file(out / "coverage_observable_total.png"));
 }
 
 TEST_F(ExperimentReportTest, EmptyExperimentStillWritesAReport) {
