@@ -263,13 +263,14 @@ void ExplorationGrid::set_cell(std::size_t i, const Eigen::Vector3i& cell,
     if (f & kKnown) {
       // Known cells: only the occupancy entropy a view can still remove (none once
       // converged at a clamp), weighted by the cell's own class when it is a classified
-      // surface; free space borrows no class from the surfaces beside it.
+      // surface; anything else is open space, which borrows no class from the surfaces beside
+      // it (open_relevance_).
       const double rho =
           surface != kNoSurface
               ? class_relevance(
                     std::span<const float>(probs.data(), static_cast<std::size_t>(num_classes_)),
                     model_.weights())
-              : 1.0;
+              : open_relevance_;
       gain_[i] = static_cast<float>(
           model_.known_voxel_gain(probability_of_log_odds(log_odds_[i]), {}, false, rho));
     } else {
