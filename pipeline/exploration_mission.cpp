@@ -42,12 +42,11 @@ double ms_since(Clock::time_point t0) {
 
 ExplorationGrid make_exploration_grid(const MissionConfig& c) {
   const Aabb& ws = c.scene.workspace;
-  return ExplorationGrid(
-      ws.min.cast<double>(), ws.max.cast<double>(), c.mapping.resolution,
-      c.mapping.occupied_threshold,
-      VoxelGainModel(c.planner.gain, c.planner.class_weights, c.mapping.clamp_min,
-                     c.mapping.clamp_max, c.planner.lowest_open_relevance),
-      c.planner.prior_radius);
+  return ExplorationGrid(ws.min.cast<double>(), ws.max.cast<double>(), c.mapping.resolution,
+                         c.mapping.occupied_threshold,
+                         VoxelGainModel(c.planner.gain, c.planner.class_weights,
+                                        c.mapping.clamp_min, c.mapping.clamp_max),
+                         c.planner.prior_radius);
 }
 
 ViewFrustum make_view_frustum(const MissionConfig& c) {

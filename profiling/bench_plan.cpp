@@ -86,7 +86,7 @@ int main(int argc, char** argv) {
           ws.min.cast<double>(), ws.max.cast<double>(), config.mapping.resolution,
           config.mapping.occupied_threshold,
           semex::VoxelGainModel(pc.gain, pc.class_weights, config.mapping.clamp_min,
-                                config.mapping.clamp_max, pc.lowest_open_relevance),
+                                config.mapping.clamp_max),
           pc.prior_radius);
       grid.rebuild(*s.tree);
       const semex::NbvPlanner probe(pc, frustum, config.vehicle.body_half_extents, 0);

@@ -129,18 +129,40 @@ void validate(const ExperimentOptions& o) {
 }  // namespace
 
 std::vector<ExperimentMethod> experiment_methods() {
+  // The paper never states its map's clamping: its entropy gains fly on ours, [0.12, 0.97],
+  // and on one where free space can become certain, [0.01, 0.99] (the _c01 rows).
+  const std::string uniform = "planner.class_weights=[0.2,0.2,0.2,0.2,0.2]";
+  const std::string vessel = "planner.class_weights=[0.1,0.1,0.6,0.1,0.1]";
+  const std::vector<std::string> c01 = {"mapping.clamp_min=0.01", "mapping.clamp_max=0.99"};
+  const auto with_c01 = [&](std::vector<std::string> a) {
+    a.insert(a.end(), c01.begin(), c01.end());
+    return a;
+  };
   return {
       {"bircher", "Bircher et al. 2016: one per unknown voxel", {"planner.gain=bircher"}},
-      {"occupancy", "occupancy entropy", {"planner.gain=occupancy"}},
+      {"occupancy", "occupancy entropy, map clamped at [0.12, 0.97]", {"planner.gain=occupancy"}},
+      {"occupancy_c01", "occupancy entropy, map clamped at [0.01, 0.99]",
+       with_c01({"planner.gain=occupancy"})},
       {"semantic_uniform",
-       "occupancy entropy x class-weighted semantic entropy, uniform weights",
-       {"planner.gain=semantic", "planner.class_weights=[0.2,0.2,0.2,0.2,0.2]"}},
+       "occupancy entropy x class-weighted semantic entropy, uniform weights, [0.12, 0.97]",
+       {"planner.gain=semantic", uniform}},
       {"semantic_vessel",
-       "occupancy entropy x class-weighted semantic entropy, vessel-biased weights",
-       {"planner.gain=semantic", "planner.class_weights=[0.1,0.1,0.6,0.1,0.1]"}},
+       "occupancy entropy x class-weighted semantic entropy, vessel-biased weights, [0.12, 0.97]",
+       {"planner.gain=semantic", vessel}},
+      {"semantic_uniform_c01", "the same, uniform weights, map clamped at [0.01, 0.99]",
+       with_c01({"planner.gain=semantic", uniform})},
+      {"semantic_vessel_c01", "the same, vessel-biased weights, map clamped at [0.01, 0.99]",
+       with_c01({"planner.gain=semantic", vessel})},
       {"semantic_prior",
-       "ours: the semantic gain with a class prior, vessel-biased weights",
-       {"planner.gain=semantic_prior", "planner.class_weights=[0.1,0.1,0.6,0.1,0.1]"}},
+       "the semantic gain with a class prior from mapped neighbours, vessel-biased weights",
+       {"planner.gain=semantic_prior", vessel}},
+      {"frontier_uniform",
+       "ours: unknown cells weighted by the class of the surface they continue, uniform weights",
+       {"planner.gain=semantic_frontier", uniform}},
+      {"frontier_vessel",
+       "ours: unknown cells weighted by the class of the surface they continue, vessel-biased "
+       "weights",
+       {"planner.gain=semantic_frontier", vessel}},
   };
 }
 

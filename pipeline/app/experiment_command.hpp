@@ -29,8 +29,9 @@ struct ExperimentMethod {
   std::vector<std::string> assignments;
 };
 
-// The paper's four (bircher, occupancy, semantic_uniform, semantic_vessel) and ours
-// (semantic_prior), in the tables' order.
+// The paper's gains (bircher; occupancy and semantic with uniform and vessel-biased weights,
+// each on our map's clamping and on [0.01, 0.99]), semantic_prior, and ours
+// (semantic_frontier, uniform and vessel-biased), in the tables' order.
 [[nodiscard]] std::vector<ExperimentMethod> experiment_methods();
 
 // A comma list of method names, in the given order. Throws UsageError naming an unknown or

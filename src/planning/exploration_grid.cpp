@@ -74,7 +74,7 @@ ExplorationGrid::ExplorationGrid(const Eigen::Vector3d& min, const Eigen::Vector
   surface_count_.resize(cells * static_cast<std::size_t>(num_classes_));
   frontier_slot_.resize(cells);
   open_relevance_ = 1.0;
-  if (model_.lowest_open_relevance()) {
+  if (model_.kind() == GainKind::kSemanticFrontier) {
     open_relevance_ = *std::min_element(class_relevance_.begin(), class_relevance_.end());
   }
   reset();

@@ -28,12 +28,8 @@ double class_relevance(std::span<const float> probabilities, std::span<const dou
 }
 
 VoxelGainModel::VoxelGainModel(GainKind kind, std::vector<double> weights, double clamp_min,
-                               double clamp_max, bool lowest_open_relevance)
-    : kind_(kind),
-      weights_(std::move(weights)),
-      lowest_open_relevance_(lowest_open_relevance),
-      clamp_min_(clamp_min),
-      clamp_max_(clamp_max) {
+                               double clamp_max)
+    : kind_(kind), weights_(std::move(weights)), clamp_min_(clamp_min), clamp_max_(clamp_max) {
   if (!(clamp_min > 0.0 && clamp_min < 0.5 && clamp_max > 0.5 && clamp_max < 1.0)) {
     throw std::invalid_argument("VoxelGainModel: clamping must satisfy 0 < min < 0.5 < max < 1");
   }

@@ -116,7 +116,6 @@ PlannerConfig PlannerConfig::from_config(const ConfigReader& root, int num_class
       .get("backoff_distance", c.backoff_distance)
       .get("max_stuck", c.max_stuck)
       .get("prior_radius", c.prior_radius)
-      .get("lowest_open_relevance", c.lowest_open_relevance)
       .get("iterations", c.iterations);
   if (r.has("start")) {
     ConfigReader st = r.child("start");

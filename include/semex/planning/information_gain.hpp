@@ -49,10 +49,8 @@ class VoxelGainModel {
   // weights: one per class, >= 0, summing to 1; the clamping bounds of the map (used by
   // semantic_prior) with 0 < clamp_min < 0.5 < clamp_max < 1. std::invalid_argument
   // otherwise.
-  // lowest_open_relevance (semantic_frontier): an unknown voxel near no mapped surface
-  // counts as the least relevant class instead of 1.
   VoxelGainModel(GainKind kind, std::vector<double> weights, double clamp_min = 0.12,
-                 double clamp_max = 0.97, bool lowest_open_relevance = false);
+                 double clamp_max = 0.97);
 
   // R(p) / R(0.5): the removable occupancy entropy, in unknown-voxel units.
   [[nodiscard]] double reducible_occupancy_entropy(double p) const;
@@ -69,7 +67,6 @@ class VoxelGainModel {
   // Whether gains depend on the neighbourhood prior (the grid then keeps it).
   [[nodiscard]] bool uses_prior() const { return kind_ == GainKind::kSemanticPrior; }
   [[nodiscard]] GainKind kind() const { return kind_; }
-  [[nodiscard]] bool lowest_open_relevance() const { return lowest_open_relevance_; }
   [[nodiscard]] int num_classes() const { return static_cast<int>(weights_.size()); }
   [[nodiscard]] const std::vector<double>& weights() const { return weights_; }
 
@@ -79,7 +76,6 @@ class VoxelGainModel {
 
   GainKind kind_;
   std::vector<double> weights_;
-  bool lowest_open_relevance_ = false;
   double semantic_norm_;  // ln 2 * sum_k w_k ln K / K: the semantic gain of an unknown voxel
   double clamp_min_, clamp_max_;
   double floor_min_, floor_max_;  // H_o at the clamps

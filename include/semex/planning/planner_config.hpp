@@ -88,9 +88,6 @@ struct PlannerConfig {
   // kSemanticPrior: an unknown voxel's class prior is the mean class relevance of the
   // occupied voxels within this many voxels (a cube of 2r+1 per side).
   int prior_radius = 2;
-  // kSemanticFrontier: an unknown voxel near no mapped surface counts as the least relevant
-  // class ("lowest") or as indifferent, 1 ("indifferent").
-  bool lowest_open_relevance = false;
   GlobalPlannerConfig global;
   // The mission: where the vehicle starts (body position, m; yaw about W z, degrees) and
   // how many planning iterations it flies at most (`semex run --iterations` overrides).

@@ -51,24 +51,34 @@ TEST(SeedSpec, RejectsMalformedBackwardsRepeatedAndHugeSpecs) {
   }
 }
 
-TEST(ExperimentMethods, AreThePapersFourAndOurs) {
+TEST(ExperimentMethods, AreThePapersGainsAtBothClampingsAndOurs) {
   const std::vector<ExperimentMethod> m = experiment_methods();
-  ASSERT_EQ(m.size(), 5u);
-  EXPECT_EQ(m[0].name, "bircher");
+  std::vector<std::string> names;
+  for (const ExperimentMethod& e : m) names.push_back(e.name);
+  EXPECT_EQ(names, (std::vector<std::string>{
+                       "bircher", "occupancy", "occupancy_c01", "semantic_uniform",
+                       "semantic_vessel", "semantic_uniform_c01", "semantic_vessel_c01",
+                       "semantic_prior", "frontier_uniform", "frontier_vessel"}));
   EXPECT_EQ(m[0].assignments, (std::vector<std::string>{"planner.gain=bircher"}));
-  EXPECT_EQ(m[1].name, "occupancy");
   EXPECT_EQ(m[1].assignments, (std::vector<std::string>{"planner.gain=occupancy"}));
-  EXPECT_EQ(m[2].name, "semantic_uniform");
   EXPECT_EQ(m[2].assignments,
-            (std::vector<std::string>{"planner.gain=semantic",
-                                      "planner.class_weights=[0.2,0.2,0.2,0.2,0.2]"}));
-  EXPECT_EQ(m[3].name, "semantic_vessel");
+            (std::vector<std::string>{"planner.gain=occupancy", "mapping.clamp_min=0.01",
+                                      "mapping.clamp_max=0.99"}));
   EXPECT_EQ(m[3].assignments,
             (std::vector<std::string>{"planner.gain=semantic",
-                                      "planner.class_weights=[0.1,0.1,0.6,0.1,0.1]"}));
-  EXPECT_EQ(m[4].name, "semantic_prior");
+                                      "planner.class_weights=[0.2,0.2,0.2,0.2,0.2]"}));
   EXPECT_EQ(m[4].assignments,
-            (std::vector<std::string>{"planner.gain=semantic_prior",
+            (std::vector<std::string>{"planner.gain=semantic",
+                                      "planner.class_weights=[0.1,0.1,0.6,0.1,0.1]"}));
+  EXPECT_EQ(m[6].assignments,
+            (std::vector<std::string>{"planner.gain=semantic",
+                                      "planner.class_weights=[0.1,0.1,0.6,0.1,0.1]",
+                                      "mapping.clamp_min=0.01", "mapping.clamp_max=0.99"}));
+  EXPECT_EQ(m[8].assignments,
+            (std::vector<std::string>{"planner.gain=semantic_frontier",
+                                      "planner.class_weights=[0.2,0.2,0.2,0.2,0.2]"}));
+  EXPECT_EQ(m[9].assignments,
+            (std::vector<std::string>{"planner.gain=semantic_frontier",
                                       "planner.class_weights=[0.1,0.1,0.6,0.1,0.1]"}));
 }
 
@@ -92,7 +102,7 @@ TEST(ExperimentArguments, GlobalOptionsThenTheMethodsThenTheRun) {
   GlobalOptions global;
   global.config_file = "cfg/exp.yaml";
   global.assignments = {"camera.hfov_deg=80", "planner.lambda=0.3"};
-  const ExperimentMethod method = experiment_methods()[3];
+  const ExperimentMethod method = experiment_methods()[4];
   EXPECT_EQ(
       run_arguments(global, method, 7, 2000, "out/runs/semantic_vessel/seed_7"),
       (std::vector<std::string>{"--config", "cfg/exp.yaml", "--set", "camera.hfov_deg=80", "--set",

@@ -297,14 +297,17 @@ TEST(ExplorationGridTest, FrontierGainWeighsUnknownCellsByTheSurfaceTheyContinue
   EXPECT_EQ(g.surface_class(g.index({5, 4, 2})), ExplorationGrid::kNoSurface);  // free
   EXPECT_FLOAT_EQ(g.gain(g.index({4, 5, 3})), 3.0f);  // unknown, a diagonal neighbour of hull
   EXPECT_FLOAT_EQ(g.gain(g.index({1, 1, 1})), 0.5f);  // unknown beside the wall
-  EXPECT_FLOAT_EQ(g.gain(g.index({8, 6, 4})), 1.0f);  // unknown, no surface near
-  // Known free cells borrow no class: the converged one gives nothing, the less sure one
-  // only its removable entropy; so does a likely, unclassified surface.
+  EXPECT_FLOAT_EQ(g.gain(g.index({8, 6, 4})), 0.5f);  // open unknown: the least relevant class
+  // Known open space borrows no class from the hull beside it: the converged cell gives
+  // nothing, the less sure one its removable entropy at the open relevance 0.5, as does a
+  // likely but unclassified surface.
   EXPECT_NEAR(g.gain(g.index({5, 4, 2})), 0.0, 1e-3);
   const double p_free = probability_of_log_odds(-0.4);
-  EXPECT_NEAR(g.gain(g.index({3, 4, 2})), g.model().reducible_occupancy_entropy(p_free), 1e-6);
+  EXPECT_NEAR(g.gain(g.index({3, 4, 2})), 0.5 * g.model().reducible_occupancy_entropy(p_free),
+              1e-6);
   const double p_likely = probability_of_log_odds(0.4);
-  EXPECT_NEAR(g.gain(g.index({6, 0, 0})), g.model().reducible_occupancy_entropy(p_likely), 1e-6);
+  EXPECT_NEAR(g.gain(g.index({6, 0, 0})), 0.5 * g.model().reducible_occupancy_entropy(p_likely),
+              1e-6);
   // The hull voxel: its removable entropy times its own class relevance
   // 5 * (0.6 * 0.96 + 0.1 * 0.04) = 2.9.
   const double p_hull = probability_of_log_odds(2.0);
@@ -312,16 +315,14 @@ TEST(ExplorationGridTest, FrontierGainWeighsUnknownCellsByTheSurfaceTheyContinue
               1e-4);
   // An unknown cell touching both keeps the most relevant: the hull's.
   EXPECT_EQ(g.adjacent_surface_class({4, 5, 3}), 2);
-  EXPECT_DOUBLE_EQ(g.adjacent_surface_relevance({8, 6, 4}), 1.0);
+  EXPECT_DOUBLE_EQ(g.adjacent_surface_relevance({8, 6, 4}), 0.5);
 }
 
-TEST(ExplorationGridTest, FrontierGainCanCountOpenUnknownSpaceAsTheLeastRelevantClass) {
+TEST(ExplorationGridTest, FrontierGainCountsOpenUnknownSpaceAsTheLeastRelevantClass) {
   auto tree = test::empty_tree();
   test::set_occupied(*tree, {2.25, 2.25, 1.25}, {0.01f, 0.01f, 0.96f, 0.01f, 0.01f});
   ExplorationGrid g({0, 0, 0}, {5, 4, 3}, kRes, 0.7,
-                    VoxelGainModel(GainKind::kSemanticFrontier, {0.1, 0.1, 0.6, 0.1, 0.1}, 0.12,
-                                   0.97, /*lowest_open_relevance=*/true),
-                    1);
+                    VoxelGainModel(GainKind::kSemanticFrontier, {0.1, 0.1, 0.6, 0.1, 0.1}), 1);
   EXPECT_FLOAT_EQ(g.gain(g.index({8, 6, 4})), 0.5f);  // before any map: 5 * 0.1
   g.rebuild(*tree);
   EXPECT_FLOAT_EQ(g.gain(g.index({8, 6, 4})), 0.5f);
