@@ -1,17 +1,28 @@
 #pragma once
-// Per-voxel information gain I_g (DESIGN §4), in unknown-voxel units: each gain is divided
+// Per-voxel information gain I_g, in unknown-voxel units: each gain is divided
 // by its value for one never-observed voxel (occupancy 0.5, classes uniform), so 1 means
 // "as informative as an unknown voxel" whatever the gain kind.
 //
 //   bircher         1 if unknown, else 0                        (Bircher et al. 2016)
 //   occupancy       H_o(p) / ln 2
 //   semantic        H_o(p) * sum_k w_k H_s,k(P) / (ln 2 * ln K / K)   (the paper; sum w = 1)
-//   semantic_prior  R(p) / R(0.5) * rho,  rho = K * sum_k w_k P_k       (ours)
+//   semantic_prior  R(p) / R(0.5) * rho,  rho = K * sum_k w_k P_k
+//   semantic_frontier  unknown: K * w_c of the most relevant mapped surface class c within
+//                   prior_radius, else min_k K w_k; known: R(p) / R(0.5) * (rho of its own
+//                   distribution for a classified surface, else min_k K w_k)     (ours)
 //
-// Ours, two changes to the paper's semantic gain:
+// semantic_frontier (the grid computes the relevance; VoxelGainModel scales it): the class
+// weights act where the map says what a view will reveal. An unknown cell within reach of a
+// mapped surface continues that surface, so it takes the surface's class relevance (3 for
+// the hull at the vessel-biased weights, 0.5 for walls and floor); open space, unknown or
+// known, is the least relevant class (0.5), so free space beside the hull borrows no bias
+// and converged cells (R = 0 at the clamps) give nothing. With uniform weights every
+// relevance is 1 and the gain is Bircher's plus the removable entropy of known cells.
+//
+// semantic_prior, two changes to the paper's semantic gain:
 // 1. Class relevance for voxels never observed. The paper's semantic gain cannot prefer
 //    never-observed voxels of a weighted class, because every unknown voxel has the same
-//    uniform distribution (DESIGN §4 note). We weigh uncertainty by the expected relevance
+//    uniform distribution. It weighs uncertainty by the expected relevance
 //    rho of the voxel's class: its own distribution once its class was observed, else a
 //    prior, the mean rho of the occupied, classified voxels around it (1, indifferent, when
 //    there are none). rho is 1 for uniform weights, up to K * max_k w_k for a voxel believed
