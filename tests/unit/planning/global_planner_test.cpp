@@ -17,30 +17,18 @@ namespace {
 
 using test::kRes;
 
-ViewFrustum frontier_test_frustum() {
-  const PinholeCamera cam = PinholeCamera::from_hfov(512, 288, 90.0, 0.3, 10.0);
-  Eigen::Isometry3d T_B_C = Eigen::Isometry3d::Identity();
-  T_B_C.linear() = R_body_optical();
-  return ViewFrustum::of_camera(cam, T_B_C, 4.0);
-}
+ViewFrustum frontier_test_frustum() { return test::planner_test_frustum(); }
 
+// A local tree that cannot reach the far end of the map.
 PlannerConfig frontier_test_config() {
-  PlannerConfig c;
-  c.gain = GainKind::kBircher;
-  c.class_weights = {0.2, 0.2, 0.2, 0.2, 0.2};
-  c.bounds_min = {0.5, 0.5, 0.5};
-  c.bounds_max = {19.5, 9.5, 4.5};
-  c.extension_range = 1.0;
-  c.initial_nodes = 20;
+  PlannerConfig c = test::planner_test_config();
   c.max_nodes = 100;
-  c.sample_radius = 3.0;  // a local tree that cannot reach the far end of the map
-  c.gain_range = 4.0;
-  c.gain_threshold = 2.0;
+  c.sample_radius = 3.0;
   c.global.standoffs = {2.0, 3.0};
   return c;
 }
 
-const Eigen::Vector3d kFrontierTestBody{0.3, 0.3, 0.15};
+const Eigen::Vector3d kFrontierTestBody = test::kPlannerTestBody;
 
 // A 20 x 10 x 5 m world, known free for x < 15 except a wall across it at x in [6, 6.5]
 // with a 2 m gap at y in [1, 3]; unknown beyond x = 15.

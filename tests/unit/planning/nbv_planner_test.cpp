@@ -16,28 +16,9 @@ namespace {
 
 using test::kRes;
 
-ViewFrustum test_frustum() {
-  const PinholeCamera cam = PinholeCamera::from_hfov(512, 288, 90.0, 0.3, 10.0);
-  Eigen::Isometry3d T_B_C = Eigen::Isometry3d::Identity();
-  T_B_C.linear() = R_body_optical();
-  return ViewFrustum::of_camera(cam, T_B_C, 4.0);
-}
-
-PlannerConfig test_config() {
-  PlannerConfig c;
-  c.gain = GainKind::kBircher;
-  c.class_weights = {0.2, 0.2, 0.2, 0.2, 0.2};
-  c.bounds_min = {0.5, 0.5, 0.5};
-  c.bounds_max = {19.5, 9.5, 4.5};
-  c.extension_range = 1.0;
-  c.initial_nodes = 20;
-  c.max_nodes = 200;
-  c.gain_range = 4.0;
-  c.gain_threshold = 2.0;
-  return c;
-}
-
-const Eigen::Vector3d kBody{0.3, 0.3, 0.15};
+ViewFrustum test_frustum() { return test::planner_test_frustum(); }
+PlannerConfig test_config() { return test::planner_test_config(); }
+const Eigen::Vector3d kBody = test::kPlannerTestBody;
 
 // A 20 x 10 x 5 m world: the part x < 10 is known free, the rest unknown.
 struct HalfKnown {

@@ -6,9 +6,12 @@
 #include <memory>
 #include <stdexcept>
 
+#include "semex/core/camera_config.hpp"
 #include "semex/mapping/map_fuser.hpp"
 #include "semex/mapping/voxel_key.hpp"
 #include "semex/planning/exploration_grid.hpp"
+#include "semex/planning/planner_config.hpp"
+#include "semex/planning/view_gain.hpp"
 #include "support/class_log_probs.hpp"
 
 namespace semex::test {
@@ -54,5 +57,30 @@ inline void set_occupied(SemanticOcTree& tree, const Eigen::Vector3d& p,
   tree.updateNode(k, 2.0f - current);
   (void)tree.integrate_class_log_likelihood(k, log_of(probs));
 }
+
+// The planner tests' camera: 512 x 288, 90 degrees, counting voxels up to 4 m.
+[[nodiscard]] inline ViewFrustum planner_test_frustum() {
+  const PinholeCamera cam = PinholeCamera::from_hfov(512, 288, 90.0, 0.3, 10.0);
+  Eigen::Isometry3d T_B_C = Eigen::Isometry3d::Identity();
+  T_B_C.linear() = R_body_optical();
+  return ViewFrustum::of_camera(cam, T_B_C, 4.0);
+}
+
+// The planner tests' settings: Bircher's gain in a 20 x 10 x 5 m world, short edges.
+[[nodiscard]] inline PlannerConfig planner_test_config() {
+  PlannerConfig c;
+  c.gain = GainKind::kBircher;
+  c.class_weights = {0.2, 0.2, 0.2, 0.2, 0.2};
+  c.bounds_min = {0.5, 0.5, 0.5};
+  c.bounds_max = {19.5, 9.5, 4.5};
+  c.extension_range = 1.0;
+  c.initial_nodes = 20;
+  c.max_nodes = 200;
+  c.gain_range = 4.0;
+  c.gain_threshold = 2.0;
+  return c;
+}
+
+inline const Eigen::Vector3d kPlannerTestBody{0.3, 0.3, 0.15};
 
 }  // namespace semex::test
