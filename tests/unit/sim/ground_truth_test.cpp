@@ -7,23 +7,12 @@
 #include "pipeline/app/app_config.hpp"
 #include "semex/core/errors.hpp"
 #include "semex/sim/primitive_meshes.hpp"
+#include "support/box_scene.hpp"
 
 namespace semex {
 namespace {
 
-SceneObject box_object(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, int class_id) {
-  SceneObject o;
-  o.shape = ShapeKind::kBox;
-  o.class_id = class_id;
-  o.centre = 0.5 * (lo + hi);
-  o.half = 0.5 * (hi - lo);
-  return o;
-}
-
-void add_box(Scene& s, const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, int class_id) {
-  SceneObject o = box_object(lo, hi, class_id);
-  s.add_object(o, make_box_mesh(o.centre, o.half, 0.0));
-}
+using test::add_box;
 
 // A 4 x 4 x 2 m workspace over a floor (class 1), with a 0.8 m box (class 2) resting on it
 // at x, y in [1.1, 1.9], 0.9 m tall. At 0.5 m resolution (hand count):

@@ -10,6 +10,7 @@
 #include "semex/core/camera_config.hpp"
 #include "semex/core/errors.hpp"
 #include "semex/sim/primitive_meshes.hpp"
+#include "support/box_scene.hpp"
 
 namespace semex {
 namespace {
@@ -19,14 +20,7 @@ constexpr int kFloorClass = 1;
 constexpr int kBoxClass = 2;
 constexpr int kOtherClass = 3;
 
-void add_box(Scene& s, const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, int class_id) {
-  SceneObject o;
-  o.shape = ShapeKind::kBox;
-  o.class_id = class_id;
-  o.centre = 0.5 * (lo + hi);
-  o.half = 0.5 * (hi - lo);
-  s.add_object(o, make_box_mesh(o.centre, o.half, 0.0));
-}
+using test::add_box;
 
 // A 20 x 20 x 8 m workspace over a floor (top z = 0).
 Scene floor_scene() {
