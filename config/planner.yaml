@@ -6,12 +6,11 @@ planner:
   # (without it: the scene's default_viewpoint, by the vessel's stern quarter).
   iterations: 300
   # Per-voxel information gain: bircher (unknown voxels), occupancy (entropy),
-  # semantic (the paper: H_o * sum_k w_k H_s,k), semantic_prior (the default: the
-  # occupancy entropy a view can still remove, times the expected relevance of the voxel's
-  # class, with a prior from its neighbours for voxels never observed) or semantic_frontier
-  # (ours: unknown voxels weighted by the class of the mapped surface they continue, open
-  # space as the least relevant class); see include/semex/planning/information_gain.hpp.
-  gain: semantic_prior
+  # semantic (the paper: H_o * sum_k w_k H_s,k) or semantic_frontier (ours, the default:
+  # unknown voxels weighted by the class of the mapped surface they continue, open space as
+  # the least relevant class, known voxels by the occupancy entropy a view can still
+  # remove; see include/semex/planning/information_gain.hpp).
+  gain: semantic_frontier
   # One weight per class of classes.yaml (sky, floor, vessel, harbor_wall, unknown); sum 1.
   class_weights: [0.1, 0.1, 0.6, 0.1, 0.1]
   # Where the vehicle's centre may fly (m); inside the workspace, clear of floor and walls
@@ -30,8 +29,7 @@ planner:
   initial_turn_deg: 360.0  # turn on the spot at start to map the surroundings
   backoff_distance: 2.0    # m flown back along the path when stuck
   max_stuck: 5             # consecutive stuck plans before the mission ends "stuck"
-  prior_radius: 2          # neighbourhood (voxels) of an unknown voxel's class prior (semantic_prior)
-                           # and of the surfaces it continues (semantic_frontier)
+  surface_radius: 2        # semantic_frontier: voxels within which an unknown voxel continues a surface
   # Global re-positioning when the local tree finds no view above gain_threshold: fly to
   # the best viewpoint of the frontier clusters through the mapped free space.
   global:

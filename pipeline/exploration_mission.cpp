@@ -46,7 +46,7 @@ ExplorationGrid make_exploration_grid(const MissionConfig& c) {
                          c.mapping.occupied_threshold,
                          VoxelGainModel(c.planner.gain, c.planner.class_weights,
                                         c.mapping.clamp_min, c.mapping.clamp_max),
-                         c.planner.prior_radius);
+                         c.planner.surface_radius);
 }
 
 ViewFrustum make_view_frustum(const MissionConfig& c) {

@@ -2,7 +2,7 @@
 //
 // Flies the default mission (semantic gain, seed 0) for --states iterations and keeps the
 // map and vehicle pose after each one. Then, for every gain (bircher, occupancy, semantic,
-// semantic_prior, semantic_frontier), it builds the planner's grid of each state (not timed:
+// semantic_frontier), it builds the planner's grid of each state (not timed:
 // in a run the mapping stage keeps it up to date) and times --plans plans from the state's
 // pose with different seeds. Prints one JSON object: per gain `median_ms`, `p95_ms`,
 // `nodes_median`, `samples_median`, `gain_ms_median` (of which view gains), and
@@ -87,7 +87,7 @@ int main(int argc, char** argv) {
           config.mapping.occupied_threshold,
           semex::VoxelGainModel(pc.gain, pc.class_weights, config.mapping.clamp_min,
                                 config.mapping.clamp_max),
-          pc.prior_radius);
+          pc.surface_radius);
       grid.rebuild(*s.tree);
       const semex::NbvPlanner probe(pc, frustum, config.vehicle.body_half_extents, 0);
       for (std::size_t i = 0; i < s.poses; ++i) {
@@ -95,9 +95,8 @@ int main(int argc, char** argv) {
       }
       return grid;
     };
-    for (semex::GainKind kind :
-         {semex::GainKind::kBircher, semex::GainKind::kOccupancy, semex::GainKind::kSemantic,
-          semex::GainKind::kSemanticPrior, semex::GainKind::kSemanticFrontier}) {
+    for (semex::GainKind kind : {semex::GainKind::kBircher, semex::GainKind::kOccupancy,
+                                 semex::GainKind::kSemantic, semex::GainKind::kSemanticFrontier}) {
       semex::PlannerConfig pc = config.planner;
       pc.gain = kind;
       std::vector<double> ms, gain_ms, nodes, samples;

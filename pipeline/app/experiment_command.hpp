@@ -30,7 +30,7 @@ struct ExperimentMethod {
 };
 
 // The paper's gains (bircher; occupancy and semantic with uniform and vessel-biased weights,
-// each on our map's clamping and on [0.01, 0.99]), semantic_prior, and ours
+// each on our map's clamping and on [0.01, 0.99]) and ours
 // (semantic_frontier, uniform and vessel-biased), in the tables' order.
 [[nodiscard]] std::vector<ExperimentMethod> experiment_methods();
 

@@ -24,8 +24,7 @@
 // or at the end), as the sequential mission measures after each iteration's flight. Under
 // fast pacing with `block` edges every plan sees exactly the sequential mission's map, so
 // both modes fly the same mission (an integration test checks it). The planner's grid is
-// refreshed in batches, not per frame: under the semantic prior its prior sums may differ in
-// the last bits (summation order, kRelevanceEpsilon), so gains agree to ~1e-8, not exactly.
+// refreshed in batches, not per frame; its state does not depend on the refresh order.
 // Under real-time pacing plan i + 1 starts replan_lead_s before edge i is flown, so record i
 // misses that last second of frames (they count in record i + 1).
 //

@@ -15,19 +15,15 @@ namespace {
 
 constexpr std::size_t kMaxCells = std::size_t{1} << 28;
 
-// A relevance change smaller than this is not spread to the neighbours: it moves their
-// prior by less than 0.1 %, and a converged voxel's rho drifts by ~1e-6 per frame.
-constexpr double kRelevanceEpsilon = 1e-3;
-
 }  // namespace
 
 ExplorationGrid::ExplorationGrid(const Eigen::Vector3d& min, const Eigen::Vector3d& max,
                                  double resolution, double occupied_threshold, VoxelGainModel model,
-                                 int prior_radius)
+                                 int surface_radius)
     : resolution_(resolution),
       occupied_log_odds_(semex::log_odds(occupied_threshold)),
       model_(std::move(model)),
-      prior_radius_(prior_radius),
+      surface_radius_(surface_radius),
       num_classes_(model_.num_classes()) {
   if (!(std::isfinite(resolution) && resolution > 0.0)) {
     throw std::invalid_argument("ExplorationGrid: resolution must be > 0");
@@ -35,8 +31,8 @@ ExplorationGrid::ExplorationGrid(const Eigen::Vector3d& min, const Eigen::Vector
   if (!(occupied_threshold > 0.0 && occupied_threshold < 1.0)) {
     throw std::invalid_argument("ExplorationGrid: occupied_threshold must be in (0, 1)");
   }
-  if (prior_radius < 0 || prior_radius > 8) {
-    throw std::invalid_argument("ExplorationGrid: prior_radius must be in [0, 8]");
+  if (surface_radius < 0 || surface_radius > 8) {
+    throw std::invalid_argument("ExplorationGrid: surface_radius must be in [0, 8]");
   }
   if (!min.allFinite() || !max.allFinite() || !(max.array() > min.array()).all()) {
     throw std::invalid_argument("ExplorationGrid: the box must be finite and not empty");
@@ -64,11 +60,6 @@ ExplorationGrid::ExplorationGrid(const Eigen::Vector3d& min, const Eigen::Vector
   flags_.resize(cells);
   log_odds_.resize(cells);
   gain_.resize(cells);
-  if (model_.uses_prior()) {
-    relevance_.resize(cells);
-    prior_sum_.resize(cells);
-    prior_count_.resize(cells);
-  }
   for (double w : model_.weights()) class_relevance_.push_back(num_classes_ * w);
   surface_class_.resize(cells);
   surface_count_.resize(cells * static_cast<std::size_t>(num_classes_));
@@ -86,9 +77,6 @@ void ExplorationGrid::reset() {
   // An unknown cell near no surface: indifferent (1), or semantic_frontier's open relevance.
   const double open = model_.kind() == GainKind::kSemanticFrontier ? open_relevance_ : 1.0;
   std::fill(gain_.begin(), gain_.end(), static_cast<float>(model_.unknown_voxel_gain(open)));
-  std::fill(relevance_.begin(), relevance_.end(), 0.0f);
-  std::fill(prior_sum_.begin(), prior_sum_.end(), 0.0);
-  std::fill(prior_count_.begin(), prior_count_.end(), std::uint16_t{0});
   std::fill(surface_class_.begin(), surface_class_.end(), kNoSurface);
   std::fill(surface_count_.begin(), surface_count_.end(), std::uint16_t{0});
   std::fill(frontier_slot_.begin(), frontier_slot_.end(), -1);
@@ -156,39 +144,6 @@ bool ExplorationGrid::cell_of(const Eigen::Vector3d& p, Eigen::Vector3i& cell) c
   return true;
 }
 
-double ExplorationGrid::prior_of(std::size_t i) const {
-  if (!model_.uses_prior() || prior_count_[i] == 0) return 1.0;
-  return prior_sum_[i] / prior_count_[i];
-}
-
-void ExplorationGrid::update_prior_gain(std::size_t i) {
-  const std::uint8_t f = flags_[i];
-  if (f & kClassified) return;  // its own distribution decides
-  const double prior = prior_of(i);
-  if (!(f & kKnown)) {
-    gain_[i] = static_cast<float>(model_.unknown_voxel_gain(prior));
-  } else {
-    const double p = probability_of_log_odds(log_odds_[i]);
-    gain_[i] = static_cast<float>(model_.known_voxel_gain(p, {}, false, prior));
-  }
-}
-
-void ExplorationGrid::spread_prior(const Eigen::Vector3i& cell, double delta_sum, int delta_count) {
-  const int r = prior_radius_;
-  const Eigen::Vector3i lo = (cell.array() - r).max(0);
-  const Eigen::Vector3i hi = (cell.array() + r).min(dims_.array() - 1);
-  for (int z = lo.z(); z <= hi.z(); ++z) {
-    for (int y = lo.y(); y <= hi.y(); ++y) {
-      std::size_t i = index({lo.x(), y, z});
-      for (int x = lo.x(); x <= hi.x(); ++x, ++i) {
-        prior_sum_[i] += delta_sum;
-        prior_count_[i] = static_cast<std::uint16_t>(prior_count_[i] + delta_count);
-        update_prior_gain(i);
-      }
-    }
-  }
-}
-
 void ExplorationGrid::set_cell(std::size_t i, const Eigen::Vector3i& cell,
                                const SemanticOcTreeNode* node) {
   const std::uint8_t old_flags = flags_[i];
@@ -205,22 +160,11 @@ void ExplorationGrid::set_cell(std::size_t i, const Eigen::Vector3i& cell,
   } else {
     log_odds_[i] = 0.0f;
   }
-  if ((f & kOccupied) && (f & kClassified)) f |= kContributes;
   flags_[i] = f;
   if ((old_flags & kKnown) != (f & kKnown)) {
     known_count_ = (f & kKnown) ? known_count_ + 1 : known_count_ - 1;
   }
 
-  if (model_.uses_prior()) {
-    const std::span<const float> p(probs.data(), static_cast<std::size_t>(num_classes_));
-    const double old_rho = (old_flags & kContributes) ? relevance_[i] : 0.0;
-    const double new_rho = (f & kContributes) ? class_relevance(p, model_.weights()) : 0.0;
-    const int dcount = ((f & kContributes) ? 1 : 0) - ((old_flags & kContributes) ? 1 : 0);
-    if (dcount != 0 || std::fabs(new_rho - old_rho) > kRelevanceEpsilon) {
-      relevance_[i] = static_cast<float>(new_rho);
-      spread_prior(cell, new_rho - old_rho, dcount);
-    }
-  }
   // A classified surface: its most likely class, which the unknown cells around it take as
   // their relevance under semantic_frontier.
   std::uint8_t surface = kNoSurface;
@@ -232,7 +176,7 @@ void ExplorationGrid::set_cell(std::size_t i, const Eigen::Vector3i& cell,
   if (surface != surface_class_[i]) {
     const std::uint8_t before = surface_class_[i];
     surface_class_[i] = surface;
-    const int r = prior_radius_;
+    const int r = surface_radius_;
     const Eigen::Vector3i lo = (cell.array() - r).max(0);
     const Eigen::Vector3i hi = (cell.array() + r).min(dims_.array() - 1);
     const auto k = static_cast<std::size_t>(num_classes_);
@@ -259,35 +203,21 @@ void ExplorationGrid::set_cell(std::size_t i, const Eigen::Vector3i& cell,
     }
   }
 
+  const double p = probability_of_log_odds(log_odds_[i]);
   if (frontier_gain) {
+    // Known cells give the occupancy entropy a view can still remove, as open space (the
+    // least relevant class); unknown cells the relevance of the surface they continue.
     if (f & kKnown) {
-      // Known cells: only the occupancy entropy a view can still remove (none once
-      // converged at a clamp), weighted by the cell's own class when it is a classified
-      // surface; anything else is open space, which borrows no class from the surfaces beside
-      // it (open_relevance_).
-      const double rho =
-          surface != kNoSurface
-              ? class_relevance(
-                    std::span<const float>(probs.data(), static_cast<std::size_t>(num_classes_)),
-                    model_.weights())
-              : open_relevance_;
-      gain_[i] = static_cast<float>(
-          model_.known_voxel_gain(probability_of_log_odds(log_odds_[i]), {}, false, rho));
+      gain_[i] = static_cast<float>(model_.known_voxel_gain(p, {}, open_relevance_));
     } else {
       update_unknown_frontier_gain(i, cell);
     }
-  } else if (f & kClassified) {
-    const double p = probability_of_log_odds(log_odds_[i]);
-    gain_[i] = static_cast<float>(model_.known_voxel_gain(
-        p, std::span<const float>(probs.data(), static_cast<std::size_t>(num_classes_)), true,
-        1.0));
   } else if (f & kKnown) {
-    const double p = probability_of_log_odds(log_odds_[i]);
+    const ClassArray& classes = (f & kClassified) ? probs : uniform_;
     gain_[i] = static_cast<float>(model_.known_voxel_gain(
-        p, std::span<const float>(uniform_.data(), static_cast<std::size_t>(num_classes_)), false,
-        prior_of(i)));
+        p, std::span<const float>(classes.data(), static_cast<std::size_t>(num_classes_)), 1.0));
   } else {
-    gain_[i] = static_cast<float>(model_.unknown_voxel_gain(prior_of(i)));
+    gain_[i] = static_cast<float>(model_.unknown_voxel_gain(1.0));
   }
 }
 

@@ -20,13 +20,6 @@ double weighted_semantic_entropy(std::span<const float> probabilities,
   return h;
 }
 
-double class_relevance(std::span<const float> probabilities, std::span<const double> weights) {
-  double r = 0.0;
-  const std::size_t n = std::min(probabilities.size(), weights.size());
-  for (std::size_t k = 0; k < n; ++k) r += weights[k] * probabilities[k];
-  return static_cast<double>(weights.size()) * r;
-}
-
 VoxelGainModel::VoxelGainModel(GainKind kind, std::vector<double> weights, double clamp_min,
                                double clamp_max)
     : kind_(kind), weights_(std::move(weights)), clamp_min_(clamp_min), clamp_max_(clamp_max) {
@@ -65,7 +58,7 @@ double VoxelGainModel::reducible_occupancy_entropy(double p) const {
 }
 
 double VoxelGainModel::known_voxel_gain(double p, std::span<const float> probabilities,
-                                        bool classes_observed, double prior_relevance) const {
+                                        double relevance) const {
   switch (kind_) {
     case GainKind::kBircher:
       return 0.0;
@@ -74,22 +67,14 @@ double VoxelGainModel::known_voxel_gain(double p, std::span<const float> probabi
     case GainKind::kSemantic:
       return occupancy_entropy(p) * weighted_semantic_entropy(probabilities, weights_) /
              semantic_norm_;
-    case GainKind::kSemanticPrior: {
-      const double rho =
-          classes_observed ? class_relevance(probabilities, weights_) : prior_relevance;
-      return reducible_occupancy_entropy(p) * rho;
-    }
     case GainKind::kSemanticFrontier:
-      // The grid passes the cell's relevance: its own class's for a classified surface, 1
-      // for anything else.
-      return reducible_occupancy_entropy(p) * prior_relevance;
+      return reducible_occupancy_entropy(p) * relevance;
   }
   return 0.0;
 }
 
-double VoxelGainModel::unknown_voxel_gain(double prior_relevance) const {
-  return kind_ == GainKind::kSemanticPrior || kind_ == GainKind::kSemanticFrontier ? prior_relevance
-                                                                                   : 1.0;
+double VoxelGainModel::unknown_voxel_gain(double relevance) const {
+  return kind_ == GainKind::kSemanticFrontier ? relevance : 1.0;
 }
 
 }  // namespace semex

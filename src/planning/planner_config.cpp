@@ -17,8 +17,6 @@ std::string_view to_string(GainKind kind) {
       return "occupancy";
     case GainKind::kSemantic:
       return "semantic";
-    case GainKind::kSemanticPrior:
-      return "semantic_prior";
     case GainKind::kSemanticFrontier:
       return "semantic_frontier";
   }
@@ -61,7 +59,7 @@ void PlannerConfig::validate() const {
   check_field(std::isfinite(backoff_distance) && backoff_distance >= 0.0, "backoff_distance",
               "must be >= 0");
   check_field(max_stuck >= 1 && max_stuck <= 1000, "max_stuck", "must be in [1, 1000]");
-  check_field(prior_radius >= 0 && prior_radius <= 8, "prior_radius", "must be in [0, 8]");
+  check_field(surface_radius >= 0 && surface_radius <= 8, "surface_radius", "must be in [0, 8]");
   check_field(global.cluster_size >= 0.1 && global.cluster_size <= 50.0, "global.cluster_size",
               "must be in [0.1, 50] metres");
   check_field(!global.standoffs.empty(), "global.standoffs", "must list at least one distance");
@@ -115,7 +113,7 @@ PlannerConfig PlannerConfig::from_config(const ConfigReader& root, int num_class
       .get("initial_turn_deg", c.initial_turn_deg)
       .get("backoff_distance", c.backoff_distance)
       .get("max_stuck", c.max_stuck)
-      .get("prior_radius", c.prior_radius)
+      .get("surface_radius", c.surface_radius)
       .get("iterations", c.iterations);
   if (r.has("start")) {
     ConfigReader st = r.child("start");
@@ -145,14 +143,10 @@ PlannerConfig PlannerConfig::from_config(const ConfigReader& root, int num_class
     c.gain = GainKind::kOccupancy;
   } else if (gain == "semantic") {
     c.gain = GainKind::kSemantic;
-  } else if (gain == "semantic_prior") {
-    c.gain = GainKind::kSemanticPrior;
   } else if (gain == "semantic_frontier") {
     c.gain = GainKind::kSemanticFrontier;
   } else {
-    r.fail("gain",
-           "must be bircher, occupancy, semantic, semantic_prior or semantic_frontier, got '" +
-               gain + "'");
+    r.fail("gain", "must be bircher, occupancy, semantic or semantic_frontier, got '" + gain + "'");
   }
   if (yaw == "random") {
     c.yaw_mode = YawMode::kRandom;

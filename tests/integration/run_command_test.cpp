@@ -74,7 +74,7 @@ TEST_F(RunCommand, FliesTheMissionAndWritesEveryOutput) {
   EXPECT_EQ(s["iterations"], 4);
   EXPECT_EQ(s["termination"], "iterations");
   EXPECT_EQ(s["seed"], 3);
-  EXPECT_EQ(s["gain"], "semantic_prior");
+  EXPECT_EQ(s["gain"], "semantic_frontier");
   EXPECT_GT(s["path_length_m"].get<double>(), 1.0);
   EXPECT_GT(s["occupied"]["floor"].get<int>(), 0);
   // Coverage of the observable surface beside the raw one: per class (null for the sky,
@@ -131,14 +131,14 @@ TEST_F(RunCommand, BadGainOrWeightsAreConfigErrors) {
 TEST_F(RunCommand, ExperimentRunsRealMissionsAndWritesThePapersTables) {
   const fs::path out = dir_ / "exp";
   ASSERT_EQ(run(kSmall + "experiment --out " + out.string() +
-                " --seeds 0 --iterations 2 --methods bircher,semantic_prior --jobs 2"),
+                " --seeds 0 --iterations 2 --methods bircher,frontier_vessel --jobs 2"),
             0)
       << log();
   EXPECT_TRUE(fs::exists(out / "runs" / "bircher" / "seed_0" / "summary.json"));
-  EXPECT_TRUE(fs::exists(out / "runs" / "semantic_prior" / "seed_0" / "summary.json"));
+  EXPECT_TRUE(fs::exists(out / "runs" / "frontier_vessel" / "seed_0" / "summary.json"));
   const std::string md = read(out / "experiment.md");
   EXPECT_NE(md.find("bircher"), std::string::npos) << md;
-  EXPECT_NE(md.find("semantic_prior"), std::string::npos) << md;
+  EXPECT_NE(md.find("frontier_vessel"), std::string::npos) << md;
   EXPECT_NE(md.find("170.2"), std::string::npos) << md;  // the paper's figures beside ours
   EXPECT_TRUE(fs::exists(out / "coverage_vessel.png"));
 }

@@ -86,12 +86,10 @@ Flown fly_sequential(const MissionConfig& c, std::uint64_t seed, int iterations)
   return f;
 }
 
-// gain_tolerance: relative. Under the semantic prior the planner's grid is refreshed per frame
-// in the sequential mission and in batches (sorted voxels) in the threaded one; the prior's
-// sums then differ in the last bits (summation order, and kRelevanceEpsilon compares with the
-// relevance last spread, which depends on the refresh steps), so gains agree to ~1e-8 only.
-void expect_same_mission(const MissionConfig& c, std::uint64_t seed, int iterations,
-                         double gain_tolerance) {
+// The planner's grid is refreshed per frame in the sequential mission and in batches (sorted
+// voxels) in the threaded one; its state does not depend on the refresh order, so the gains
+// agree exactly.
+void expect_same_mission(const MissionConfig& c, std::uint64_t seed, int iterations) {
   const Flown seq = fly_sequential(c, seed, iterations);
 
   PipelineConfig pc;  // block on every edge
@@ -140,19 +138,14 @@ void expect_same_mission(const MissionConfig& c, std::uint64_t seed, int iterati
     EXPECT_EQ(recs[i].nodes, seq.records[i].nodes);
     EXPECT_EQ(recs[i].occupied_total, seq.records[i].occupied_total);
     EXPECT_DOUBLE_EQ(recs[i].coverage_total, seq.records[i].coverage_total);
-    if (gain_tolerance == 0.0) {
-      EXPECT_DOUBLE_EQ(recs[i].best_gain, seq.records[i].best_gain);
-    } else {
-      EXPECT_NEAR(recs[i].best_gain, seq.records[i].best_gain,
-                  gain_tolerance * std::abs(seq.records[i].best_gain));
-    }
+    EXPECT_DOUBLE_EQ(recs[i].best_gain, seq.records[i].best_gain);
     EXPECT_NEAR(recs[i].sim_time_s, seq.records[i].sim_time_s, 1e-6);
     EXPECT_NEAR(recs[i].path_length_m, seq.records[i].path_length_m, 1e-9);
   }
 }
 
 TEST(ThreadedMissionTest, FastPacingWithBlockEdgesFliesTheSequentialMission) {
-  expect_same_mission(small_mission(), 3, 4, 1e-6);
+  expect_same_mission(small_mission(), 3, 4);
 }
 
 TEST(ThreadedMissionTest, FastPacingFliesTheSequentialMissionThroughGlobalRepositioning) {
@@ -161,12 +154,11 @@ TEST(ThreadedMissionTest, FastPacingFliesTheSequentialMissionThroughGlobalReposi
   expect_same_mission(small_mission({"planner.gain=semantic_frontier", "planner.sample_radius=0.6",
                                      "planner.max_nodes=30", "planner.initial_nodes=10",
                                      "planner.gain_threshold=30"}),
-                      3, 6, 0.0);
+                      3, 6);
 }
 
 TEST(ThreadedMissionTest, FastPacingFliesTheSequentialMissionWithTheOccupancyGain) {
-  // No semantic prior in the planner's grid: nothing in it depends on refresh order.
-  expect_same_mission(small_mission({"planner.gain=occupancy"}), 5, 4, 0.0);
+  expect_same_mission(small_mission({"planner.gain=occupancy"}), 5, 4);
 }
 
 // -- (b) real-time pacing -----------------------------------------------------------------------

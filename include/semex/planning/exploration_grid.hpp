@@ -8,7 +8,7 @@
 // one fusion wrote (MapFuser::last_applied_updates), which costs about a microsecond per
 // voxel; the mapping stage calls it after each frame. Cells cover the voxels of the tree's
 // key grid whose centres lie inside [min, max]; the default shipyard at 0.4 m holds 363 x
-// 75 x 20 cells (5 MB without the prior, 10 MB with it).
+// 75 x 20 cells (24 bytes a cell with 5 classes: 13 MB).
 //
 // Thread safety: a plain value; writers (rebuild, refresh, mark_flown) must not overlap
 // readers. The pipeline updates it under the map's lock.
@@ -30,7 +30,7 @@ class ExplorationGrid {
   // key range, or of more than 2^28 cells; for a resolution <= 0; or for an
   // occupied_threshold outside (0, 1).
   ExplorationGrid(const Eigen::Vector3d& min, const Eigen::Vector3d& max, double resolution,
-                  double occupied_threshold, VoxelGainModel model, int prior_radius);
+                  double occupied_threshold, VoxelGainModel model, int surface_radius);
 
   // Forgets everything (flown cells too) and reads every leaf of `tree` inside the grid.
   // Throws std::invalid_argument if the tree's resolution or class count differs.
@@ -100,7 +100,7 @@ class ExplorationGrid {
   // order (sort it where an order matters).
   [[nodiscard]] bool is_frontier(std::size_t i) const { return (flags_[i] & kFrontier) != 0; }
   [[nodiscard]] const std::vector<std::uint32_t>& frontier() const { return frontier_; }
-  // The mapped surface a cell continues: of the surfaces within prior_radius cells (a cube
+  // The mapped surface a cell continues: of the surfaces within surface_radius cells (a cube
   // of 2r + 1 a side), the one whose class weighs most (class relevance K * w_c);
   // kNoSurface when none.
   [[nodiscard]] std::uint8_t adjacent_surface_class(const Eigen::Vector3i& cell) const;
@@ -113,16 +113,12 @@ class ExplorationGrid {
   static constexpr std::uint8_t kOccupied = 2;        // p >= occupied_threshold
   static constexpr std::uint8_t kLikelyOccupied = 4;  // p > 0.5
   static constexpr std::uint8_t kFlown = 8;
-  static constexpr std::uint8_t kClassified = 16;   // classes observed: own rho, no prior
-  static constexpr std::uint8_t kContributes = 32;  // occupied + classified: feeds the prior
+  static constexpr std::uint8_t kClassified = 16;  // classes observed
   static constexpr std::uint8_t kFrontier = 64;
 
   void reset();
-  // Sets cell i from a node (nullptr: unknown), updating the prior around it.
+  // Sets cell i from a node (nullptr: unknown), updating the surfaces and frontier around it.
   void set_cell(std::size_t i, const Eigen::Vector3i& cell, const SemanticOcTreeNode* node);
-  void spread_prior(const Eigen::Vector3i& cell, double delta_sum, int delta_count);
-  void update_prior_gain(std::size_t i);
-  [[nodiscard]] double prior_of(std::size_t i) const;
   // The gain of unknown cell i under semantic_frontier, from the surfaces around it.
   void update_unknown_frontier_gain(std::size_t i, const Eigen::Vector3i& cell);
   // Re-decides whether cell i is on the frontier, and adds it to or removes it from the list.
@@ -136,7 +132,7 @@ class ExplorationGrid {
   double resolution_;
   float occupied_log_odds_;
   VoxelGainModel model_;
-  int prior_radius_;
+  int surface_radius_;
   int num_classes_;
   octomap::OcTreeKey key_min_;
   ClassArray uniform_{};  // the class distribution of a never-classified voxel
@@ -144,14 +140,9 @@ class ExplorationGrid {
   std::vector<std::uint8_t> flags_;
   std::vector<float> log_odds_;
   std::vector<float> gain_;
-  // Prior (semantic_prior only): each cell's own relevance if it contributes, and the sum
-  // and count of the contributions within prior_radius.
-  std::vector<float> relevance_;
-  std::vector<double> prior_sum_;  // double: it sums signed deltas over a whole mission
-  std::vector<std::uint16_t> prior_count_;
   std::vector<double> class_relevance_;      // K * w_c per class
   std::vector<std::uint8_t> surface_class_;  // kNoSurface unless a classified surface
-  // Per cell and class: the surfaces of that class within prior_radius (K per cell).
+  // Per cell and class: the surfaces of that class within surface_radius (K per cell).
   std::vector<std::uint16_t> surface_count_;
   double open_relevance_ = 1.0;              // relevance of a cell near no surface
   std::vector<std::uint32_t> frontier_;      // the frontier cells' indices

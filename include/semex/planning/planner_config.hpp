@@ -17,8 +17,6 @@ enum class GainKind {
   kBircher,           // 1 per unknown voxel (Bircher et al. 2016)
   kOccupancy,         // occupancy entropy H_o
   kSemantic,          // H_o * sum_k w_k H_s,k (the paper)
-  kSemanticPrior,     // semantic entropy times the expected class relevance, with a
-                      // class prior for unknown voxels from their observed neighbours
   kSemanticFrontier,  // ours: unknown voxels weighted by the class of the mapped surface they
                       // continue; known voxels only by the entropy a view can still remove
 };
@@ -53,7 +51,7 @@ struct GlobalPlannerConfig {
 };
 
 struct PlannerConfig {
-  GainKind gain = GainKind::kSemanticPrior;
+  GainKind gain = GainKind::kSemanticFrontier;
   // One weight per class (classes.yaml order), non-negative, summing to 1.
   std::vector<double> class_weights{0.1, 0.1, 0.6, 0.1, 0.1};
   // Where the vehicle's centre may go (m, world frame). Its box must stay on the mapped
@@ -85,9 +83,9 @@ struct PlannerConfig {
   // path and try again; after max_stuck consecutive attempts the mission ends "stuck".
   double backoff_distance = 2.0;
   int max_stuck = 5;
-  // kSemanticPrior: an unknown voxel's class prior is the mean class relevance of the
-  // occupied voxels within this many voxels (a cube of 2r+1 per side).
-  int prior_radius = 2;
+  // kSemanticFrontier: an unknown voxel continues the mapped surfaces within this many
+  // voxels (a cube of 2r+1 per side).
+  int surface_radius = 2;
   GlobalPlannerConfig global;
   // The mission: where the vehicle starts (body position, m; yaw about W z, degrees) and
   // how many planning iterations it flies at most (`semex run --iterations` overrides).

@@ -74,18 +74,18 @@ TEST(ExperimentMethods, AreThePapersGainsAtBothClampingsAndOurs) {
             (std::vector<std::string>{"planner.gain=semantic",
                                       "planner.class_weights=[0.1,0.1,0.6,0.1,0.1]",
                                       "mapping.clamp_min=0.01", "mapping.clamp_max=0.99"}));
-  EXPECT_EQ(m[8].assignments,
+  EXPECT_EQ(m[7].assignments,
             (std::vector<std::string>{"planner.gain=semantic_frontier",
                                       "planner.class_weights=[0.2,0.2,0.2,0.2,0.2]"}));
-  EXPECT_EQ(m[9].assignments,
+  EXPECT_EQ(m[8].assignments,
             (std::vector<std::string>{"planner.gain=semantic_frontier",
                                       "planner.class_weights=[0.1,0.1,0.6,0.1,0.1]"}));
 }
 
 TEST(ExperimentMethods, SelectionKeepsTheGivenOrderAndRejectsUnknownNames) {
-  const auto chosen = select_methods("semantic_prior, bircher");
+  const auto chosen = select_methods("frontier_vessel, bircher");
   ASSERT_EQ(chosen.size(), 2u);
-  EXPECT_EQ(chosen[0].name, "semantic_prior");
+  EXPECT_EQ(chosen[0].name, "frontier_vessel");
   EXPECT_EQ(chosen[1].name, "bircher");
   try {
     (void)select_methods("bircher,frontier");
@@ -238,10 +238,10 @@ TEST_F(ExperimentCommandTest, FailuresAreReportedAndTheOtherRunsGoOn) {
 }
 
 TEST_F(ExperimentCommandTest, AStopWritesTheReportOfWhatIsComplete) {
-  options_.methods = "semantic_prior";
+  options_.methods = "frontier_vessel";
   options_.seeds = "0-3";
   test::write_run(
-      temp_, "exp", "semantic_prior", 2,
+      temp_, "exp", "frontier_vessel", 2,
       test::metrics_csv({{0, 9, 0, 1, 1, 0, 0, 0, 10}, {1, 8, 2, 2, 2, 0.5, 0.5, 20, 30}}),
       test::summary_json(0.5, 0.5, "iterations", 1));
   const ExperimentOutcome outcome = run([] { return true; });
@@ -250,9 +250,9 @@ TEST_F(ExperimentCommandTest, AStopWritesTheReportOfWhatIsComplete) {
   EXPECT_EQ(outcome.completed, 0u);
   EXPECT_EQ(outcome.not_run, 3u);
   EXPECT_FALSE(outcome.report_has_failures);
-  EXPECT_FALSE(fs::exists(out_ / "runs/semantic_prior/seed_0"));
+  EXPECT_FALSE(fs::exists(out_ / "runs/frontier_vessel/seed_0"));
   const std::string md = test::read_text(out_ / "experiment.md");
-  EXPECT_NE(md.find("| semantic_prior | 1 | 20.0 | 30.0 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| frontier_vessel | 1 | 20.0 | 30.0 |"), std::string::npos) << md;
 }
 
 TEST_F(ExperimentCommandTest, RejectsBadOptions) {

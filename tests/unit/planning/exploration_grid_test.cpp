@@ -1,5 +1,5 @@
 // The planner's dense grid: alignment with the octree's voxels, states, incremental refresh
-// against a full rebuild, flown cells and the semantic prior.
+// against a full rebuild, flown cells, the frontier and the surface relevance of semantic_frontier.
 #include "semex/planning/exploration_grid.hpp"
 
 #include <gtest/gtest.h>
@@ -15,9 +15,9 @@ namespace {
 
 using test::kRes;
 
-ExplorationGrid make_grid(GainKind kind = GainKind::kBircher, int prior_radius = 1) {
+ExplorationGrid make_grid(GainKind kind = GainKind::kBircher, int surface_radius = 1) {
   return ExplorationGrid({0, 0, 0}, {5, 4, 3}, kRes, 0.7,
-                         VoxelGainModel(kind, {0.1, 0.1, 0.6, 0.1, 0.1}), prior_radius);
+                         VoxelGainModel(kind, {0.1, 0.1, 0.6, 0.1, 0.1}), surface_radius);
 }
 
 TEST(ExplorationGridTest, CellsAreTheTreeVoxelsWithCentresInTheBox) {
@@ -121,7 +121,7 @@ TEST(ExplorationGridTest, RebuildMatchesTheTreeWithANegativeUnalignedBox) {
 
 TEST(ExplorationGridTest, RefreshFromFusionUpdatesEqualsRebuild) {
   auto tree = test::empty_tree();
-  ExplorationGrid incremental = make_grid(GainKind::kSemanticPrior, 1);
+  ExplorationGrid incremental = make_grid(GainKind::kSemantic, 1);
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> u(0.0, 1.0);
   for (int round = 0; round < 5; ++round) {
@@ -141,14 +141,13 @@ TEST(ExplorationGridTest, RefreshFromFusionUpdatesEqualsRebuild) {
               [](const VoxelUpdate& a, const VoxelUpdate& b) { return a.morton < b.morton; });
     incremental.refresh(*tree, updates);
   }
-  ExplorationGrid full = make_grid(GainKind::kSemanticPrior, 1);
+  ExplorationGrid full = make_grid(GainKind::kSemantic, 1);
   full.rebuild(*tree);
   ASSERT_EQ(incremental.known_count(), full.known_count());
   for (std::size_t i = 0; i < full.cell_count(); ++i) {
     ASSERT_EQ(incremental.known(i), full.known(i)) << i;
     ASSERT_EQ(incremental.blocks_sight(i), full.blocks_sight(i)) << i;
-    // The prior skips relevance changes below 1e-3: gains agree to that.
-    ASSERT_NEAR(incremental.gain(i), full.gain(i), 2e-3) << i;
+    ASSERT_FLOAT_EQ(incremental.gain(i), full.gain(i)) << i;
   }
 }
 
@@ -171,23 +170,6 @@ TEST(ExplorationGridTest, FlownCellsAreFreeForFlightUnlessOccupied) {
                                      {morton_code(test::key_at({1.75, 1.75, 1.25})), 0, -1}});
   EXPECT_FALSE(g.blocks_flight(g.index({3, 3, 2}), true));
   EXPECT_TRUE(g.blocks_flight(g.index({0, 0, 0}), true));
-}
-
-TEST(ExplorationGridTest, SemanticPriorIsTheMeanRelevanceOfOccupiedNeighbours) {
-  auto tree = test::empty_tree();
-  // rho(vessel-certain) = 5 * (0.6 * 0.96 + 0.1 * 0.04) = 5 * 0.58 = 2.9
-  test::set_occupied(*tree, {2.25, 2.25, 1.25}, {0.01f, 0.01f, 0.96f, 0.01f, 0.01f});
-  // rho(wall-certain) = 5 * (0.1 * 0.96 + 0.6 * 0.01 + 0.1 * 0.03) = 5 * 0.105 = 0.525
-  test::set_occupied(*tree, {2.75, 2.25, 1.25}, {0.01f, 0.01f, 0.01f, 0.96f, 0.01f});
-  ExplorationGrid g = make_grid(GainKind::kSemanticPrior, 1);
-  g.rebuild(*tree);
-  EXPECT_NEAR(g.gain(g.index({3, 4, 2})), 2.9, 1e-3);                  // next to the hull only
-  EXPECT_NEAR(g.gain(g.index({4, 5, 3})), (2.9 + 0.525) / 2.0, 1e-3);  // next to both
-  EXPECT_NEAR(g.gain(g.index({6, 4, 2})), 0.525, 1e-3);                // next to the wall only
-  EXPECT_NEAR(g.gain(g.index({8, 4, 2})), 1.0, 1e-6);                  // no neighbours
-  // The occupied voxel itself: its removable entropy times its own rho.
-  const double p = probability_of_log_odds(2.0);
-  EXPECT_NEAR(g.gain(g.index({4, 4, 2})), g.model().reducible_occupancy_entropy(p) * 2.9, 1e-3);
 }
 
 // The frontier by brute force: unknown cells with a known cell of p < 0.5 as a face
@@ -308,11 +290,10 @@ TEST(ExplorationGridTest, FrontierGainWeighsUnknownCellsByTheSurfaceTheyContinue
   const double p_likely = probability_of_log_odds(0.4);
   EXPECT_NEAR(g.gain(g.index({6, 0, 0})), 0.5 * g.model().reducible_occupancy_entropy(p_likely),
               1e-6);
-  // The hull voxel: its removable entropy times its own class relevance
-  // 5 * (0.6 * 0.96 + 0.1 * 0.04) = 2.9.
+  // The hull voxel itself: known, so only its removable entropy, as open space.
   const double p_hull = probability_of_log_odds(2.0);
-  EXPECT_NEAR(g.gain(g.index({4, 4, 2})), g.model().reducible_occupancy_entropy(p_hull) * 2.9,
-              1e-4);
+  EXPECT_NEAR(g.gain(g.index({4, 4, 2})), 0.5 * g.model().reducible_occupancy_entropy(p_hull),
+              1e-6);
   // An unknown cell touching both keeps the most relevant: the hull's.
   EXPECT_EQ(g.adjacent_surface_class({4, 5, 3}), 2);
   EXPECT_DOUBLE_EQ(g.adjacent_surface_relevance({8, 6, 4}), 0.5);
