@@ -55,10 +55,10 @@ TEST(ExperimentMethods, AreThePapersGainsAtBothClampingsAndOurs) {
   const std::vector<ExperimentMethod> m = experiment_methods();
   std::vector<std::string> names;
   for (const ExperimentMethod& e : m) names.push_back(e.name);
-  EXPECT_EQ(names, (std::vector<std::string>{
-                       "bircher", "occupancy", "occupancy_c01", "semantic_uniform",
-                       "semantic_vessel", "semantic_uniform_c01", "semantic_vessel_c01",
-                       "semantic_prior", "frontier_uniform", "frontier_vessel"}));
+  EXPECT_EQ(names, (std::vector<std::string>{"bircher", "occupancy", "occupancy_c01",
+                                             "semantic_uniform", "semantic_vessel",
+                                             "semantic_uniform_c01", "semantic_vessel_c01",
+                                             "frontier_uniform", "frontier_vessel"}));
   EXPECT_EQ(m[0].assignments, (std::vector<std::string>{"planner.gain=bircher"}));
   EXPECT_EQ(m[1].assignments, (std::vector<std::string>{"planner.gain=occupancy"}));
   EXPECT_EQ(m[2].assignments,
