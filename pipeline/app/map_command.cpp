@@ -13,9 +13,11 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <span>
+#include <sstream>
 #include <string>
 #include <thread>
 #include <utility>
+#include <vector>
 
 #include "pipeline/app/app_config.hpp"
 #include "pipeline/app/global_options.hpp"
@@ -29,6 +31,7 @@
 #include "pipeline/staged_pipeline.hpp"
 #include "semex/core/atomic_file.hpp"
 #include "semex/core/errors.hpp"
+#include "semex/core/number_text.hpp"
 #include "semex/io/tum_sequence_reader.hpp"
 #include "semex/mapping/class_colours.hpp"
 #include "semex/mapping/map_export.hpp"
@@ -36,6 +39,7 @@
 #include "semex/metrics/fusion_versus_frames.hpp"
 #include "semex/metrics/map_metrics.hpp"
 #include "semex/metrics/map_statistics.hpp"
+#include "semex/metrics/surface_coverage.hpp"
 #include "semex/segmentation/segmentation_config.hpp"
 #include "semex/sim/depth_noise.hpp"
 #include "semex/sim/ground_truth.hpp"
@@ -122,17 +126,15 @@ pipeline::ReplayOptions replay_options(const MapOptions& opt, bool require_label
 // The simulated camera along a waypoint flight, as `semex record` renders it: frame i is
 // pose i of the flight, with depth noise seeded by (seed, i).
 std::unique_ptr<pipeline::GeneratorSource> flight_source(const AppConfig& config,
-                                                         const std::string& waypoints,
-                                                         std::uint64_t seed) {
+                                                         WaypointFlight flown, std::uint64_t seed) {
   struct Flight {
     Renderer renderer;
     WaypointFlight flight;
     std::uint64_t seed;
     std::size_t index = 0;
   };
-  auto state =
-      std::make_shared<Flight>(Flight{Renderer(config.scene, config.camera, config.sky_class),
-                                      fly_waypoint_file(config, waypoints), seed});
+  auto state = std::make_shared<Flight>(
+      Flight{Renderer(config.scene, config.camera, config.sky_class), std::move(flown), seed});
   const std::size_t size = state->flight.flight.poses.size();
   const PinholeCamera camera = state->renderer.camera();
   // Called by the capture stage only (one thread).
@@ -148,6 +150,96 @@ std::unique_ptr<pipeline::GeneratorSource> flight_source(const AppConfig& config
   };
   return std::make_unique<pipeline::GeneratorSource>(camera, std::move(generate), size);
 }
+
+// Coverage along a waypoint flight (coverage.csv): one row per waypoint of the file, the
+// first one being the start, measured on the map once the frame of the pose at which the
+// vehicle reached it is fused, so the path length of a row is the distance flown to see
+// what it reports. A row whose frame never reaches the map (dropped, rejected, a stop) is
+// measured on the final map by finish(); the row says how many frames were fused by then.
+class CoverageTrack {
+ public:
+  CoverageTrack(const ClassSet& classes, const MissionGroundTruth& gt, double occupied_threshold,
+                const WaypointFlight& flown)
+      : classes_(classes), gt_(gt), occupied_threshold_(occupied_threshold) {
+    const std::vector<StampedPose>& poses = flown.flight.poses;
+    if (poses.empty()) return;
+    marks_.push_back({1, 0, 0.0, poses.front().stamp});
+    for (std::size_t i = 0; i < flown.flight.reached.size(); ++i) {
+      const WaypointReached& r = flown.flight.reached[i];
+      marks_.push_back({i + 2, r.pose, r.path_length, poses.at(r.pose).stamp});
+    }
+  }
+
+  // After frame `id` is fused (the fusion thread; `tree` is the map, read-locked).
+  void after_frame(std::size_t id, const SemanticOcTree& tree) {
+    ++fused_;
+    while (next_ < marks_.size() && marks_[next_].pose <= id) add_row(tree);
+  }
+  [[nodiscard]] bool wants(std::size_t id) const {
+    return next_ < marks_.size() && marks_[next_].pose <= id;
+  }
+  void count_frame() { ++fused_; }
+
+  // The rows still missing, on the final map.
+  void finish(const SemanticOcTree& tree) {
+    while (next_ < marks_.size()) add_row(tree);
+  }
+
+  // x,y,z (voxel centre, m), class name of every observable voxel the map does not cover:
+  // where a survey falls short.
+  [[nodiscard]] std::string uncovered_csv(const SemanticOcTree& tree) const {
+    std::ostringstream s;
+    s << "x,y,z,class\n";
+    for (const SurfaceVoxel& v : gt_.observable.voxels) {
+      const Eigen::Vector3d c = gt_.observable.centre(v);
+      const SemanticOcTreeNode* node = tree.search(c.x(), c.y(), c.z());
+      if (node != nullptr && node->getOccupancy() > occupied_threshold_) continue;
+      s << format_double(c.x()) << ',' << format_double(c.y()) << ',' << format_double(c.z()) << ','
+        << classes_.at(v.class_id).name << '\n';
+    }
+    return s.str();
+  }
+
+  // waypoint, path_length_m, sim_time_s, frames (fused so far), coverage_observable_total,
+  // coverage_observable_<class>..., coverage_total, coverage_<class>...; NaN is "nan".
+  [[nodiscard]] std::string csv() const {
+    std::ostringstream s;
+    s << "waypoint,path_length_m,sim_time_s,frames,coverage_observable_total";
+    for (const SemanticClass& c : classes_.all()) s << ",coverage_observable_" << c.name;
+    s << ",coverage_total";
+    for (const SemanticClass& c : classes_.all()) s << ",coverage_" << c.name;
+    s << '\n' << rows_.str();
+    return s.str();
+  }
+
+ private:
+  struct Mark {
+    std::size_t waypoint;  // 1-based line of the file's waypoints
+    std::size_t pose;      // index of the flight's pose (the frame id)
+    double path_length;
+    double stamp;
+  };
+
+  void add_row(const SemanticOcTree& tree) {
+    const Mark& m = marks_[next_++];
+    const SurfaceCoverage obs = compute_surface_coverage(tree, gt_.observable, occupied_threshold_);
+    const SurfaceCoverage raw = compute_surface_coverage(tree, gt_.surface, occupied_threshold_);
+    rows_ << m.waypoint << ',' << format_double(m.path_length) << ',' << format_double(m.stamp)
+          << ',' << fused_ << ',' << format_double(obs.coverage);
+    for (double c : obs.coverage_per_class) rows_ << ',' << format_double(c);
+    rows_ << ',' << format_double(raw.coverage);
+    for (double c : raw.coverage_per_class) rows_ << ',' << format_double(c);
+    rows_ << '\n';
+  }
+
+  const ClassSet& classes_;
+  const MissionGroundTruth& gt_;
+  double occupied_threshold_;
+  std::vector<Mark> marks_;
+  std::size_t next_ = 0;
+  std::size_t fused_ = 0;
+  std::ostringstream rows_;
+};
 
 // The companion thread of the run: turns a stop signal into StagedPipeline::request_finish,
 // and into request_stop when the drain takes longer than stop_timeout (the signal handler may
@@ -255,7 +347,8 @@ void run_map(const GlobalOptions& global, const MapOptions& opt) {
     seg_config.oracle.confidence = *opt.confidence;
   }
   std::unique_ptr<pipeline::FrameSource> source;
-  nlohmann::json sequence_report;  // --sequence only
+  nlohmann::json sequence_report;       // --sequence only
+  std::optional<WaypointFlight> flown;  // --waypoints only
   std::string pacing = "fast";
   if (!opt.sequence.empty()) {
     const pipeline::ReplayOptions options = replay_options(opt, seg_config.backend == "oracle");
@@ -267,8 +360,16 @@ void run_map(const GlobalOptions& global, const MapOptions& opt) {
       pacing = fmt::format("stamps x{}", options.rate);
     }
   } else {
-    source = flight_source(config, opt.waypoints, opt.seed);
+    flown = fly_waypoint_file(config, opt.waypoints);
+    source = flight_source(config, *flown, opt.seed);
   }
+  // The ground truth, before the run when a waypoint flight measures its coverage along the
+  // way (coverage.csv).
+  std::optional<MissionGroundTruth> ground_truth;
+  if (!opt.no_ground_truth) ground_truth = load_mission_ground_truth(mission_config(config));
+  const double p_occ = config.mapping.occupied_threshold;
+  std::optional<CoverageTrack> track;
+  if (flown && ground_truth) track.emplace(config.classes, *ground_truth, p_occ, *flown);
 
   const pipeline::MappingChainConfig chain{config.classes, seg_config, config.projection,
                                            config.mapping, opt.seed};
@@ -285,11 +386,19 @@ void run_map(const GlobalOptions& global, const MapOptions& opt) {
   // same voxels (fusion_versus_frames in the report). The listener runs in the fusion
   // thread; the tally is read after the run has joined it.
   FrameVoteTally frame_votes(static_cast<int>(config.classes.size()));
+  // The coverage rows are measured here too: the listener runs after the write lock is
+  // released, in the only thread that writes the map, so the map it reads is this frame's.
   if (!opt.no_ground_truth) {
-    pipeline.set_fusion_listener(
-        [&frame_votes, &pipeline](const Frame&, std::span<const VoxelUpdate> updates) {
-          frame_votes.add_frame(updates, pipeline.fuser().last_applied_class_rows());
-        });
+    pipeline.set_fusion_listener([&frame_votes, &pipeline, &track](
+                                     const Frame& frame, std::span<const VoxelUpdate> updates) {
+      frame_votes.add_frame(updates, pipeline.fuser().last_applied_class_rows());
+      if (!track) return;
+      if (!track->wants(frame.id)) {
+        track->count_frame();
+        return;
+      }
+      pipeline.map().read([&](const SemanticOcTree& tree) { track->after_frame(frame.id, tree); });
+    });
   }
 
   const fs::path out(opt.out_dir);
@@ -357,16 +466,23 @@ void run_map(const GlobalOptions& global, const MapOptions& opt) {
     });
     report["nodes"] = tree.size();
     report["bytes"] = tree.memoryUsage();
-    const double p_occ = config.mapping.occupied_threshold;
     if (opt.no_ground_truth) {
       report["metrics"] = compute_map_statistics(tree, ws, p_occ).to_json();
     } else {
       // Raw coverage and, beside it, the coverage of the voxels some pose inside
       // planner.bounds sees (cached per scene and configuration).
-      const MissionGroundTruth gt = load_mission_ground_truth(mission_config(config));
+      const MissionGroundTruth& gt = *ground_truth;
       report["metrics"] = compute_map_metrics(tree, ws, gt.surface, gt.observable, p_occ).to_json();
       report["fusion_versus_frames"] =
           compare_fusion_with_frames(frame_votes, tree, gt.surface, p_occ).to_json();
+      if (track) {
+        track->finish(tree);
+        outputs.write("coverage.csv",
+                      [&] { write_file_atomically(out / "coverage.csv", track->csv()); });
+        outputs.write("uncovered_observable.csv", [&] {
+          write_file_atomically(out / "uncovered_observable.csv", track->uncovered_csv(tree));
+        });
+      }
     }
   });
   if (!outputs.failures().empty()) report["outputs_failed"] = outputs.failures();
@@ -416,7 +532,9 @@ void add_map_command(CLI::App& app, const GlobalOptions& global) {
       "Fuse a recorded TUM sequence (--sequence; open loop, mapping only) or a simulated flight "
       "along waypoints (--waypoints) into the semantic octree on the staged pipeline's stage "
       "threads; write map.ot, map_color.ot (octovis), map.ply (MeshLab, CloudCompare), "
-      "map_perspective.png, map_top.png and map_report.json (with the frame accounting). "
+      "map_perspective.png, map_top.png and map_report.json (with the frame accounting); a "
+      "--waypoints flight also writes coverage.csv (coverage after each waypoint, against the "
+      "path length) and uncovered_observable.csv (the observable voxels it missed). "
       "Ctrl-C stops and writes the map fused so far");
   cmd->add_option("--sequence", opt->sequence, "Recorded sequence directory (with labels/)");
   cmd->add_option("--waypoints", opt->waypoints, "Waypoint file to fly in the simulator");

@@ -211,10 +211,12 @@ Flight Vehicle::fly(double rate_hz, double timeout_s) {
   flight.poses.reserve(static_cast<std::size_t>(std::min(max_steps + 1.0, 4096.0)));
   flight.poses.push_back({t0, T_W_B()});
   for (std::uint64_t k = 1; !done() && static_cast<double>(k) <= max_steps; ++k) {
+    const std::size_t reached_before = next_;
     step(dt);
     // Stamps from the step count, not a running sum, so they stay on the frame grid.
     time_ = t0 + static_cast<double>(k) * dt;
     flight.poses.push_back({time_, T_W_B()});
+    if (next_ > reached_before) flight.reached.push_back({flight.poses.size() - 1, path_length_});
   }
   flight.done = done();
   return flight;

@@ -16,6 +16,7 @@
 #include <iterator>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -121,6 +122,72 @@ TEST_F(MapCommand, FusesAFlightAndWritesMapExportsPicturesAndReport) {
   EXPECT_EQ(report["mode"], "threaded");
   EXPECT_FALSE(report["stopped"].get<bool>());
   expect_every_frame_accounted(report);
+}
+
+// coverage.csv: a row per waypoint (the start first) at the path length flown to it, measured
+// once its frame is fused, so coverage only grows along the rows and the last row is the
+// report's; uncovered_observable.csv lists the observable voxels the report counts as missed.
+TEST_F(MapCommand, AFlightWritesItsCoverageAtEachWaypointAndTheVoxelsItMissed) {
+  const fs::path file = dir_ / "turn.txt";
+  {
+    std::ofstream f(file);
+    f << "30 4 3 90\n33 4 3 90\n33 4 3 45  # a turn on the spot\n";
+  }
+  const fs::path out = dir_ / "map";
+  ASSERT_EQ(run("--set segmentation.backend=oracle map --mode sequential --waypoints " +
+                file.string() + " --out " + out.string()),
+            0)
+      << log();
+  const nlohmann::json report = report_of(out);
+  std::ifstream in(out / "coverage.csv");
+  std::string header;
+  ASSERT_TRUE(std::getline(in, header));
+  EXPECT_EQ(header.rfind("waypoint,path_length_m,sim_time_s,frames,coverage_observable_total,"
+                         "coverage_observable_sky,",
+                         0),
+            0u)
+      << header;
+  EXPECT_NE(header.find(",coverage_total,"), std::string::npos) << header;
+  EXPECT_NE(header.find(",coverage_vessel"), std::string::npos) << header;
+  std::vector<std::vector<std::string>> rows;
+  for (std::string line; std::getline(in, line);) {
+    std::vector<std::string> fields;
+    std::stringstream ss(line);
+    for (std::string field; std::getline(ss, field, ',');) fields.push_back(field);
+    rows.push_back(fields);
+  }
+  ASSERT_EQ(rows.size(), 3u);
+  const double length[] = {0.0, 3.0, 3.0};
+  double last_coverage = -1.0;
+  double last_time = -1.0;
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    ASSERT_EQ(rows[i].size(), 4u + 2u * 6u) << i;
+    EXPECT_EQ(rows[i][0], std::to_string(i + 1));
+    EXPECT_NEAR(std::stod(rows[i][1]), length[i], 1e-6) << i;
+    const double t = std::stod(rows[i][2]);
+    EXPECT_GT(t, last_time) << i;
+    last_time = t;
+    const double c = std::stod(rows[i][4]);
+    EXPECT_GE(c, last_coverage) << i;
+    last_coverage = c;
+  }
+  EXPECT_EQ(rows[0][3], "1");  // the start's frame alone
+  EXPECT_EQ(std::stoul(rows.back()[3]), report["fused"].get<std::uint64_t>());
+  const auto& m = report["metrics"];
+  EXPECT_GT(last_coverage, 0.0);
+  EXPECT_NEAR(last_coverage, m["coverage_observable_total"].get<double>(), 1e-12);
+  // The vessel's raw coverage (class 2) in the last column group, as in the report.
+  EXPECT_NEAR(std::stod(rows.back()[4 + 6 + 1 + 2]), m["coverage_per_class"][2].get<double>(),
+              1e-12);
+
+  std::ifstream un(out / "uncovered_observable.csv");
+  std::string line;
+  ASSERT_TRUE(std::getline(un, line));
+  EXPECT_EQ(line, "x,y,z,class");
+  std::uint64_t uncovered = 0;
+  while (std::getline(un, line)) ++uncovered;
+  EXPECT_EQ(uncovered, m["observable_voxels"].get<std::uint64_t>() -
+                           m["covered_observable"].get<std::uint64_t>());
 }
 
 // The oracle wrong on 30 % of its tiles, drawn anew each frame: one frame's classes of the

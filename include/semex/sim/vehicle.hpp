@@ -42,10 +42,19 @@ struct StampedPose {
   Eigen::Isometry3d T_W_B = Eigen::Isometry3d::Identity();
 };
 
+// A waypoint of the path reached during Vehicle::fly(): the index in `poses` of the first
+// pose at it, and the distance flown (Vehicle::path_length) at that pose.
+struct WaypointReached {
+  std::size_t pose = 0;
+  double path_length = 0.0;
+};
+
 // What Vehicle::fly() flew: the poses at the sample rate, the first one where the flight
 // started, the last one where it ended; `done` is false when it ran into the timeout.
+// `reached` holds one entry per waypoint reached during the call, in path order.
 struct Flight {
   std::vector<StampedPose> poses;
+  std::vector<WaypointReached> reached;
   bool done = false;
 };
 

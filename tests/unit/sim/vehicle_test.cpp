@@ -427,17 +427,38 @@ TEST(Vehicle, FlyYieldsPosesAtCameraRateUntilDone) {
   EXPECT_LE((f.poses.back().T_W_B.translation() - Eigen::Vector3d(2, 1, 1)).norm(), 1e-9);
 }
 
+TEST(Vehicle, FlyMarksThePoseAndPathLengthAtWhichEachWaypointIsReached) {
+  Vehicle v(VehicleConfig{}, wp(0, 0, 1, 0));
+  // The second waypoint is a turn on the spot: reached later, at the same path length.
+  v.set_path({wp(2, 0, 1, 0), wp(2, 0, 1, 90), wp(2, 3, 1, 90)});
+  const Flight f = v.fly(10.0, 60.0);
+  ASSERT_TRUE(f.done);
+  ASSERT_EQ(f.reached.size(), 3u);
+  const Eigen::Vector3d at[] = {{2, 0, 1}, {2, 0, 1}, {2, 3, 1}};
+  const double length[] = {2.0, 2.0, 5.0};
+  for (std::size_t i = 0; i < 3; ++i) {
+    ASSERT_LT(f.reached[i].pose, f.poses.size());
+    EXPECT_LE((f.poses[f.reached[i].pose].T_W_B.translation() - at[i]).norm(), 1e-9) << i;
+    EXPECT_NEAR(f.reached[i].path_length, length[i], 1e-9) << i;
+    if (i > 0) EXPECT_GT(f.reached[i].pose, f.reached[i - 1].pose) << i;
+  }
+  EXPECT_EQ(f.reached.back().pose, f.poses.size() - 1);
+}
+
 TEST(Vehicle, FlyStopsAtTimeoutAndSaysNotDone) {
   Vehicle v(VehicleConfig{}, Waypoint{});
   v.set_path({wp(10, 0, 0, 0)});
   const Flight first = v.fly(10.0, 5.0);
   EXPECT_FALSE(first.done);
+  EXPECT_TRUE(first.reached.empty());
   EXPECT_FALSE(v.done());
   ASSERT_EQ(first.poses.size(), 51u);  // t = 0, 0.1, ..., 5.0
   EXPECT_NEAR(first.poses.back().stamp, 5.0, 1e-12);
   // Carrying on resumes from where it stopped, on the same clock.
   const Flight rest = v.fly(10.0, 60.0);
   EXPECT_TRUE(rest.done);
+  ASSERT_EQ(rest.reached.size(), 1u);
+  EXPECT_EQ(rest.reached[0].pose, rest.poses.size() - 1);
   EXPECT_NEAR(rest.poses.front().stamp, 5.0, 1e-12);
   EXPECT_NEAR(rest.poses.back().stamp, 11.0, 0.1 + 1e-9);
   // Zero timeout: just the current pose.
