@@ -14,6 +14,8 @@
 //
 //   ./build/profiling/semex_bench_plan [--states 40] [--plans 5] [--config FILE] [--set k=v]...
 
+#include <spdlog/spdlog.h>
+
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <iostream>
@@ -56,6 +58,9 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1, 10000));
   cli.add_option("--plans", plans, "Plans per state and gain")->check(CLI::Range(1, 1000));
   CLI11_PARSE(cli, argc, argv);
+  // The JSON on stdout is the output: the mission's progress lines (spdlog writes to
+  // stdout) would break it, so only warnings and errors are logged.
+  spdlog::set_level(spdlog::level::warn);
 
   try {
     const semex::app::AppConfig config = semex::app::load_app_config(config_file, sets);
