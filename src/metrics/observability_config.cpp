@@ -1,22 +1,14 @@
 #include "semex/metrics/observability_config.hpp"
 
-#include <cmath>
 #include <limits>
 
 #include "semex/core/config/config_reader.hpp"
-#include "semex/core/errors.hpp"
 #include "semex/mapping/sensor_model.hpp"
 
 namespace semex {
 
 void ObservabilityConfig::validate() const {
-  check_field(
-      std::isfinite(min_incidence_deg) && min_incidence_deg >= 0.0 && min_incidence_deg < 90.0,
-      "min_incidence_deg", "must be in [0, 90) degrees");
-  check_field(std::isfinite(pose_spacing) && pose_spacing >= 0.05 && pose_spacing <= 10.0,
-              "pose_spacing", "must be in [0.05, 10] m");
-  check_field(samples_per_face >= 1 && samples_per_face <= 1000, "samples_per_face",
-              "must be in [1, 1000]");
+  validate_observability_search(min_incidence_deg, pose_spacing, samples_per_face);
 }
 
 std::filesystem::path ObservabilityConfig::cache_directory() const {

@@ -509,6 +509,17 @@ std::string cache_bytes(std::uint64_t key, const GroundTruthSurface& gt,
 
 }  // namespace
 
+void validate_observability_search(double min_incidence_deg, double pose_spacing,
+                                   int samples_per_face) {
+  check_field(
+      std::isfinite(min_incidence_deg) && min_incidence_deg >= 0.0 && min_incidence_deg < 90.0,
+      "min_incidence_deg", "must be in [0, 90) degrees");
+  check_field(std::isfinite(pose_spacing) && pose_spacing >= 0.05 && pose_spacing <= 10.0,
+              "pose_spacing", "must be in [0.05, 10] m");
+  check_field(samples_per_face >= 1 && samples_per_face <= 1000, "samples_per_face",
+              "must be in [1, 1000]");
+}
+
 void ObservabilityParams::validate() const {
   check_field(bounds_min.allFinite() && bounds_max.allFinite() &&
                   (bounds_min.array() <= bounds_max.array()).all(),
@@ -519,13 +530,7 @@ void ObservabilityParams::validate() const {
   check_field(camera.width > 0 && camera.height > 0 && camera.fx > 0.0 && camera.fy > 0.0, "camera",
               "needs a positive image size and focal length");
   check_field(std::isfinite(max_range) && max_range > 0.0, "max_range", "must be finite and > 0 m");
-  check_field(
-      std::isfinite(min_incidence_deg) && min_incidence_deg >= 0.0 && min_incidence_deg < 90.0,
-      "min_incidence_deg", "must be in [0, 90) degrees");
-  check_field(std::isfinite(pose_spacing) && pose_spacing >= 0.05 && pose_spacing <= 10.0,
-              "pose_spacing", "must be in [0.05, 10] m");
-  check_field(samples_per_face >= 1 && samples_per_face <= 1000, "samples_per_face",
-              "must be in [1, 1000]");
+  validate_observability_search(min_incidence_deg, pose_spacing, samples_per_face);
 }
 
 GroundTruthSurface ObservableSurface::observable_surface() const {

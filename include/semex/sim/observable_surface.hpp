@@ -50,6 +50,12 @@
 
 namespace semex {
 
+// The search settings' checks, shared by ObservabilityParams and the config that sets them:
+// incidence in [0, 90) degrees, lattice step in [0.05, 10] m, 1 to 1000 samples per face.
+// Throws InvalidField naming the field.
+void validate_observability_search(double min_incidence_deg, double pose_spacing,
+                                   int samples_per_face);
+
 struct ObservabilityParams {
   Eigen::Vector3d bounds_min = Eigen::Vector3d::Zero();  // vehicle centre (m, world)
   Eigen::Vector3d bounds_max = Eigen::Vector3d::Zero();
