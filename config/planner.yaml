@@ -1,4 +1,4 @@
-# The receding-horizon next-best-view planner (DESIGN §4, after nbvplanner). Read by
+# The receding-horizon next-best-view planner (after nbvplanner). Read by
 # semex::PlannerConfig. Gains are in unknown-voxel units: one never-observed voxel = 1.
 planner:
   # The mission: the most planning iterations flown (`semex run --iterations N` overrides)

@@ -38,6 +38,27 @@ double ms_since(Clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
 }
 
+void log_global_plan(int iteration, const PlanStep& step) {
+  if (!step.global_planned) return;
+  const GlobalPlan& g = step.global;
+  if (g.found) {
+    spdlog::info(
+        "iteration {}: the local tree found nothing; global re-positioning to ({:.1f}, {:.1f}, "
+        "{:.1f}), view gain {:.0f}, {:.1f} m away ({} clusters, {} viewpoints scored, {:.1f} ms)",
+        iteration, g.goal.position.x(), g.goal.position.y(), g.goal.position.z(), g.view_gain,
+        g.path_length, g.clusters, g.evaluated, static_cast<double>(g.total_ns) / 1e6);
+  } else {
+    spdlog::info("iteration {}: no reachable viewpoint of {} frontier clusters gains enough",
+                 iteration, g.clusters);
+  }
+}
+
+void log_complete(int iteration, double gain_threshold) {
+  spdlog::info(
+      "iteration {}: no reachable view gains more than {} unknown voxels: exploration complete",
+      iteration, gain_threshold);
+}
+
 }  // namespace
 
 ExplorationGrid make_exploration_grid(const MissionConfig& c) {
@@ -67,25 +88,24 @@ std::vector<Waypoint> turn_on_spot(const Waypoint& from, double degrees) {
   return path;
 }
 
-void log_global_plan(int iteration, const PlanStep& step) {
-  if (!step.global_planned) return;
-  const GlobalPlan& g = step.global;
-  if (g.found) {
-    spdlog::info(
-        "iteration {}: the local tree found nothing; global re-positioning to ({:.1f}, {:.1f}, "
-        "{:.1f}), view gain {:.0f}, {:.1f} m away ({} clusters, {} viewpoints scored, {:.1f} ms)",
-        iteration, g.goal.position.x(), g.goal.position.y(), g.goal.position.z(), g.view_gain,
-        g.path_length, g.clusters, g.evaluated, static_cast<double>(g.total_ns) / 1e6);
-  } else {
-    spdlog::info("iteration {}: no reachable viewpoint of {} frontier clusters gains enough",
-                 iteration, g.clusters);
+void record_step(const PlanStep& step, double gain_threshold, IterationRecord& r) {
+  r.planning_ms = static_cast<double>(step.total_ns) / 1e6;
+  r.nodes = step.local.nodes;
+  r.best_gain = step.local.best_gain;
+  log_global_plan(r.iteration, step);
+  switch (step.kind) {
+    case StepKind::kLocal:
+    case StepKind::kGlobal:
+      r.action = to_string(step.kind);
+      r.view_gain = step.view_gain;
+      break;
+    case StepKind::kComplete:
+      r.action = to_string(step.kind);
+      log_complete(r.iteration, gain_threshold);
+      break;
+    case StepKind::kStuck:
+      break;  // the loop decides: back off or end
   }
-}
-
-void log_complete(int iteration, double gain_threshold) {
-  spdlog::info(
-      "iteration {}: no reachable view gains more than {} unknown voxels: exploration complete",
-      iteration, gain_threshold);
 }
 
 void measure_map(const SemanticOcTree& tree, const MissionConfig& config,
@@ -225,22 +245,15 @@ IterationRecord ExplorationMission::iterate() {
     return r;
   }
   const PlanStep step = planner_.step(grid_, vehicle_.position(), vehicle_.yaw());
-  r.planning_ms = static_cast<double>(step.total_ns) / 1e6;
-  r.nodes = step.local.nodes;
-  r.best_gain = step.local.best_gain;
-  log_global_plan(r.iteration, step);
+  record_step(step, config_.planner.gain_threshold, r);
   switch (step.kind) {
     case StepKind::kLocal:
     case StepKind::kGlobal:
       stuck_in_a_row_ = 0;
-      r.action = to_string(step.kind);
-      r.view_gain = step.view_gain;
       (void)fly({step.next}, r, true);
       break;
     case StepKind::kComplete:
-      r.action = to_string(step.kind);
       termination_ = Termination::kComplete;
-      log_complete(r.iteration, config_.planner.gain_threshold);
       break;
     case StepKind::kStuck: {
       ++stuck_events_;

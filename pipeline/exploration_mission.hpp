@@ -1,5 +1,5 @@
 #pragma once
-// The closed loop in sequential mode (DESIGN §1): sense, segment, project, fuse, plan, act,
+// The closed loop in sequential mode: sense, segment, project, fuse, plan, act,
 // one stage call after another in this thread. Each stage is one member call on a plain
 // component (Renderer, Segmenter, CloudProjector, MapFuser + ExplorationGrid, NbvPlanner),
 // so the threaded pipeline can wrap the same calls in stage threads.
@@ -56,9 +56,6 @@ struct MissionConfig {
 [[nodiscard]] Waypoint mission_start_pose(const PlannerConfig& planner);
 // Turns of at most 90 degrees each, adding up to `degrees`, at `from`'s position.
 [[nodiscard]] std::vector<Waypoint> turn_on_spot(const Waypoint& from, double degrees);
-// The log lines both loops write about a step: a global plan made, the mission complete.
-void log_global_plan(int iteration, const PlanStep& step);
-void log_complete(int iteration, double gain_threshold);
 
 // kTimeLimit: a threaded run's wall-clock duration (semex profile --duration) ran out.
 enum class Termination { kRunning, kComplete, kStuck, kIterations, kStopped, kTimeLimit };
@@ -102,6 +99,10 @@ struct MissionGroundTruth {
 // The surface voxels of the scene and the observable ones (from the cache in
 // config.observability's directory when it holds them, else computed and cached).
 [[nodiscard]] MissionGroundTruth load_mission_ground_truth(const MissionConfig& config);
+
+// What both loops record of a step: its planning time, tree size and best gain, and for a
+// step flown or the end its action and view gain; logs a global plan and the end.
+void record_step(const PlanStep& step, double gain_threshold, IterationRecord& record);
 
 // Fills the map metrics of `record` (entropies, occupied counts, raw and observable
 // coverage) from `tree`.

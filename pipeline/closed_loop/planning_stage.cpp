@@ -166,22 +166,15 @@ void PlanningStage::plan() {
   if (options_.before_plan) options_.before_plan(iteration_);
   const PlanStep step =
       arena_->execute([&] { return planner_.step(grid_, end.pose.position, end.pose.yaw); });
-  open_.planning_ms = static_cast<double>(step.total_ns) / 1e6;
-  open_.nodes = step.local.nodes;
-  open_.best_gain = step.local.best_gain;
-  log_global_plan(open_.iteration, step);
+  record_step(step, config_.planner.gain_threshold, open_);
   switch (step.kind) {
     case StepKind::kLocal:
     case StepKind::kGlobal:
       stuck_in_a_row_ = 0;
-      open_.action = to_string(step.kind);
-      open_.view_gain = step.view_gain;
       flight_.extend({step.next}, true);
       break;
     case StepKind::kComplete:
-      open_.action = to_string(step.kind);
       end_mission(Termination::kComplete);
-      log_complete(open_.iteration, config_.planner.gain_threshold);
       break;
     case StepKind::kStuck: {
       ++stuck_events_;

@@ -1,6 +1,6 @@
 #pragma once
-// The planning stage of the closed loop (DESIGN §1 stage 5, §5): its own thread, its own
-// ExplorationGrid (the planner's dense mirror of the map) and the NbvPlanner.
+// The planning stage of the closed loop (the fifth stage thread): its own thread, its own
+// ExplorationGrid (the planner's dense mirror of the map) and the ExplorationPlanner.
 //
 // Map access: the fusion stage tells it which voxels each frame changed (MapUpdate, on the
 // fusion_to_planning edge); the stage re-reads those voxels from the shared map under the

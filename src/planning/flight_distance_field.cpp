@@ -51,17 +51,12 @@ void FlightDistanceField::compute(const ExplorationGrid& grid, const NbvPlanner&
   }
 
   const double res = grid.resolution();
-  const Eigen::Vector3i& dims = grid.dims();
   while (!open.empty()) {
     const auto [d, i] = open.top();
     open.pop();
     if (d > distance_[i]) continue;  // a stale entry
     ++settled_;
-    const int x = static_cast<int>(i % static_cast<std::size_t>(dims.x()));
-    const int y = static_cast<int>((i / static_cast<std::size_t>(dims.x())) %
-                                   static_cast<std::size_t>(dims.y()));
-    const int z = static_cast<int>(i / (static_cast<std::size_t>(dims.x()) * dims.y()));
-    const Eigen::Vector3i c(x, y, z);
+    const Eigen::Vector3i c = grid.cell_at(i);
     for (int dz = -1; dz <= 1; ++dz) {
       for (int dy = -1; dy <= 1; ++dy) {
         for (int dx = -1; dx <= 1; ++dx) {
@@ -95,15 +90,9 @@ void FlightDistanceField::compute(const ExplorationGrid& grid, const NbvPlanner&
 std::vector<Eigen::Vector3d> FlightDistanceField::path_to(std::size_t cell) const {
   std::vector<Eigen::Vector3d> path;
   if (grid_ == nullptr || distance(cell) == kUnreachable) return path;
-  const Eigen::Vector3i& dims = grid_->dims();
   for (std::int64_t i = static_cast<std::int64_t>(cell); i >= 0;
        i = parent_[static_cast<std::size_t>(i)]) {
-    const auto u = static_cast<std::size_t>(i);
-    const Eigen::Vector3i c(static_cast<int>(u % static_cast<std::size_t>(dims.x())),
-                            static_cast<int>((u / static_cast<std::size_t>(dims.x())) %
-                                             static_cast<std::size_t>(dims.y())),
-                            static_cast<int>(u / (static_cast<std::size_t>(dims.x()) * dims.y())));
-    path.push_back(grid_->centre_of(c));
+    path.push_back(grid_->centre_of(grid_->cell_at(static_cast<std::size_t>(i))));
   }
   path.push_back(start_);
   std::reverse(path.begin(), path.end());

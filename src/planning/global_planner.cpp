@@ -14,39 +14,26 @@ namespace semex {
 
 std::vector<FrontierCluster> cluster_frontier(const ExplorationGrid& grid, double cluster_size) {
   const int per_edge = std::max(1, static_cast<int>(std::lround(cluster_size / grid.resolution())));
+  // In index order, so each bin's sums are added in one order whatever the frontier's.
   std::vector<std::uint32_t> cells = grid.frontier();
   std::sort(cells.begin(), cells.end());
-  const Eigen::Vector3i& dims = grid.dims();
   struct Sum {
     Eigen::Vector3d centre_sum = Eigen::Vector3d::Zero();
     std::size_t cells = 0;
     double gain = 0.0;
-    std::uint8_t surface = ExplorationGrid::kNoSurface;
-    double surface_relevance = -1.0;
   };
   std::map<std::array<int, 3>, Sum> bins;
   for (std::uint32_t i : cells) {
-    const Eigen::Vector3i c(static_cast<int>(i % static_cast<std::uint32_t>(dims.x())),
-                            static_cast<int>((i / static_cast<std::uint32_t>(dims.x())) %
-                                             static_cast<std::uint32_t>(dims.y())),
-                            static_cast<int>(i / static_cast<std::uint32_t>(dims.x() * dims.y())));
+    const Eigen::Vector3i c = grid.cell_at(i);
     Sum& s = bins[{c.x() / per_edge, c.y() / per_edge, c.z() / per_edge}];
     s.centre_sum += grid.centre_of(c);
     ++s.cells;
     s.gain += grid.gain(i);
-    const std::uint8_t surface = grid.adjacent_surface_class(c);
-    if (surface != ExplorationGrid::kNoSurface) {
-      const double r = grid.adjacent_surface_relevance(c);
-      if (r > s.surface_relevance || (r == s.surface_relevance && surface < s.surface)) {
-        s.surface = surface;
-        s.surface_relevance = r;
-      }
-    }
   }
   std::vector<FrontierCluster> out;
   out.reserve(bins.size());
   for (const auto& [bin, s] : bins) {
-    out.push_back({bin, s.centre_sum / static_cast<double>(s.cells), s.cells, s.gain, s.surface});
+    out.push_back({bin, s.centre_sum / static_cast<double>(s.cells), s.cells, s.gain});
   }
   return out;
 }
@@ -171,7 +158,6 @@ GlobalPlan GlobalPlanner::plan(const ExplorationGrid& grid, const Eigen::Vector3
     result.found = true;
     result.goal = {best->position, best->yaw};
     result.view_gain = best->view_gain;
-    result.utility = best_utility;
     for (std::size_t i = 1; i < path.size(); ++i) {
       const Eigen::Vector3d leg = path[i] - path[i - 1];
       result.path_length += leg.norm();

@@ -138,8 +138,8 @@ bool NbvPlanner::edge_is_free(const ExplorationGrid& grid, const Eigen::Vector3d
                               const Eigen::Vector3d& b) const {
   // Steps of at most half the smaller of a cell and the box's thinnest side, each checked
   // for the volume the box sweeps (sweep_is_free), so a step's candidate cells stay few.
-  // Boxes at the step ends alone left gaps at their corners on a diagonal (review of
-  // 2026-12-21: 2.6 % of random edges into an occupied cell passed, by up to 4.8 cm).
+  // Boxes at the step ends alone leave gaps at their corners on a diagonal (2.6 % of random
+  // edges into an occupied cell passed that way, by up to 4.8 cm).
   const double spacing = 0.5 * std::min(grid.resolution(), 2.0 * check_half_.minCoeff());
   const double length = (b - a).norm();
   if (!std::isfinite(length)) return false;

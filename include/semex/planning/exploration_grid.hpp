@@ -63,6 +63,13 @@ class ExplorationGrid {
   [[nodiscard]] bool in_grid(const Eigen::Vector3i& c) const {
     return (c.array() >= 0).all() && (c.array() < dims_.array()).all();
   }
+  // The cell of an index (the inverse of index()).
+  [[nodiscard]] Eigen::Vector3i cell_at(std::size_t i) const {
+    const auto nx = static_cast<std::size_t>(dims_.x());
+    const auto ny = static_cast<std::size_t>(dims_.y());
+    return {static_cast<int>(i % nx), static_cast<int>((i / nx) % ny),
+            static_cast<int>(i / (nx * ny))};
+  }
   [[nodiscard]] std::size_t index(const Eigen::Vector3i& c) const {
     return static_cast<std::size_t>(c.x()) +
            static_cast<std::size_t>(dims_.x()) *

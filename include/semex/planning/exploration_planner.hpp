@@ -68,7 +68,6 @@ class ExplorationPlanner {
   [[nodiscard]] bool in_transit() const { return !transit_.empty(); }
   [[nodiscard]] const Waypoint& goal() const { return goal_; }
   [[nodiscard]] const NbvPlanner& local() const { return local_; }
-  [[nodiscard]] const PlannerConfig& config() const { return local_.config(); }
   // Global plans made so far.
   [[nodiscard]] std::size_t global_plans() const { return global_plans_; }
 

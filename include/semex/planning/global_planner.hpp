@@ -36,9 +36,7 @@ struct FrontierCluster {
   std::array<int, 3> bin{};  // floor(cell / cells per cluster edge) per axis
   Eigen::Vector3d centroid = Eigen::Vector3d::Zero();  // mean of its cells' centres
   std::size_t cells = 0;
-  double gain = 0.0;  // sum of its cells' gains
-  // Of the mapped surfaces its cells continue, the most relevant one's class.
-  std::uint8_t surface_class = ExplorationGrid::kNoSurface;
+  double gain = 0.0;  // sum of its cells' gains (the class relevance is in them)
 };
 
 // The frontier in cubes of `cluster_size` metres, ordered by bin. Deterministic whatever
@@ -52,8 +50,7 @@ struct GlobalPlan {
   // The flight to the goal: the legs of the shortcut Dijkstra path, vehicle excluded, the
   // goal last; each intermediate waypoint faces along its leg.
   std::vector<Waypoint> path;
-  double view_gain = 0.0;  // of the goal
-  double utility = 0.0;
+  double view_gain = 0.0;      // of the goal
   double path_length = 0.0;    // m, of `path`
   std::size_t clusters = 0;    // frontier clusters
   std::size_t candidates = 0;  // reachable viewpoints of the clusters scored

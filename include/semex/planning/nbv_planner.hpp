@@ -1,5 +1,5 @@
 #pragma once
-// The receding-horizon next-best-view planner (DESIGN §4, after Bircher et al.'s
+// The receding-horizon next-best-view planner (after Bircher et al.'s
 // nbvplanner): grow an RRT of poses (position + yaw) from the vehicle inside the planner
 // bounds, score each node by its view gain discounted with the path length to it, and
 // return the first edge of the best branch; the rest of that branch seeds the next tree.

@@ -1,5 +1,5 @@
 #pragma once
-// Settings of the receding-horizon next-best-view planner (DESIGN §4, after nbvplanner),
+// Settings of the receding-horizon next-best-view planner (after nbvplanner),
 // read from config/planner.yaml. Gains are measured in "unknown-voxel units": every gain
 // is divided by its value for one never-observed voxel, so the thresholds mean the same
 // for every gain (bircher counts unknown voxels; the others weigh uncertainty).

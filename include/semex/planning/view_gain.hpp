@@ -1,5 +1,5 @@
 #pragma once
-// View gain of a candidate pose (DESIGN §4, after nbvplanner): the sum of the per-voxel
+// View gain of a candidate pose (after nbvplanner): the sum of the per-voxel
 // gains of the grid cells visible from it, where visible means the cell's centre lies in
 // the camera frustum, at a distance in [min_range, gain_range] from the camera, and the
 // straight line from the camera to it crosses no cell that blocks sight (occupied) before

@@ -127,7 +127,6 @@ TEST(GlobalPlannerTest, ClustersGroupTheFrontierInCubes) {
     cells += c.cells;
     EXPECT_NEAR(c.centroid.x(), 15.25, 1e-9);
     EXPECT_EQ(c.gain, static_cast<double>(c.cells));  // bircher: 1 per unknown cell
-    EXPECT_EQ(c.surface_class, ExplorationGrid::kNoSurface);
   }
   EXPECT_EQ(cells, m.grid.frontier().size());
   EXPECT_EQ(cells, 20u * 10u);

@@ -58,7 +58,7 @@ TEST(NbvPlannerTest, AShortDiagonalEdgePastAnOccupiedCornerIsNotFree) {
   // The cell [5, 5.5] x [5, 5.5] x [2.5, 3] is occupied. The box (half sizes 0.424, 0.424,
   // 0.15) misses it at both ends of this 8.5 cm edge, at a in y (up to 4.982) and at b in z
   // (up to 2.498), but halfway it reaches 2 cm into y and 8 mm into z: a collision that
-  // boxes at the ends alone do not see (found by a review of 2026-12-21).
+  // boxes at the ends alone do not see.
   HalfKnown m;
   test::set_occupied(*m.tree, {5.25, 5.25, 2.75});
   m.grid.rebuild(*m.tree);
