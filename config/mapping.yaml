@@ -5,6 +5,11 @@ mapping:
   fusion_mode: semantic         # octomap (OctoMap's hit/miss, parity baseline) | geometric | semantic
   p_free: 0.4                   # update of voxels a ray traverses, in (0, 0.5)
   p_hit_max: 0.7                # cap of the CDF endpoint probability, in (0.5, 1)
+  # Free rays stop this many sigma_a(r) short of their return (or of max_range for a no-return
+  # pixel): a return that noise puts behind its surface, or beyond max_range, does not clear
+  # the surface. 0: rays to the endpoint voxel (the paper). 2 keeps 0.973 of the observable
+  # vessel covered on the hand-made survey against 0.908 at 0 (docs/survey_yardstick.md).
+  free_ray_margin_sigmas: 2.0
   octomap_prob_hit: 0.7         # octomap mode only
   octomap_prob_miss: 0.4        # octomap mode only
   clamp_min: 0.12               # occupancy probability clamping (paper)

@@ -460,6 +460,11 @@ FusionResult MapFuser::prepare(const SemanticCloud& cloud) {
   const std::size_t num_rays = s.endpoints.size() + num_free_rays;
   stats.rays = num_rays;
   const std::size_t window_blocks = s.window.num_blocks();
+  // OctoMap's rays (octomap mode) run to the endpoint voxel; ours stop short of it.
+  const float margin_sigmas = config_.mode == FusionMode::kOctomap
+                                  ? 0.0f
+                                  : static_cast<float>(config_.free_ray_margin_sigmas);
+  const auto lambda_a = static_cast<float>(config_.depth_noise_lambda_a);
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, num_rays, 64),
                     [&](const tbb::blocked_range<std::size_t>& r) {
                       detail::VoxelBitSet& bits = s.thread_free.local();
@@ -477,6 +482,13 @@ FusionResult MapFuser::prepare(const SemanticCloud& cloud) {
                           const octomap::OcTreeKey& k = s.free_ends[i - s.endpoints.size()];
                           for (int d = 0; d < 3; ++d)
                             end[d] = static_cast<float>(grid.key_to_coord(k[d]));
+                        }
+                        if (margin_sigmas > 0.0f) {
+                          const float range = i < s.endpoints.size() ? s.endpoints[i].min_range
+                                                                     : ray_length(origin, end);
+                          if (!shorten_ray(origin, end, margin_sigmas * lambda_a * range * range)) {
+                            continue;
+                          }
                         }
                         (void)for_each_ray_key(grid, origin, end, mark);
                       }

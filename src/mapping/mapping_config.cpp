@@ -36,6 +36,9 @@ void MappingConfig::validate() const {
   check_field(std::isfinite(depth_noise_lambda_a) && depth_noise_lambda_a >= 0.0 &&
                   depth_noise_lambda_a <= 1.0,
               "depth_noise_lambda_a", "must be in [0, 1]");
+  check_field(std::isfinite(free_ray_margin_sigmas) && free_ray_margin_sigmas >= 0.0 &&
+                  free_ray_margin_sigmas <= 10.0,
+              "free_ray_margin_sigmas", "must be in [0, 10]");
   check_field(in_open_unit(octomap_prob_hit) && octomap_prob_hit > 0.5, "octomap_prob_hit",
               "must be in (0.5, 1)");
   check_field(in_open_unit(octomap_prob_miss) && octomap_prob_miss < 0.5, "octomap_prob_miss",
@@ -66,6 +69,7 @@ MappingConfig MappingConfig::from_config(const ConfigReader& root,
       .get("fusion_mode", mode)
       .get("p_free", c.p_free)
       .get("p_hit_max", c.p_hit_max)
+      .get("free_ray_margin_sigmas", c.free_ray_margin_sigmas)
       .get("octomap_prob_hit", c.octomap_prob_hit)
       .get("octomap_prob_miss", c.octomap_prob_miss)
       .get("clamp_min", c.clamp_min)

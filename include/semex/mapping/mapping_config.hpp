@@ -31,6 +31,12 @@ struct MappingConfig {
   // Axial noise sigma_a = lambda_a * r^2 the fusion assumes. Filled from the camera's
   // depth_noise_lambda_a: the model must be the sensor's. 0 = exact depth (p_in = 1).
   double depth_noise_lambda_a = 0.005;
+  // Free rays (geometric and semantic modes) stop this many sigma_a(r) short of their end:
+  // a return at range r or, for a no-return pixel, the range limit r = max_range. A surface
+  // whose noisy return lands behind it, or beyond max_range (depth 0), is then not cleared
+  // by its own rays; at 0 the rays run to the endpoint voxel (the paper, OctoMap). The
+  // `octomap` mode always runs them to the endpoint voxel.
+  double free_ray_margin_sigmas = 0.0;
   double octomap_prob_hit = 0.7;   // `octomap` mode only (OctoMap's defaults)
   double octomap_prob_miss = 0.4;  // `octomap` mode only
   double clamp_min = 0.12;         // occupancy probability clamping (paper)

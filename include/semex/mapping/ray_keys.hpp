@@ -15,6 +15,23 @@
 
 namespace semex {
 
+// Length of the segment origin -> end (m).
+[[nodiscard]] inline float ray_length(const float origin[3], const float end[3]) {
+  const float d[3] = {end[0] - origin[0], end[1] - origin[1], end[2] - origin[2]};
+  return std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+}
+
+// Moves `end` towards `origin` by `margin` metres, so that a free ray stops short of where
+// its return (or its range limit) may lie. False, `end` unchanged, when the segment is not
+// longer than the margin: nothing of it is left to clear.
+[[nodiscard]] inline bool shorten_ray(const float origin[3], float end[3], float margin) {
+  const float length = ray_length(origin, end);
+  if (!(length > margin)) return false;
+  const float keep = (length - margin) / length;
+  for (int d = 0; d < 3; ++d) end[d] = origin[d] + (end[d] - origin[d]) * keep;
+  return true;
+}
+
 // Calls visit(const octomap::OcTreeKey&) for every traversed voxel. Returns false, visiting
 // nothing, when either point has no key (outside the map, or not finite). Origin and end
 // in the same voxel: true, nothing visited.

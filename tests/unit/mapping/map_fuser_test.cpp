@@ -245,6 +245,70 @@ TEST(MapFuser, FreeRaysClearUpToTheirEndAndHitNothing) {
   EXPECT_EQ(r.stats.occupied_updates, 0u);
 }
 
+// free_ray_margin_sigmas = 2 (lambda_a 0.005): a ray stops 2 * 0.005 * r^2 short of its end.
+MappingConfig with_margin(FusionMode mode) {
+  MappingConfig c = config_for(mode);
+  c.free_ray_margin_sigmas = 2.0;
+  return c;
+}
+
+TEST(MapFuser, MarginStopsTheRayShortOfItsReturn) {
+  MapFuser fuser(with_margin(FusionMode::kGeometric), 3);
+  auto tree = make_semantic_octree(fuser.config(), 3);
+  // Range 4.8 m: margin 2 * 0.1152 = 0.2304 m. The ray to the endpoint voxel's centre
+  // (x = 5.0, key 12) ends at x = 4.7696, in key 11, which it does not clear.
+  const FusionResult r = fuser.fuse(cloud_of({0.2f, 0.2f, 0.2f}, {{5.0f, 0.2f, 0.2f}}), *tree);
+  ASSERT_TRUE(r.ok()) << r.detail;
+  EXPECT_NEAR(row_voxel(*tree, 12)->getLogOdds(), 2.4082706f, 1e-5f);  // the hit is unchanged
+  for (int i = 0; i < 11; ++i) EXPECT_FLOAT_EQ(row_voxel(*tree, i)->getLogOdds(), kMiss) << i;
+  EXPECT_EQ(row_voxel(*tree, 11), nullptr);
+  EXPECT_EQ(r.stats.free_updates, 11u);
+}
+
+TEST(MapFuser, MarginKeepsAFarReturnFromClearingThroughItsSurface) {
+  MapFuser fuser(with_margin(FusionMode::kGeometric), 3);
+  auto tree = make_semantic_octree(fuser.config(), 3);
+  // Range 9.0 m (uninformative, p_in <= 0.5): margin 2 * 0.405 = 0.81 m. The ray to x = 9.0
+  // ends at x = 8.19 (key 20): keys 20 to 22 stay untouched; without the margin the ray
+  // clears up to key 21.
+  const FusionResult r = fuser.fuse(cloud_of({0.1f, 0.2f, 0.2f}, {{9.1f, 0.2f, 0.2f}}), *tree);
+  ASSERT_TRUE(r.ok());
+  for (int i = 0; i < 20; ++i) EXPECT_FLOAT_EQ(row_voxel(*tree, i)->getLogOdds(), kMiss) << i;
+  for (int i : {20, 21, 22}) EXPECT_EQ(row_voxel(*tree, i), nullptr) << i;
+}
+
+TEST(MapFuser, MarginShortensANoReturnRayByTheNoiseAtItsEnd) {
+  MapFuser fuser(with_margin(FusionMode::kGeometric), 3);
+  auto tree = make_semantic_octree(fuser.config(), 3);
+  SemanticCloud cloud = cloud_of({0.1f, 0.2f, 0.2f}, {});
+  // End voxel key 25 (centre x = 10.2, 10.1 m away): margin 2 * 0.005 * 10.1^2 = 1.0201 m,
+  // so the ray ends at x = 9.1799 (key 22) and clears keys 0 to 21.
+  cloud.free_ray_ends = {{10.1f, 0.2f, 0.2f}};
+  ASSERT_TRUE(fuser.fuse(cloud, *tree).ok());
+  for (int i = 0; i < 22; ++i) EXPECT_FLOAT_EQ(row_voxel(*tree, i)->getLogOdds(), kMiss) << i;
+  for (int i : {22, 23, 24, 25}) EXPECT_EQ(row_voxel(*tree, i), nullptr) << i;
+}
+
+TEST(MapFuser, OctomapModeIgnoresTheMargin) {
+  MapFuser fuser(with_margin(FusionMode::kOctomap), 3);
+  auto tree = make_semantic_octree(fuser.config(), 3);
+  ASSERT_TRUE(fuser.fuse(cloud_of({0.2f, 0.2f, 0.2f}, {{5.0f, 0.2f, 0.2f}}), *tree).ok());
+  for (int i = 0; i < 12; ++i) EXPECT_FLOAT_EQ(row_voxel(*tree, i)->getLogOdds(), kMiss) << i;
+}
+
+TEST(MapFuser, ARayNoLongerThanItsMarginClearsNothing) {
+  MappingConfig c = with_margin(FusionMode::kGeometric);
+  // Margin 10 * 0.5 * 4.8^2 = 115 m, longer than the 4.8 m ray.
+  c.free_ray_margin_sigmas = 10.0;
+  c.depth_noise_lambda_a = 0.5;
+  MapFuser fuser(c, 3);
+  auto tree = make_semantic_octree(fuser.config(), 3);
+  const FusionResult r = fuser.fuse(cloud_of({0.2f, 0.2f, 0.2f}, {{5.0f, 0.2f, 0.2f}}), *tree);
+  ASSERT_TRUE(r.ok());
+  EXPECT_EQ(r.stats.free_updates, 0u);
+  EXPECT_EQ(row_voxel(*tree, 0), nullptr);
+}
+
 TEST(MapFuser, FreeRaysEndingInOneVoxelAreCastOnce) {
   MapFuser fuser(config_for(FusionMode::kGeometric), 3);
   auto tree = make_semantic_octree(fuser.config(), 3);

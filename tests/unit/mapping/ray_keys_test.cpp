@@ -73,6 +73,19 @@ TEST(RayKeys, AxisRayVisitsOriginVoxelAndExcludesEnd) {
   }
 }
 
+TEST(RayKeys, ShortenRayMovesTheEndTowardsTheOrigin) {
+  const float origin[3] = {1.0f, 2.0f, 3.0f};
+  float end[3] = {4.0f, 6.0f, 3.0f};  // 5 m away
+  EXPECT_FLOAT_EQ(ray_length(origin, end), 5.0f);
+  ASSERT_TRUE(shorten_ray(origin, end, 2.0f));
+  EXPECT_FLOAT_EQ(end[0], 2.8f);
+  EXPECT_FLOAT_EQ(end[1], 4.4f);
+  EXPECT_FLOAT_EQ(end[2], 3.0f);
+  float short_end[3] = {1.0f, 2.0f, 4.0f};  // 1 m away, margin 1 m: nothing left
+  EXPECT_FALSE(shorten_ray(origin, short_end, 1.0f));
+  EXPECT_FLOAT_EQ(short_end[2], 4.0f);
+}
+
 TEST(RayKeys, OutsideTheMapOrNotFiniteIsRefused) {
   const VoxelGrid grid(0.1);  // keys span +-3276.8 m
   bool ok = true;
