@@ -1,5 +1,6 @@
 #include "semex/planning/exploration_planner.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <utility>
@@ -60,6 +61,22 @@ bool ExplorationPlanner::transit_edge(const ExplorationGrid& grid, const Eigen::
   return true;
 }
 
+bool ExplorationPlanner::start_transit(const ExplorationGrid& grid, const Eigen::Vector3d& position,
+                                       PlanStep& step) {
+  local_.clear_branch();
+  goal_ = step.global.goal;
+  transit_ = step.global.path;
+  return transit_edge(grid, position, step);
+}
+
+double best_local_utility(const std::vector<PlannerNode>& tree, double distance_lambda) {
+  double best = 0.0;
+  for (std::size_t i = 1; i < tree.size(); ++i) {
+    best = std::max(best, tree[i].view_gain * std::exp(-distance_lambda * tree[i].cost));
+  }
+  return best;
+}
+
 PlanStep ExplorationPlanner::step(const ExplorationGrid& grid, const Eigen::Vector3d& position,
                                   double yaw) {
   const auto t0 = std::chrono::steady_clock::now();
@@ -69,6 +86,22 @@ PlanStep ExplorationPlanner::step(const ExplorationGrid& grid, const Eigen::Vect
     return step;
   }
   step.local = local_.plan(grid, position, yaw);
+  const GlobalPlannerConfig& g = local_.config().global;
+  if (step.local.status == PlanStatus::kPlanned && g.enabled && g.compare_every > 0 &&
+      ++local_steps_since_compare_ >= g.compare_every) {
+    local_steps_since_compare_ = 0;
+    step.global_planned = true;
+    step.global = global_.plan(grid, position);
+    ++global_plans_;
+    const double global_utility =
+        step.global.view_gain * std::exp(-g.distance_lambda * step.global.path_length);
+    if (step.global.found &&
+        global_utility > best_local_utility(step.local.tree, g.distance_lambda) &&
+        start_transit(grid, position, step)) {
+      step.total_ns = ns_since(t0);
+      return step;
+    }
+  }
   if (step.local.status == PlanStatus::kPlanned) {
     step.kind = StepKind::kLocal;
     step.next = step.local.next;
@@ -76,18 +109,13 @@ PlanStep ExplorationPlanner::step(const ExplorationGrid& grid, const Eigen::Vect
     step.total_ns = ns_since(t0);
     return step;
   }
-  if (local_.config().global.enabled) {
+  if (g.enabled) {
     step.global_planned = true;
     step.global = global_.plan(grid, position);
     ++global_plans_;
-    if (step.global.found) {
-      local_.clear_branch();
-      goal_ = step.global.goal;
-      transit_ = step.global.path;
-      if (transit_edge(grid, position, step)) {
-        step.total_ns = ns_since(t0);
-        return step;
-      }
+    if (step.global.found && start_transit(grid, position, step)) {
+      step.total_ns = ns_since(t0);
+      return step;
     }
   }
   step.kind = step.local.status == PlanStatus::kStuck ? StepKind::kStuck : StepKind::kComplete;

@@ -79,6 +79,8 @@ void PlannerConfig::validate() const {
               "global.clusters_per_round", "must be in [1, 10000]");
   check_field(std::isfinite(global.distance_lambda) && global.distance_lambda >= 0.0,
               "global.distance_lambda", "must be >= 0");
+  check_field(global.compare_every >= 0 && global.compare_every <= 100000, "global.compare_every",
+              "must be in [0, 100000]");
   check_field(global.max_failures >= 1 && global.max_failures <= 100, "global.max_failures",
               "must be in [1, 100]");
   check_field(start_position.allFinite() && (start_position.array() >= bounds_min.array()).all() &&
@@ -129,7 +131,8 @@ PlannerConfig PlannerConfig::from_config(const ConfigReader& root, int num_class
         .get("height_offsets", c.global.height_offsets)
         .get("clusters_per_round", c.global.clusters_per_round)
         .get("distance_lambda", c.global.distance_lambda)
-        .get("max_failures", c.global.max_failures);
+        .get("max_failures", c.global.max_failures)
+        .get("compare_every", c.global.compare_every);
     g.finish();
   }
   if (r.has("bounds")) {

@@ -11,7 +11,9 @@
 //   current map. The transit ends when the goal is reached, when its view no longer gains
 //   more than gain_threshold (seen on the way), or when the edge is blocked (then it counts
 //   against the goal and a new plan is made at once).
-// - Otherwise the local plan; kPlanned is flown.
+// - Otherwise the local plan; kPlanned is flown, unless this is a comparison step (every
+//   global.compare_every local steps) and the global goal's utility beats the local tree's
+//   best: then the global plan's first edge.
 // - Otherwise (done or stuck locally) a global plan; found: its first edge is flown.
 // - Otherwise: kComplete when the local tree was fully grown, or kStuck when it had no
 //   collision-free extension at all (the mission backs off).
@@ -76,12 +78,21 @@ class ExplorationPlanner {
   // view is spent or the edge is blocked.
   [[nodiscard]] bool transit_edge(const ExplorationGrid& grid, const Eigen::Vector3d& position,
                                   PlanStep& step);
+  // Takes step.global as the transit (the local branch is dropped) and its first edge.
+  [[nodiscard]] bool start_transit(const ExplorationGrid& grid, const Eigen::Vector3d& position,
+                                   PlanStep& step);
 
   NbvPlanner local_;
   GlobalPlanner global_;
   std::vector<Waypoint> transit_;  // the rest of the path to goal_, goal last
   Waypoint goal_;
   std::size_t global_plans_ = 0;
+  int local_steps_since_compare_ = 0;
 };
+
+// The best node of a local tree by the global planner's utility: view gain times
+// exp(-distance_lambda * path length from the root); 0 for a tree of the root alone.
+[[nodiscard]] double best_local_utility(const std::vector<PlannerNode>& tree,
+                                        double distance_lambda);
 
 }  // namespace semex

@@ -48,6 +48,12 @@ struct GlobalPlannerConfig {
   // A viewpoint reached or abandoned this many times (and the ones within a metre of it)
   // is set aside.
   int max_failures = 2;
+  // Every this many local steps the global plan is made as well, and flown instead when its
+  // goal's utility beats the best of the local tree (each node's view gain times
+  // exp(-distance_lambda * its path length)): the local tree, which never runs out of some
+  // unknown space nearby, does not keep the vehicle from the frontier that matters more
+  // elsewhere. 0: global plans only when the local tree finds nothing.
+  int compare_every = 0;
 };
 
 struct PlannerConfig {

@@ -202,6 +202,55 @@ TEST(ExplorationPlannerTest, GoesGlobalWhenTheLocalTreeSeesNothingAndFliesOneEdg
   EXPECT_EQ(planner.global_plans(), 1u);
 }
 
+TEST(ExplorationPlannerTest, BestLocalUtilityDiscountsEachNodeByItsPathLength) {
+  std::vector<PlannerNode> tree(3);
+  tree[0].view_gain = 1000.0;  // the root: what the vehicle sees already, never counted
+  tree[1].view_gain = 10.0;
+  tree[1].cost = 2.0;
+  tree[2].view_gain = 30.0;
+  tree[2].cost = 20.0;
+  // 10 exp(-0.1) = 9.048, 30 exp(-1) = 11.036.
+  EXPECT_NEAR(best_local_utility(tree, 0.05), 11.036383, 1e-6);
+  EXPECT_DOUBLE_EQ(best_local_utility(tree, 0.0), 30.0);
+  EXPECT_DOUBLE_EQ(best_local_utility({PlannerNode{}}, 0.05), 0.0);
+}
+
+// The walled map with a pocket of four unknown cells beside the start: the local tree sees
+// it (gain 4, above the threshold of 2), while the unknown half beyond x = 15 is much more.
+struct PocketMap : WalledFrontierMap {
+  PocketMap() {
+    for (double x : {1.25, 1.75}) {
+      for (double y : {8.25, 8.75}) tree->deleteNode(test::key_at({x, y, 2.25}));
+    }
+    grid.rebuild(*tree);
+  }
+};
+
+TEST(ExplorationPlannerTest, AComparisonStepFliesTheGlobalGoalWhenItBeatsTheLocalTree) {
+  PocketMap m;
+  const Eigen::Vector3d at(3.25, 7.25, 2.25);
+  PlannerConfig c = frontier_test_config();
+  ExplorationPlanner never(c, frontier_test_frustum(), kFrontierTestBody, 1);
+  const PlanStep local = never.step(m.grid, at, 0.0);
+  ASSERT_EQ(local.kind, StepKind::kLocal);  // without comparisons the pocket is flown to
+  EXPECT_FALSE(local.global_planned);
+
+  c.global.compare_every = 2;
+  ExplorationPlanner every_second(c, frontier_test_frustum(), kFrontierTestBody, 1);
+  const PlanStep first = every_second.step(m.grid, at, 0.0);
+  EXPECT_EQ(first.kind, StepKind::kLocal);
+  EXPECT_FALSE(first.global_planned);
+  const PlanStep second = every_second.step(m.grid, at, 0.0);
+  ASSERT_EQ(second.kind, StepKind::kGlobal);
+  ASSERT_TRUE(second.global_planned);
+  EXPECT_EQ(second.local.status, PlanStatus::kPlanned);  // the local tree had a view
+  EXPECT_GT(second.global.goal.position.x(), 6.5);       // beyond the wall
+  EXPECT_GT(
+      second.global.view_gain * std::exp(-c.global.distance_lambda * second.global.path_length),
+      best_local_utility(second.local.tree, c.global.distance_lambda));
+  EXPECT_TRUE(every_second.in_transit());
+}
+
 TEST(ExplorationPlannerTest, CompleteWhenNothingReachableGains) {
   // Known free everywhere, with unknown space only inside a closed occupied shell.
   auto tree = test::empty_tree();
