@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <fstream>
 #include <iostream>
 #include <iterator>
@@ -124,6 +125,9 @@ void validate(const ExperimentOptions& o) {
   if (o.out.empty()) throw UsageError("experiment: --out DIR is required");
   if (o.iterations < 1) throw UsageError("--iterations must be >= 1");
   if (o.jobs < 1) throw UsageError("--jobs must be >= 1");
+  if (o.reference_path_m && !(*o.reference_path_m > 0.0 && std::isfinite(*o.reference_path_m))) {
+    throw UsageError("--reference-path must be a length in metres above 0");
+  }
 }
 
 }  // namespace
@@ -417,6 +421,8 @@ ExperimentOutcome run_experiment(const GlobalOptions& global, const ExperimentOp
 
   ReportOptions report_options;
   report_options.method_order = method_order();
+  report_options.reference_path_m = options.reference_path_m;
+  report_options.iteration_cap = options.iterations;
   ExperimentReport report = collect_experiment({options.out}, report_options);
   for (RunIssue& f : failures) add_issue(report, std::move(f));
   write_experiment_report(options.out, report);
@@ -436,6 +442,8 @@ namespace {
 struct MergeOptions {
   std::string out;
   std::vector<std::string> inputs;
+  std::optional<double> reference_path_m;
+  std::optional<int> iterations;  // the runs' cap; unset: inferred from the runs that ran out
 };
 
 void run_experiment_command(const GlobalOptions& global, const ExperimentOptions& options) {
@@ -463,6 +471,8 @@ void run_merge(const MergeOptions& options) {
   }
   ReportOptions report_options;
   report_options.method_order = method_order();
+  report_options.reference_path_m = options.reference_path_m;
+  if (options.iterations) report_options.iteration_cap = *options.iterations;
   const ExperimentReport report = collect_experiment(roots, report_options);
   write_experiment_report(options.out, report);
   std::size_t complete = 0;
@@ -474,6 +484,15 @@ void run_merge(const MergeOptions& options) {
     throw Error("some runs cannot be read: see " +
                 (fs::path(options.out) / "experiment.md").string());
   }
+}
+
+// The same flag on the experiment and on merge, since either may write the report.
+void add_reference_path_option(CLI::App& cmd, std::optional<double>& reference_path_m) {
+  cmd.add_option_function<double>(
+         "--reference-path", [&reference_path_m](double m) { reference_path_m = m; },
+         "L*: the path length (m) at which a hand-made survey first reaches the report's vessel "
+         "target; each method's median path to it is then also given as a multiple of L*")
+      ->check(CLI::PositiveNumber);
 }
 
 }  // namespace
@@ -495,6 +514,7 @@ void add_experiment_command(CLI::App& app, const GlobalOptions& global) {
   cmd->add_option("--jobs", opt->jobs, "Runs at a time")->capture_default_str();
   cmd->add_option("--methods", opt->methods,
                   "Comma list of methods (default all): " + known_method_names());
+  add_reference_path_option(*cmd, opt->reference_path_m);
   auto print_jobs = std::make_shared<bool>(false);
   cmd->add_flag("--print-jobs", *print_jobs,
                 "Run nothing: print one self-contained sh command per (method, seed) not yet "
@@ -508,6 +528,13 @@ void add_experiment_command(CLI::App& app, const GlobalOptions& global) {
       "on other machines; each has its own runs/)");
   merge_cmd->add_option("--out", merge->out, "Output directory of the report")->required();
   merge_cmd->add_option("--input", merge->inputs, "More experiment directories (repeatable)");
+  add_reference_path_option(*merge_cmd, merge->reference_path_m);
+  merge_cmd
+      ->add_option_function<int>(
+          "--iterations", [merge](int cap) { merge->iterations = cap; },
+          "The iterations the runs were given: a seed that ends early without reaching a target "
+          "counts as this many (default: the most iterations among the runs that ran out)")
+      ->check(CLI::PositiveNumber);
   merge_cmd->callback([merge] { run_merge(*merge); });
 
   // CLI11 runs a subcommand's callback before its parent's: after `merge` there is nothing

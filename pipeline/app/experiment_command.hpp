@@ -13,6 +13,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -61,6 +62,8 @@ struct ExperimentOptions {
   int jobs = 1;
   std::string methods;            // empty: all
   std::filesystem::path program;  // the `semex` to run; empty: this executable
+  // The yardstick L* (m) of the report's class target (ReportOptions::reference_path_m).
+  std::optional<double> reference_path_m;
 };
 
 // `--print-jobs`: one self-contained sh command per (method, seed) that is not complete yet,

@@ -157,6 +157,46 @@ std::vector<CurvePoint> curve_of(const std::vector<const RunData*>& runs, const 
   return curve;
 }
 
+std::string class_target_name(const ReportOptions& o) {
+  return "coverage_observable_" + o.target_class + ">=" + csv_number(o.target_class_fraction);
+}
+
+std::string total_target_name(const ReportOptions& o) {
+  return "coverage_observable_total>=" + csv_number(o.target_total_fraction);
+}
+
+// Whole iterations print without decimals; the median of an even count may end in .5.
+std::string iterations_text(double v) {
+  return fixed(v, is_finite(v) && v == std::floor(v) ? 0 : 1);
+}
+
+std::string iteration_cap_text(const ReportOptions& o) {
+  if (!o.iteration_cap) return "";
+  return " (" + iterations_text(*o.iteration_cap) + ")";
+}
+
+void write_target_table(std::ostringstream& md, const ExperimentReport& report,
+                        const std::string& target, TargetResult MethodResult::*field,
+                        bool with_reference) {
+  md << "**" << target << "**\n\n";
+  md << "| method | runs | reached | median iterations | median path m | median sim time s |"
+     << (with_reference ? " path / L* |" : "") << "\n| --- | --- | ---: | ---: | ---: | ---: |"
+     << (with_reference ? " ---: |" : "") << "\n";
+  for (const MethodResult& m : report.methods) {
+    const TargetResult& t = m.*field;
+    md << "| " << m.name << " | " << m.runs.size() << " | " << t.reached << " / " << t.runs << " | "
+       << iterations_text(t.median_iterations) << " | " << fixed(t.median_path_m, 1) << " | "
+       << fixed(t.median_sim_time_s, 1) << " |";
+    if (with_reference) {
+      md << " "
+         << (is_finite(t.path_over_reference) ? fixed(t.path_over_reference, 2) + " x L*"
+                                              : std::string("n/a"))
+         << " |";
+    }
+    md << "\n";
+  }
+}
+
 }  // namespace
 
 // --- metrics.csv ------------------------------------------------------------------------------
@@ -408,10 +448,103 @@ double median_of(std::vector<double> values) {
   return values.size() % 2 == 1 ? values[mid] : 0.5 * (values[mid - 1] + values[mid]);
 }
 
+double percentile_of(std::vector<double> values, double fraction) {
+  values.erase(std::remove_if(values.begin(), values.end(), [](double v) { return !is_finite(v); }),
+               values.end());
+  if (values.empty()) return kNan;
+  std::sort(values.begin(), values.end());
+  const double rank = std::clamp(fraction, 0.0, 1.0) * static_cast<double>(values.size() - 1);
+  const auto below = static_cast<std::size_t>(std::floor(rank));
+  const std::size_t above = std::min(below + 1, values.size() - 1);
+  const double weight = rank - static_cast<double>(below);
+  return values[below] + weight * (values[above] - values[below]);
+}
+
 // --- aggregation ------------------------------------------------------------------------------
+
+namespace {
+
+bool ran_out_of_iterations(const RunData& run) { return run.termination == "iterations"; }
+
+// A run that ran out was given exactly the iterations it flew; one that ended early (complete,
+// stuck) could have flown up to the experiment's cap, and not reaching a target costs it that.
+double run_iteration_cap(const RunData& run, const ReportOptions& options) {
+  if (ran_out_of_iterations(run) || !options.iteration_cap) return run.iterations;
+  return *options.iteration_cap;
+}
+
+// Older runs and hand-written tables may lack a column: NaN there.
+double value_at_row(const MetricsTable& metrics, std::string_view column, std::size_t row) {
+  const std::vector<double>* values = metrics.find(column);
+  return values != nullptr && row < values->size() ? (*values)[row] : kNan;
+}
+
+TargetResult target_over_runs(const std::vector<RunScalars>& runs,
+                              TargetCrossing RunScalars::*target) {
+  TargetResult result;
+  std::vector<double> iterations, paths, times;
+  for (const RunScalars& run : runs) {
+    const TargetCrossing& crossing = run.*target;
+    if (!crossing.measured) continue;
+    ++result.runs;
+    iterations.push_back(crossing.iteration.value_or(run.iteration_cap));
+    if (!crossing.iteration) continue;
+    ++result.reached;
+    paths.push_back(crossing.path_length_m);
+    times.push_back(crossing.sim_time_s);
+  }
+  result.median_iterations = median_of(iterations);
+  result.median_path_m = median_of(paths);
+  result.median_sim_time_s = median_of(times);
+  return result;
+}
+
+std::vector<double> planning_ms_after_start(const std::vector<const RunData*>& runs) {
+  std::vector<double> planning;
+  for (const RunData* run : runs) {
+    const std::vector<double>& iteration = run->metrics.column("iteration");
+    const std::vector<double>& ms = run->metrics.column("planning_ms");
+    for (std::size_t row = 0; row < ms.size(); ++row) {
+      if (iteration[row] >= 1.0) planning.push_back(ms[row]);
+    }
+  }
+  return planning;
+}
+
+}  // namespace
 
 bool ExperimentReport::has_failures() const {
   return std::any_of(issues.begin(), issues.end(), [](const RunIssue& i) { return i.is_failure; });
+}
+
+TargetCrossing first_crossing(const MetricsTable& metrics, std::string_view column,
+                              double fraction) {
+  TargetCrossing crossing;
+  const std::vector<double>* coverage = metrics.find(column);
+  if (coverage == nullptr) return crossing;
+  crossing.measured = true;
+  const std::vector<double>& iteration = metrics.column("iteration");
+  for (std::size_t row = 0; row < coverage->size(); ++row) {
+    if (!((*coverage)[row] >= fraction)) continue;  // NaN: not measured at this row
+    crossing.iteration = iteration[row];
+    crossing.path_length_m = value_at_row(metrics, "path_length_m", row);
+    crossing.sim_time_s = value_at_row(metrics, "sim_time_s", row);
+    break;
+  }
+  return crossing;
+}
+
+std::optional<double> experiment_iteration_cap(const std::vector<RunData>& runs,
+                                               const ReportOptions& options) {
+  if (options.iteration_cap) return options.iteration_cap;
+  std::optional<double> cap;
+  for (const RunData& run : runs) {
+    if (ran_out_of_iterations(run) && is_finite(run.iterations) &&
+        !(cap && *cap >= run.iterations)) {
+      cap = run.iterations;
+    }
+  }
+  return cap;
 }
 
 RunScalars run_scalars(const RunData& run, const std::vector<std::string>& classes,
@@ -441,23 +574,19 @@ RunScalars run_scalars(const RunData& run, const std::vector<std::string>& class
   }
   s.coverage_total = run.final_coverage_total;
   s.coverage_observable_total = run.final_coverage_observable_total;
-  s.best_target_coverage = kNan;
-  if (const std::vector<double>* target = m.find("coverage_" + options.target_class)) {
-    for (std::size_t i = 0; i < target->size(); ++i) {
-      const double v = (*target)[i];
-      if (!is_finite(v)) continue;
-      if (!(s.best_target_coverage >= v)) s.best_target_coverage = v;  // NaN-safe max
-      if (!s.iterations_to_target && v >= options.target_coverage) {
-        s.iterations_to_target = iteration[i];
-      }
-    }
-  }
+  s.iteration_cap = run_iteration_cap(run, options);
+  s.class_target = first_crossing(m, "coverage_observable_" + options.target_class,
+                                  options.target_class_fraction);
+  s.total_target = first_crossing(m, "coverage_observable_total", options.target_total_fraction);
   return s;
 }
 
-ExperimentReport aggregate_runs(const std::vector<RunData>& runs, const ReportOptions& options) {
+ExperimentReport aggregate_runs(const std::vector<RunData>& runs,
+                                const ReportOptions& given_options) {
   ExperimentReport report;
-  report.options = options;
+  report.options = given_options;
+  report.options.iteration_cap = experiment_iteration_cap(runs, given_options);
+  const ReportOptions& options = report.options;
   for (const RunData& run : runs) {
     for (const std::string& c : run.metrics.classes_of("coverage_")) {
       if (std::find(report.classes.begin(), report.classes.end(), c) == report.classes.end()) {
@@ -496,18 +625,15 @@ ExperimentReport aggregate_runs(const std::vector<RunData>& runs, const ReportOp
       r.coverage_observable.push_back(
           gather([c](const RunScalars& s) { return s.coverage_observable[c]; }));
     }
-    std::vector<double> to_target;
-    r.best_target_coverage = kNan;
-    for (const RunScalars& s : r.runs) {
-      if (s.iterations_to_target) to_target.push_back(*s.iterations_to_target);
-      if (is_finite(s.best_target_coverage) &&
-          !(r.best_target_coverage >= s.best_target_coverage)) {
-        r.best_target_coverage = s.best_target_coverage;
-      }
-      ++r.terminations[s.termination];
+    for (const RunScalars& s : r.runs) ++r.terminations[s.termination];
+    const std::vector<double> planning = planning_ms_after_start(method_runs);
+    r.planning_ms_median = median_of(planning);
+    r.planning_ms_p99 = percentile_of(planning, 0.99);
+    r.class_target = target_over_runs(r.runs, &RunScalars::class_target);
+    r.total_target = target_over_runs(r.runs, &RunScalars::total_target);
+    if (options.reference_path_m) {
+      r.class_target.path_over_reference = r.class_target.median_path_m / *options.reference_path_m;
     }
-    r.reached_target = to_target.size();
-    r.median_iterations_to_target = median_of(to_target);
     for (const std::string& metric : metrics) r.curves[metric] = curve_of(method_runs, metric);
     report.methods.push_back(std::move(r));
   }
@@ -572,10 +698,14 @@ std::string experiment_markdown(const ExperimentReport& report) {
   };
 
   md << "## (a) Time per iteration (iterations >= 1)\n\n";
-  header({"method", "runs", "planning ms", "mapping ms"});
+  md << "Planning and mapping ms: the mean over a run's iterations, then mean ± sample standard "
+        "deviation over runs. The planning median and p99 are over every iteration of every run "
+        "of the method, the tail a per-iteration budget is about.\n\n";
+  header({"method", "runs", "planning ms", "mapping ms", "planning ms median", "planning ms p99"});
   for (const MethodResult& m : report.methods) {
     md << "| " << m.name << " | " << m.runs.size() << " | " << stat_text(m.planning_ms, 1) << " | "
-       << stat_text(m.mapping_ms, 1) << " |\n";
+       << stat_text(m.mapping_ms, 1) << " | " << fixed(m.planning_ms_median, 1) << " | "
+       << fixed(m.planning_ms_p99, 1) << " |\n";
   }
   md << "\nThe paper (Figueiredo et al.) reports, per iteration: mapping 170.2 ms, planning "
         "101.5 ms.\n\n";
@@ -622,20 +752,23 @@ std::string experiment_markdown(const ExperimentReport& report) {
     md << " " << stat_text(m.coverage_observable_total, 3) << " |\n";
   }
 
-  md << "\n## (e) Iterations to reach " << fixed(o.target_coverage * 100.0, 0) << " % of the "
-     << o.target_class << "'s ground-truth surface\n\n";
-  md << "First iteration with coverage_" << o.target_class
-     << " >= " << csv_number(o.target_coverage)
-     << "; the median is over the runs that reached it.\n\n";
-  header({"method", "runs", "reached", "median iterations", "best fraction reached"});
-  for (const MethodResult& m : report.methods) {
-    md << "| " << m.name << " | " << m.runs.size() << " | " << m.reached_target << " / "
-       << m.runs.size() << " | "
-       << (m.reached_target == 0 ? std::string("not reached")
-                                 : fixed(m.median_iterations_to_target, 1))
-       << " | " << fixed(m.best_target_coverage, 3) << " |\n";
+  md << "\n## (e) Iterations, path length and simulated time to the targets\n\n";
+  md << "On the observable surface, where 1.0 is a complete inspection: the first iteration "
+        "whose metrics row reaches the target. Median iterations over the seeds that measure "
+        "it, a seed that does not reach it counting as its run's iteration cap"
+     << iteration_cap_text(o)
+     << "; path length and simulated time: median over the seeds that reach it (n/a when none "
+        "does).";
+  if (o.reference_path_m) {
+    md << " L* = " << fixed(*o.reference_path_m, 1)
+       << " m, the path length at which the hand-made survey first reaches the " << o.target_class
+       << " target.";
   }
-
+  md << "\n\n";
+  write_target_table(md, report, class_target_name(o), &MethodResult::class_target,
+                     o.reference_path_m.has_value());
+  md << "\n";
+  write_target_table(md, report, total_target_name(o), &MethodResult::total_target, false);
   md << "\n## Runs\n\n";
   header({"method", "runs", "seeds", "termination", "iterations", "path length m"}, 4);
   for (const MethodResult& m : report.methods) {
@@ -681,7 +814,10 @@ std::string runs_csv(const ExperimentReport& report) {
          "occupied_total";
   for (const std::string& c : report.classes) csv << ",occupied_" << c;
   for (const std::string& c : report.classes) csv << ",coverage_" << c;
-  csv << ",coverage_total,iterations_to_target,best_target_coverage";
+  csv << ",coverage_total,iteration_cap";
+  for (const char* target : {"target_class", "target_total"}) {
+    csv << "," << target << "_iteration," << target << "_path_m," << target << "_sim_time_s";
+  }
   for (const std::string& c : report.classes) csv << ",coverage_observable_" << c;
   csv << ",coverage_observable_total\n";
   for (const MethodResult& m : report.methods) {
@@ -692,9 +828,11 @@ std::string runs_csv(const ExperimentReport& report) {
           << csv_number(s.occupied_total);
       for (double v : s.occupied) csv << "," << csv_number(v);
       for (double v : s.coverage) csv << "," << csv_number(v);
-      csv << "," << csv_number(s.coverage_total) << ","
-          << csv_number(s.iterations_to_target.value_or(kNan)) << ","
-          << csv_number(s.best_target_coverage);
+      csv << "," << csv_number(s.coverage_total) << "," << csv_number(s.iteration_cap);
+      for (const TargetCrossing* t : {&s.class_target, &s.total_target}) {
+        csv << "," << csv_number(t->iteration.value_or(kNan)) << "," << csv_number(t->path_length_m)
+            << "," << csv_number(t->sim_time_s);
+      }
       for (double v : s.coverage_observable) csv << "," << csv_number(v);
       csv << "," << csv_number(s.coverage_observable_total) << "\n";
     }
@@ -704,10 +842,12 @@ std::string runs_csv(const ExperimentReport& report) {
 
 std::string timing_csv(const ExperimentReport& report) {
   std::ostringstream csv;
-  csv << "method,runs,planning_ms_mean,planning_ms_std,mapping_ms_mean,mapping_ms_std\n";
+  csv << "method,runs,planning_ms_mean,planning_ms_std,mapping_ms_mean,mapping_ms_std,"
+         "planning_ms_median,planning_ms_p99\n";
   for (const MethodResult& m : report.methods) {
     csv << m.name << "," << m.runs.size() << "," << csv_stat(m.planning_ms) << ","
-        << csv_stat(m.mapping_ms) << "\n";
+        << csv_stat(m.mapping_ms) << "," << csv_number(m.planning_ms_median) << ","
+        << csv_number(m.planning_ms_p99) << "\n";
   }
   return csv.str();
 }
@@ -754,14 +894,22 @@ std::string coverage_csv(const ExperimentReport& report) {
   return csv.str();
 }
 
+// One row per method and target; `target` names the column and the fraction, e.g.
+// coverage_observable_vessel>=0.95.
 std::string target_csv(const ExperimentReport& report) {
   std::ostringstream csv;
-  csv << "method,runs,target_class,target_coverage,reached,median_iterations,best_fraction\n";
+  csv << "method,target,reached,runs,median_iterations,median_path_m,median_sim_time_s,"
+         "path_over_reference\n";
+  const std::pair<std::string, TargetResult MethodResult::*> targets[] = {
+      {class_target_name(report.options), &MethodResult::class_target},
+      {total_target_name(report.options), &MethodResult::total_target}};
   for (const MethodResult& m : report.methods) {
-    csv << m.name << "," << m.runs.size() << "," << report.options.target_class << ","
-        << csv_number(report.options.target_coverage) << "," << m.reached_target << ","
-        << csv_number(m.median_iterations_to_target) << "," << csv_number(m.best_target_coverage)
-        << "\n";
+    for (const auto& [name, field] : targets) {
+      const TargetResult& t = m.*field;
+      csv << m.name << "," << name << "," << t.reached << "," << t.runs << ","
+          << csv_number(t.median_iterations) << "," << csv_number(t.median_path_m) << ","
+          << csv_number(t.median_sim_time_s) << "," << csv_number(t.path_over_reference) << "\n";
+    }
   }
   return csv.str();
 }

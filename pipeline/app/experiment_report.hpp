@@ -1,9 +1,13 @@
 #pragma once
 // The report of `semex experiment`: reads the run directories <root>/runs/<method>/seed_<S>/
 // that `semex run` wrote (metrics.csv, summary.json), aggregates them per method over seeds
-// (the paper's tables: timing, information gain, occupancy, coverage, iterations to 95 % of
-// the vessel) and writes experiment.md, CSV tables and coverage / entropy plots. Separate
-// from the process handling so that it can be tested on hand-made run directories.
+// and writes experiment.md, CSV tables and coverage / entropy plots. The tables: time per
+// iteration (mean, and the median and p99 of planning over every iteration), information
+// gain and occupied voxels per iteration (the paper's Tables IV and V), final coverage of the
+// ground-truth and of the observable surface, and the iterations, path length and simulated
+// time to the targets on the observable surface (95 % of the vessel, 90 % of the total), the
+// path also as a multiple of a hand-made survey's (L*) when one is given. Separate from the
+// process handling so that it can be tested on hand-made run directories.
 
 #include <cstddef>
 #include <cstdint>
@@ -90,12 +94,51 @@ struct Stat {
 // Median of the finite values (the mean of the middle two for an even count); NaN if none.
 [[nodiscard]] double median_of(std::vector<double> values);
 
+// Percentile of the finite values, interpolated linearly between the closest ranks (rank
+// fraction * (n - 1), as numpy's default): 0.5 is the median, 0.99 the p99. NaN if none.
+[[nodiscard]] double percentile_of(std::vector<double> values, double fraction);
+
 struct ReportOptions {
+  // The targets are on the observable coverage (of the voxels some allowed pose sees), where
+  // 1.0 is a complete inspection: coverage_observable_<target_class> >= target_class_fraction
+  // and coverage_observable_total >= target_total_fraction.
   std::string target_class = "vessel";
-  double target_coverage = 0.95;
+  double target_class_fraction = 0.95;
+  double target_total_fraction = 0.90;
+  // The yardstick L*: the path length (m) at which a hand-made survey first reaches the class
+  // target. When set, each method's median path to the class target is also given as a
+  // multiple of it.
+  std::optional<double> reference_path_m;
+  // The iterations each run was given (`semex experiment --iterations`). A seed that does not
+  // reach a target counts as its run's cap: a run that ran out (termination "iterations") has
+  // its own; one that ended early without reaching it (complete, stuck) takes this value, or,
+  // when unset, the most iterations among the report's runs that ran out.
+  std::optional<double> iteration_cap;
   // Methods in this order come first in every table and keep their plot colours; others
   // follow alphabetically.
   std::vector<std::string> method_order;
+};
+
+// Where a run first reaches a coverage target: the first metrics row at or above it.
+struct TargetCrossing {
+  bool measured = false;            // the run has the target's column (older runs lack it)
+  std::optional<double> iteration;  // nullopt: never reached
+  double path_length_m = std::numeric_limits<double>::quiet_NaN();  // at that row
+  double sim_time_s = std::numeric_limits<double>::quiet_NaN();     // at that row
+};
+
+// A target over a method's runs.
+struct TargetResult {
+  std::size_t runs = 0;     // runs that measure it
+  std::size_t reached = 0;  // of those, the ones that reach it
+  // Over the runs that measure it, a run that does not reach it counting as its iteration cap.
+  double median_iterations = std::numeric_limits<double>::quiet_NaN();
+  // Over the runs that reach it; NaN when none does.
+  double median_path_m = std::numeric_limits<double>::quiet_NaN();
+  double median_sim_time_s = std::numeric_limits<double>::quiet_NaN();
+  // median_path_m / ReportOptions::reference_path_m; NaN without a reference, and for the
+  // total target, which the yardstick does not measure.
+  double path_over_reference = std::numeric_limits<double>::quiet_NaN();
 };
 
 // The numbers of one run that the tables aggregate.
@@ -113,8 +156,8 @@ struct RunScalars {
   double coverage_total = 0.0;
   std::vector<double> coverage_observable;  // final, of the observable surface, per class
   double coverage_observable_total = 0.0;
-  std::optional<double> iterations_to_target;  // first iteration with coverage >= target
-  double best_target_coverage = 0.0;           // NaN when the run has no target column
+  double iteration_cap = 0.0;  // what a target it does not reach counts as
+  TargetCrossing class_target, total_target;
 };
 
 // Mean, min and max over the runs that have this iteration (runs end at different points).
@@ -131,9 +174,11 @@ struct MethodResult {
   std::vector<Stat> occupied, coverage;  // per report class
   Stat coverage_observable_total;
   std::vector<Stat> coverage_observable;  // per report class
-  std::size_t reached_target = 0;
-  double median_iterations_to_target = 0.0;  // NaN when none reached
-  double best_target_coverage = 0.0;         // max over runs
+  // planning_ms over every iteration >= 1 of every run: the per-iteration budget is about the
+  // tail of single iterations, which the per-run means hide.
+  double planning_ms_median = std::numeric_limits<double>::quiet_NaN();
+  double planning_ms_p99 = std::numeric_limits<double>::quiet_NaN();
+  TargetResult class_target, total_target;
   std::map<std::string, std::size_t> terminations;
   // Keyed by metrics column: coverage_<class>, coverage_total, entropy_total.
   std::map<std::string, std::vector<CurvePoint>> curves;
@@ -149,11 +194,20 @@ struct RunIssue {
 
 struct ExperimentReport {
   std::vector<std::string> classes;  // from the first run's metrics.csv header
-  ReportOptions options;
+  ReportOptions options;             // iteration_cap filled in from the runs when it was not given
   std::vector<MethodResult> methods;
   std::vector<RunIssue> issues;
   [[nodiscard]] bool has_failures() const;
 };
+
+// The first row where the column reaches `fraction`; not measured when the run lacks it.
+[[nodiscard]] TargetCrossing first_crossing(const MetricsTable& metrics, std::string_view column,
+                                            double fraction);
+
+// ReportOptions::iteration_cap, or when unset the most iterations among the runs that ran out
+// (termination "iterations"); nullopt when neither says.
+[[nodiscard]] std::optional<double> experiment_iteration_cap(const std::vector<RunData>& runs,
+                                                             const ReportOptions& options);
 
 [[nodiscard]] RunScalars run_scalars(const RunData& run, const std::vector<std::string>& classes,
                                      const ReportOptions& options);
@@ -173,8 +227,9 @@ void add_issue(ExperimentReport& report, RunIssue issue);
 [[nodiscard]] std::string experiment_markdown(const ExperimentReport& report);
 
 // Writes, atomically, into `out`: experiment.md, runs.csv (one row per run), timing.csv,
-// gain.csv, occupancy.csv, coverage.csv, target_coverage.csv (iterations to the target),
-// curves.csv (method, metric, iteration, runs, mean, min, max) and the plots
+// gain.csv, occupancy.csv, coverage.csv, target_coverage.csv (one row per method and target:
+// method, target, reached, runs, median_iterations, median_path_m, median_sim_time_s,
+// path_over_reference), curves.csv (method, metric, iteration, runs, mean, min, max) and the plots
 // coverage_<class>.png, coverage_total.png, entropy.png. Throws IoError naming the file.
 void write_experiment_report(const std::filesystem::path& out, const ExperimentReport& report);
 

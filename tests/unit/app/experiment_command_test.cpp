@@ -119,7 +119,8 @@ class ExperimentCommandTest : public ::testing::Test {
   ExperimentCommandTest() {
     // The stand-in: the arguments into args.txt, then occupancy fails, bircher is a
     // configuration error (exit 2), anything else writes a complete run of T iterations with
-    // coverage_vessel = i / T.
+    // coverage_vessel = coverage_observable_vessel = coverage_observable_total = i / T, path
+    // length i m and sim time 2 i s at iteration i.
     const std::string script = std::string(R"SH(#!/bin/sh
 out=; seed=; iterations=; prev=
 for a in "$@"; do
@@ -137,9 +138,9 @@ case "$*" in
 esac
 awk -v T="$iterations" -v S="$seed" 'BEGIN {
   print ")SH") + test::kMetricsHeader +
-                               R"SH("
+                               R"SH(,coverage_observable_vessel,coverage_observable_total"
   for (i = 0; i <= T; i++)
-    printf "%d,0,0,%d,1,1,%d,1,1,%d,0,1,%d,%.3f,0,0.1,%.3f,%d,%d,4\n", i, 100 - i, i, 10 * i, i, i / T, i / T, (i > 0) * (100 + S), 150 + S
+    printf "%d,%d,%d,%d,1,1,%d,1,1,%d,0,1,%d,%.3f,0,0.1,%.3f,%d,%d,4,%.3f,%.3f\n", i, 2 * i, i, 100 - i, i, 10 * i, i, i / T, i / T, (i > 0) * (100 + S), 150 + S, i / T, i / T
 }' > "$out/metrics.csv"
 printf '{"iterations": %s, "termination": "iterations", "coverage": {"sky": 0, "floor": 0.1, "vessel": 1}, "coverage_total": 1, "occupied": {"sky": 0, "floor": 1, "vessel": 3}, "entropy_final": 1, "path_length_m": 3, "planning_ms_median": 100, "mapping_ms_median": 150, "seed": %s, "gain": "g", "class_weights": []}\n' "$iterations" "$seed" > "$out/summary.json"
 echo "run finished"
@@ -188,8 +189,9 @@ TEST_F(ExperimentCommandTest, RunsEachSeedAsAChildAndWritesTheReport) {
   // planning (it >= 1) is 100 + seed: 100 and 101 -> 100.5; mapping 150 + seed -> 150.5.
   EXPECT_NE(md.find("| semantic_vessel | 2 | 100.5 ± 0.7 | 150.5 ± 0.7 |"), std::string::npos)
       << md;
-  // coverage_vessel = i / 3 reaches 0.95 at the last iteration, 3.
-  EXPECT_NE(md.find("| semantic_vessel | 2 | 2 / 2 | 3.0 | 1.000 |"), std::string::npos) << md;
+  // The observable coverage i / 3 reaches both targets at the last iteration, 3: 3 m, 6 s.
+  EXPECT_NE(md.find("| semantic_vessel | 2 | 2 / 2 | 3 | 3.0 | 6.0 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("iteration cap (3)"), std::string::npos) << md;
   EXPECT_TRUE(fs::is_regular_file(out_ / "coverage_vessel.png"));
 }
 
@@ -269,6 +271,9 @@ TEST_F(ExperimentCommandTest, RejectsBadOptions) {
   bad.seeds = "3-1";
   EXPECT_THROW((void)run_experiment(global_, bad, {}), UsageError);
   bad = options_;
+  bad.reference_path_m = 0.0;
+  EXPECT_THROW((void)run_experiment(global_, bad, {}), UsageError);
+  bad = options_;
   bad.out.clear();
   EXPECT_THROW((void)run_experiment(global_, bad, {}), UsageError);
   EXPECT_FALSE(fs::exists(out_));
@@ -307,6 +312,28 @@ TEST_F(ExperimentCliTest, MergeCombinesRunsFromSeveralDirectories) {
   EXPECT_NE(test::read_text(out / "experiment.md").find("unreadable"), std::string::npos);
   EXPECT_EQ(run("experiment merge --out " + out.string() + " --input " + (dir_ / "nope").string()),
             2);
+}
+
+TEST_F(ExperimentCliTest, MergeTakesTheReferencePathAndTheIterationCap) {
+  // Seed 0 reaches 95 % of the observable vessel at iteration 1 (4 m); seed 1 ends stuck
+  // without reaching it, so it counts as the cap given to merge.
+  test::write_run(temp_, "a", "bircher", 0,
+                  test::observable_metrics_csv({{0, 0, 0, 0, 0.1, 0.1}, {1, 2, 4, 5, 0.96, 0.5}}),
+                  test::summary_json(0.5, 0.5, "iterations", 1));
+  test::write_run(temp_, "a", "bircher", 1,
+                  test::observable_metrics_csv({{0, 0, 0, 0, 0.1, 0.1}, {1, 2, 4, 5, 0.5, 0.5}}),
+                  test::summary_json(0.5, 0.5, "stuck", 1));
+  const fs::path out = dir_ / "a";
+  ASSERT_EQ(run("experiment merge --out " + out.string() + " --reference-path 2.5 --iterations 9"),
+            0)
+      << log();
+  const std::string md = test::read_text(out / "experiment.md");
+  // Iterations 1 and 9 -> 5; the path of seed 0 alone, 4 m = 1.6 x 2.5 m.
+  EXPECT_NE(md.find("| bircher | 2 | 1 / 2 | 5 | 4.0 | 2.0 | 1.60 x L* |"), std::string::npos)
+      << md;
+  EXPECT_EQ(run("experiment merge --out " + out.string() + " --reference-path 0"), 2);
+  EXPECT_EQ(run("experiment merge --out " + out.string() + " --iterations -1"), 2);
+  EXPECT_EQ(run("experiment --out " + out.string() + " --reference-path -3"), 2);
 }
 
 // -- --print-jobs ------------------------------------------------------------------------------

@@ -1,7 +1,9 @@
 // The experiment report on hand-made run directories: metrics.csv parsing and its errors
 // (file and line named), per-run and per-method numbers against hand-computed means,
-// standard deviations and iterations to 95 % of the vessel, runs of different lengths,
-// incomplete and unreadable runs, duplicates across merged roots, and the written files.
+// standard deviations and planning percentiles, the targets on the observable coverage
+// (iterations, path and time at the crossing row, a seed that never reaches one counting as
+// its cap, the multiple of L*), runs of different lengths, incomplete and unreadable runs,
+// duplicates across merged roots, and the written files.
 
 #include "pipeline/app/experiment_report.hpp"
 
@@ -28,6 +30,8 @@ using test::io_error_of;
 namespace fs = std::filesystem;
 using test::metrics_csv;
 using test::MetricsRow;
+using test::observable_metrics_csv;
+using test::ObservableRow;
 using test::summary_json;
 using test::write_run;
 
@@ -153,6 +157,21 @@ TEST(ExperimentStatistics, MeanSampleStdAndMedianSkipNan) {
   EXPECT_TRUE(std::isnan(median_of({})));
 }
 
+TEST(ExperimentStatistics, PercentileInterpolatesBetweenTheClosestRanks) {
+  std::vector<double> one_to_101;
+  for (int v = 101; v >= 1; --v) one_to_101.push_back(v);    // unsorted on purpose
+  EXPECT_DOUBLE_EQ(percentile_of(one_to_101, 0.99), 100.0);  // rank 0.99 * 100 = 99
+  // 0..10: rank 0.99 * 10 = 9.9, between 9 and 10.
+  EXPECT_NEAR(percentile_of({0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10}, 0.99), 9.9, 1e-12);
+  // 10, 20, 30, 1000: rank 2.97, 30 + 0.97 * 970 = 970.9; NaN (a missing value) left out.
+  EXPECT_NEAR(percentile_of({1000, kNan, 20, 10, 30}, 0.99), 970.9, 1e-9);
+  EXPECT_DOUBLE_EQ(percentile_of({4, 1, 3, 2}, 0.5), median_of({4, 1, 3, 2}));
+  EXPECT_DOUBLE_EQ(percentile_of({7}, 0.99), 7.0);
+  EXPECT_DOUBLE_EQ(percentile_of({3, 1, 2}, 0.0), 1.0);
+  EXPECT_DOUBLE_EQ(percentile_of({3, 1, 2}, 1.0), 3.0);
+  EXPECT_TRUE(std::isnan(percentile_of({kNan}, 0.99)));
+}
+
 // -- aggregation ------------------------------------------------------------------------------
 
 TEST_F(ExperimentReportTest, PerRunNumbersMatchHandComputedValues) {
@@ -169,12 +188,14 @@ TEST_F(ExperimentReportTest, PerRunNumbersMatchHandComputedValues) {
   EXPECT_DOUBLE_EQ(s.occupied[1], 1.0);
   EXPECT_DOUBLE_EQ(s.coverage[2], 0.97);  // final, from summary.json
   EXPECT_DOUBLE_EQ(s.coverage_total, 0.6);
-  ASSERT_TRUE(s.iterations_to_target.has_value());
-  EXPECT_DOUBLE_EQ(*s.iterations_to_target, 2.0);
-  EXPECT_DOUBLE_EQ(s.best_target_coverage, 0.97);
+  // No coverage_observable_* columns (a run written before them): the targets are not
+  // measured, rather than never reached.
+  EXPECT_FALSE(s.class_target.measured);
+  EXPECT_FALSE(s.total_target.measured);
+  EXPECT_DOUBLE_EQ(s.iteration_cap, 3.0);  // it ran out: its own iterations
 }
 
-TEST_F(ExperimentReportTest, MethodsAggregateMeanStdAndTheIterationTo95Percent) {
+TEST_F(ExperimentReportTest, MethodsAggregateMeanStdAndPlanningPercentiles) {
   write_standard_runs();
   ReportOptions options;
   options.method_order = {"B", "A"};
@@ -197,15 +218,17 @@ TEST_F(ExperimentReportTest, MethodsAggregateMeanStdAndTheIterationTo95Percent) 
   EXPECT_DOUBLE_EQ(a.occupied[2].mean, 1.75);
   EXPECT_DOUBLE_EQ(a.coverage[2].mean, (0.97 + 0.9) / 2);
   EXPECT_NEAR(a.coverage_total.mean, 0.5, 1e-12);
-  EXPECT_EQ(a.reached_target, 1u);
-  EXPECT_DOUBLE_EQ(a.median_iterations_to_target, 2.0);
-  EXPECT_DOUBLE_EQ(a.best_target_coverage, 0.97);
+  // Planning over every iteration >= 1 of both runs: 100, 110, 120, 130, 150. The p99's rank
+  // is 0.99 * 4 = 3.96: 130 + 0.96 * (150 - 130).
+  EXPECT_DOUBLE_EQ(a.planning_ms_median, 120.0);
+  EXPECT_NEAR(a.planning_ms_p99, 149.2, 1e-9);
+  EXPECT_EQ(a.class_target.runs, 0u);  // no observable columns in these runs
   EXPECT_EQ(a.terminations.at("iterations"), 1u);
   EXPECT_EQ(a.terminations.at("stuck"), 1u);
 
   const MethodResult& b = method(r, "B");
-  EXPECT_EQ(b.reached_target, 1u);
-  EXPECT_DOUBLE_EQ(b.median_iterations_to_target, 1.0);
+  EXPECT_DOUBLE_EQ(b.planning_ms_median, 10.0);
+  EXPECT_DOUBLE_EQ(b.planning_ms_p99, 10.0);
   EXPECT_EQ(b.planning_ms.n, 1u);
   EXPECT_TRUE(std::isnan(b.planning_ms.std));  // one run: no spread
 }
@@ -227,15 +250,156 @@ TEST_F(ExperimentReportTest, CurvesAverageEachIterationOverTheRunsThatHaveIt) {
   EXPECT_TRUE(method(r, "A").curves.count("coverage_total") == 1);
 }
 
-TEST_F(ExperimentReportTest, TargetNotReachedGivesTheBestFraction) {
-  write_run(temp_, "exp", "A", 1, metrics_csv(kSeed1), summary_json(0.9, 0.4));
+// Method "F", three seeds with known crossings of the observable targets (vessel >= 0.95,
+// total >= 0.90):
+//   seed 0 ran out at 3: vessel at iteration 2 (7.5 m, 4 s), total at 3 (9 m, 6 s);
+//   seed 1 ran out at 4: vessel never (best 0.94, counts as its cap 4), total at 4 (12 m, 8 s);
+//   seed 2 ended complete at 2, reaching neither: it counts as the experiment's cap.
+class ObservableTargetTest : public ExperimentReportTest {
+ protected:
+  void write_target_runs() {
+    write_run(temp_, "exp", "F", 0,
+              observable_metrics_csv({{0, 0.0, 0.0, 0, 0.10, 0.10},
+                                      {1, 2.0, 4.0, 10, 0.60, 0.50},
+                                      {2, 4.0, 7.5, 20, 0.95, 0.80},
+                                      {3, 6.0, 9.0, 30, 0.99, 0.90}}),
+              summary_json(0.5, 0.5, "iterations", 3));
+    write_run(temp_, "exp", "F", 1,
+              observable_metrics_csv({{0, 0.0, 0.0, 0, 0.10, 0.10},
+                                      {1, 2.0, 3.0, 40, 0.50, 0.40},
+                                      {2, 4.0, 6.0, 50, kNan, 0.60},
+                                      {3, 6.0, 9.0, 60, 0.90, 0.89},
+                                      {4, 8.0, 12.0, 70, 0.94, 0.91}}),
+              summary_json(0.5, 0.5, "iterations", 4));
+    write_run(temp_, "exp", "F", 2,
+              observable_metrics_csv({{0, 0.0, 0.0, 0, 0.10, 0.10},
+                                      {1, 2.0, 5.0, 80, 0.30, 0.20},
+                                      {2, 4.0, 10.0, 90, 0.40, 0.30}}),
+              summary_json(0.5, 0.5, "complete", 2));
+  }
+};
+
+TEST_F(ObservableTargetTest, TheCrossingRowGivesIterationPathAndTime) {
+  write_target_runs();
+  const RunData run = load_run({"F", 0, root_ / "runs/F/seed_0"});
+  const RunScalars s = run_scalars(run, {"sky", "floor", "vessel"}, ReportOptions{});
+  ASSERT_TRUE(s.class_target.measured);
+  ASSERT_TRUE(s.class_target.iteration.has_value());
+  EXPECT_DOUBLE_EQ(*s.class_target.iteration, 2.0);  // 0.95 itself counts
+  EXPECT_DOUBLE_EQ(s.class_target.path_length_m, 7.5);
+  EXPECT_DOUBLE_EQ(s.class_target.sim_time_s, 4.0);
+  ASSERT_TRUE(s.total_target.iteration.has_value());
+  EXPECT_DOUBLE_EQ(*s.total_target.iteration, 3.0);
+  EXPECT_DOUBLE_EQ(s.total_target.path_length_m, 9.0);
+  EXPECT_DOUBLE_EQ(s.total_target.sim_time_s, 6.0);
+
+  const RunScalars never = run_scalars(load_run({"F", 1, root_ / "runs/F/seed_1"}),
+                                       {"sky", "floor", "vessel"}, ReportOptions{});
+  EXPECT_TRUE(never.class_target.measured);
+  EXPECT_FALSE(never.class_target.iteration.has_value());
+  EXPECT_TRUE(std::isnan(never.class_target.path_length_m));
+  EXPECT_DOUBLE_EQ(never.iteration_cap, 4.0);
+}
+
+TEST_F(ObservableTargetTest, ASeedThatNeverReachesCountsAsTheCap) {
+  write_target_runs();
+  ReportOptions options;
+  options.iteration_cap = 10;  // `semex experiment --iterations 10`
+  const ExperimentReport r = collect_experiment({root_}, options);
+  const MethodResult& f = method(r, "F");
+  EXPECT_DOUBLE_EQ(f.runs[1].iteration_cap, 4.0);   // ran out: its own
+  EXPECT_DOUBLE_EQ(f.runs[2].iteration_cap, 10.0);  // complete early: the experiment's
+  // Vessel: iterations 2, 4 (cap), 10 (cap) -> median 4; path and time of seed 0 alone.
+  EXPECT_EQ(f.class_target.runs, 3u);
+  EXPECT_EQ(f.class_target.reached, 1u);
+  EXPECT_DOUBLE_EQ(f.class_target.median_iterations, 4.0);
+  EXPECT_DOUBLE_EQ(f.class_target.median_path_m, 7.5);
+  EXPECT_DOUBLE_EQ(f.class_target.median_sim_time_s, 4.0);
+  EXPECT_TRUE(std::isnan(f.class_target.path_over_reference));  // no reference given
+  // Total: 3, 4, 10 (cap) -> 4; path (9 + 12) / 2, time (6 + 8) / 2 over the two that reached.
+  EXPECT_EQ(f.total_target.reached, 2u);
+  EXPECT_DOUBLE_EQ(f.total_target.median_iterations, 4.0);
+  EXPECT_DOUBLE_EQ(f.total_target.median_path_m, 10.5);
+  EXPECT_DOUBLE_EQ(f.total_target.median_sim_time_s, 7.0);
+
+  const fs::path out = temp_.path() / "report";
+  write_experiment_report(out, r);
+  const std::string md = test::read_text(out / "experiment.md");
+  EXPECT_NE(md.find("**coverage_observable_vessel>=0.95**"), std::string::npos) << md;
+  EXPECT_NE(md.find("| F | 3 | 1 / 3 | 4 | 7.5 | 4.0 |\n"), std::string::npos) << md;
+  EXPECT_NE(md.find("| F | 3 | 2 / 3 | 4 | 10.5 | 7.0 |\n"), std::string::npos) << md;
+  EXPECT_NE(md.find("iteration cap (10)"), std::string::npos) << md;
+  EXPECT_EQ(md.find("L*"), std::string::npos) << md;  // no reference: no column
+  const std::string csv = test::read_text(out / "target_coverage.csv");
+  EXPECT_EQ(csv,
+            "method,target,reached,runs,median_iterations,median_path_m,median_sim_time_s,"
+            "path_over_reference\n"
+            "F,coverage_observable_vessel>=0.95,1,3,4,7.5,4,nan\n"
+            "F,coverage_observable_total>=0.9,2,3,4,10.5,7,nan\n");
+  const std::string runs = test::read_text(out / "runs.csv");
+  EXPECT_NE(runs.find(",coverage_total,iteration_cap,target_class_iteration,target_class_path_m,"
+                      "target_class_sim_time_s,target_total_iteration,target_total_path_m,"
+                      "target_total_sim_time_s,"),
+            std::string::npos)
+      << runs;
+  EXPECT_NE(runs.find(",3,2,7.5,4,3,9,6,"), std::string::npos) << runs;             // seed 0
+  EXPECT_NE(runs.find(",10,nan,nan,nan,nan,nan,nan,"), std::string::npos) << runs;  // seed 2
+}
+
+TEST_F(ObservableTargetTest, WithoutAGivenCapTheLongestRunThatRanOutSetsIt) {
+  // `semex experiment merge` without --iterations: seeds 0 and 1 ran out at 3 and 4.
+  write_target_runs();
   const ExperimentReport r = collect_experiment({root_}, {});
-  const MethodResult& a = method(r, "A");
-  EXPECT_EQ(a.reached_target, 0u);
-  EXPECT_TRUE(std::isnan(a.median_iterations_to_target));
-  EXPECT_DOUBLE_EQ(a.best_target_coverage, 0.9);
+  ASSERT_TRUE(r.options.iteration_cap.has_value());
+  EXPECT_DOUBLE_EQ(*r.options.iteration_cap, 4.0);
+  const MethodResult& f = method(r, "F");
+  EXPECT_DOUBLE_EQ(f.runs[2].iteration_cap, 4.0);
+  EXPECT_DOUBLE_EQ(f.class_target.median_iterations, 4.0);  // 2, 4, 4
+  EXPECT_DOUBLE_EQ(f.total_target.median_iterations, 4.0);  // 3, 4, 4
+}
+
+TEST_F(ObservableTargetTest, TheReferencePathGivesTheMultipleOfLStar) {
+  write_target_runs();
+  ReportOptions options;
+  options.reference_path_m = 5.0;
+  const ExperimentReport r = collect_experiment({root_}, options);
+  // The vessel target's median path, 7.5 m, over L* = 5 m.
+  EXPECT_DOUBLE_EQ(method(r, "F").class_target.path_over_reference, 1.5);
+  EXPECT_TRUE(std::isnan(method(r, "F").total_target.path_over_reference));
   const std::string md = experiment_markdown(r);
-  EXPECT_NE(md.find("| A | 1 | 0 / 1 | not reached | 0.900 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("L* = 5.0 m"), std::string::npos) << md;
+  EXPECT_NE(md.find("| median sim time s | path / L* |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| F | 3 | 1 / 3 | 4 | 7.5 | 4.0 | 1.50 x L* |\n"), std::string::npos) << md;
+  // The total target's table has no L* column.
+  EXPECT_NE(md.find("| F | 3 | 2 / 3 | 4 | 10.5 | 7.0 |\n"), std::string::npos) << md;
+  const fs::path out = temp_.path() / "report";
+  write_experiment_report(out, r);
+  EXPECT_NE(test::read_text(out / "target_coverage.csv")
+                .find("F,coverage_observable_vessel>=0.95,1,3,4,7.5,4,1.5\n"),
+            std::string::npos);
+}
+
+TEST_F(ObservableTargetTest, NoSeedReachingGivesTheCapAndNoPath) {
+  write_run(temp_, "exp", "G", 0,
+            observable_metrics_csv({{0, 0.0, 0.0, 0, 0.1, 0.1}, {1, 2.0, 3.0, 5, 0.5, 0.5}}),
+            summary_json(0.5, 0.5, "iterations", 1));
+  write_run(temp_, "exp", "G", 1,
+            observable_metrics_csv({{0, 0.0, 0.0, 0, 0.1, 0.1}, {1, 2.0, 3.0, 5, 0.6, 0.6}}),
+            summary_json(0.5, 0.5, "stuck", 1));
+  // A run written before the observable columns measures neither target.
+  write_run(temp_, "exp", "Old", 0, metrics_csv(kSeed1), summary_json(0.9, 0.4));
+  ReportOptions options;
+  options.iteration_cap = 2000;
+  options.reference_path_m = 600.0;
+  const ExperimentReport r = collect_experiment({root_}, options);
+  const MethodResult& g = method(r, "G");
+  EXPECT_EQ(g.class_target.reached, 0u);
+  EXPECT_DOUBLE_EQ(g.class_target.median_iterations, 0.5 * (1.0 + 2000.0));
+  EXPECT_TRUE(std::isnan(g.class_target.median_path_m));
+  EXPECT_TRUE(std::isnan(g.class_target.path_over_reference));
+  const std::string md = experiment_markdown(r);
+  EXPECT_NE(md.find("| G | 2 | 0 / 2 | 1000.5 | n/a | n/a | n/a |\n"), std::string::npos) << md;
+  EXPECT_NE(md.find("| Old | 1 | 0 / 0 | n/a | n/a | n/a | n/a |\n"), std::string::npos) << md;
 }
 
 TEST_F(ExperimentReportTest, IncompleteStoppedAndUnreadableRunsAreIssuesNotData) {
@@ -312,16 +476,18 @@ TEST_F(ExperimentReportTest, WritesMarkdownTablesAndPlots) {
     EXPECT_TRUE(fs::is_regular_file(out / name)) << name;
   }
   const std::string md = test::read_text(out / "experiment.md");
-  EXPECT_NE(md.find("| A | 2 | 125.0 ± 21.2 | 175.0 ± 21.2 |"), std::string::npos) << md;
-  EXPECT_NE(md.find("| B | 1 | 10.0 | 20.0 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| A | 2 | 125.0 ± 21.2 | 175.0 ± 21.2 | 120.0 | 149.2 |"), std::string::npos)
+      << md;
+  EXPECT_NE(md.find("| B | 1 | 10.0 | 20.0 | 10.0 | 10.0 |"), std::string::npos) << md;
   EXPECT_NE(md.find("170.2 ms"), std::string::npos);
   EXPECT_NE(md.find("101.5 ms"), std::string::npos);
-  EXPECT_NE(md.find("| A | 2 | 1 / 2 | 2.0 | 0.970 |"), std::string::npos) << md;
   const std::string timing = test::read_text(out / "timing.csv");
   EXPECT_EQ(timing.substr(0, timing.find('\n')),
-            "method,runs,planning_ms_mean,planning_ms_std,mapping_ms_mean,mapping_ms_std");
+            "method,runs,planning_ms_mean,planning_ms_std,mapping_ms_mean,mapping_ms_std,"
+            "planning_ms_median,planning_ms_p99");
   EXPECT_NE(timing.find("\nA,2,125,21.21320343559"), std::string::npos) << timing;
-  EXPECT_NE(timing.find("\nB,1,10,nan,20,nan"), std::string::npos) << timing;
+  EXPECT_NE(timing.find(",120,149.2\n"), std::string::npos) << timing;
+  EXPECT_NE(timing.find("\nB,1,10,nan,20,nan,10,10\n"), std::string::npos) << timing;
   const std::string curves = test::read_text(out / "curves.csv");
   EXPECT_NE(curves.find("\nA,coverage_vessel,1,2,0.45,0.4,0.5\n"), std::string::npos) << curves;
   const std::string runs = test::read_text(out / "runs.csv");

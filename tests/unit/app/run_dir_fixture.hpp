@@ -47,6 +47,29 @@ inline std::string metrics_csv(const std::vector<MetricsRow>& rows) {
   return csv;
 }
 
+// A row for the coverage targets: the observable coverage columns, and path length and sim
+// time that vary by row (metrics_csv writes them constant).
+struct ObservableRow {
+  int iteration = 0;
+  double sim_time_s = 0.0;
+  double path_length_m = 0.0;
+  double planning_ms = 0.0;
+  double coverage_observable_vessel = 0.0;
+  double coverage_observable_total = 0.0;
+};
+
+inline std::string observable_metrics_csv(const std::vector<ObservableRow>& rows) {
+  std::string csv =
+      std::string(kMetricsHeader) + ",coverage_observable_vessel,coverage_observable_total\n";
+  for (const ObservableRow& r : rows) {
+    csv += std::to_string(r.iteration) + "," + number(r.sim_time_s) + "," +
+           number(r.path_length_m) + ",1,1,1,1,9,100,1,0,1,1,0.1,0,0.1,0.1," +
+           number(r.planning_ms) + ",10,4," + number(r.coverage_observable_vessel) + "," +
+           number(r.coverage_observable_total) + "\n";
+  }
+  return csv;
+}
+
 inline std::string summary_json(double coverage_vessel, double coverage_total,
                                 const std::string& termination = "iterations", int iterations = 3) {
   return "{\"iterations\": " + std::to_string(iterations) + ", \"termination\": \"" + termination +
