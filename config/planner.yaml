@@ -7,9 +7,9 @@ planner:
   iterations: 300
   # Per-voxel information gain: bircher (unknown voxels), occupancy (entropy),
   # semantic (the paper: H_o * sum_k w_k H_s,k) or semantic_frontier (ours, the default:
-  # unknown voxels weighted by the class of the mapped surface they continue, open space as
-  # the least relevant class, known voxels by the occupancy entropy a view can still
-  # remove; see include/semex/planning/information_gain.hpp).
+  # Bircher's gain with each unknown voxel weighted by the class of the mapped surface it
+  # continues, open space as the least relevant class; with uniform weights it is Bircher's
+  # gain; see include/semex/planning/information_gain.hpp).
   gain: semantic_frontier
   # One weight per class of classes.yaml (sky, floor, vessel, harbor_wall, unknown); sum 1.
   class_weights: [0.1, 0.1, 0.6, 0.1, 0.1]
@@ -24,7 +24,7 @@ planner:
   degressive_lambda: 0.5   # node gain weight exp(-lambda * path length)
   gain_threshold: 5.0      # done when no node sees this much (unknown-voxel units)
   unknown_is_obstacle: true  # collision checks avoid unknown space, as a real drone must
-  yaw_mode: random         # random (nbvplanner) or best_sector
+  yaw_mode: random         # random (nbvplanner), best_sector (each node's best) or best_next (random in the tree, the next pose's best)
   yaw_sectors: 16          # candidate yaws for best_sector
   initial_turn_deg: 360.0  # turn on the spot at start to map the surroundings
   backoff_distance: 2.0    # m flown back along the path when stuck
@@ -41,3 +41,4 @@ planner:
     clusters_per_round: 8    # clusters whose viewpoints are scored at a time
     distance_lambda: 0.05    # 1/m: utility = view gain * exp(-lambda * flight distance)
     max_failures: 2          # a goal reached or abandoned this often is set aside
+    compare_every: 0         # also plan globally every N local steps, flown if it beats the local tree (0: never)

@@ -41,12 +41,17 @@ double ms_since(Clock::time_point t0) {
 void log_global_plan(int iteration, const PlanStep& step) {
   if (!step.global_planned) return;
   const GlobalPlan& g = step.global;
+  // A comparison step plans globally beside a local plan; only a flown global plan is news.
+  if (step.local.status == PlanStatus::kPlanned && step.kind != StepKind::kGlobal) return;
   if (g.found) {
     spdlog::info(
-        "iteration {}: the local tree found nothing; global re-positioning to ({:.1f}, {:.1f}, "
-        "{:.1f}), view gain {:.0f}, {:.1f} m away ({} clusters, {} viewpoints scored, {:.1f} ms)",
-        iteration, g.goal.position.x(), g.goal.position.y(), g.goal.position.z(), g.view_gain,
-        g.path_length, g.clusters, g.evaluated, static_cast<double>(g.total_ns) / 1e6);
+        "iteration {}: {}; global re-positioning to ({:.1f}, {:.1f}, {:.1f}), view gain {:.0f}, "
+        "{:.1f} m away ({} clusters, {} viewpoints scored, {:.1f} ms)",
+        iteration,
+        step.local.status == PlanStatus::kPlanned ? "the global goal beats the local tree"
+                                                  : "the local tree found nothing",
+        g.goal.position.x(), g.goal.position.y(), g.goal.position.z(), g.view_gain, g.path_length,
+        g.clusters, g.evaluated, static_cast<double>(g.total_ns) / 1e6);
   } else {
     spdlog::info("iteration {}: no reachable viewpoint of {} frontier clusters gains enough",
                  iteration, g.clusters);
@@ -65,8 +70,7 @@ ExplorationGrid make_exploration_grid(const MissionConfig& c) {
   const Aabb& ws = c.scene.workspace;
   return ExplorationGrid(ws.min.cast<double>(), ws.max.cast<double>(), c.mapping.resolution,
                          c.mapping.occupied_threshold,
-                         VoxelGainModel(c.planner.gain, c.planner.class_weights,
-                                        c.mapping.clamp_min, c.mapping.clamp_max),
+                         VoxelGainModel(c.planner.gain, c.planner.class_weights),
                          c.planner.surface_radius);
 }
 

@@ -87,12 +87,10 @@ int main(int argc, char** argv) {
     // The planner's grid of a state (not timed), with the cells the vehicle's box has been
     // in marked as the mission marks them.
     const auto grid_of = [&](const MapState& s, const semex::PlannerConfig& pc) {
-      semex::ExplorationGrid grid(
-          ws.min.cast<double>(), ws.max.cast<double>(), config.mapping.resolution,
-          config.mapping.occupied_threshold,
-          semex::VoxelGainModel(pc.gain, pc.class_weights, config.mapping.clamp_min,
-                                config.mapping.clamp_max),
-          pc.surface_radius);
+      semex::ExplorationGrid grid(ws.min.cast<double>(), ws.max.cast<double>(),
+                                  config.mapping.resolution, config.mapping.occupied_threshold,
+                                  semex::VoxelGainModel(pc.gain, pc.class_weights),
+                                  pc.surface_radius);
       grid.rebuild(*s.tree);
       const semex::NbvPlanner probe(pc, frustum, config.vehicle.body_half_extents, 0);
       for (std::size_t i = 0; i < s.poses; ++i) {

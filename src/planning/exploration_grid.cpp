@@ -203,19 +203,13 @@ void ExplorationGrid::set_cell(std::size_t i, const Eigen::Vector3i& cell,
     }
   }
 
-  const double p = probability_of_log_odds(log_odds_[i]);
-  if (frontier_gain) {
-    // Known cells give the occupancy entropy a view can still remove, as open space (the
-    // least relevant class); unknown cells the relevance of the surface they continue.
-    if (f & kKnown) {
-      gain_[i] = static_cast<float>(model_.known_voxel_gain(p, {}, open_relevance_));
-    } else {
-      update_unknown_frontier_gain(i, cell);
-    }
-  } else if (f & kKnown) {
+  if (f & kKnown) {
     const ClassArray& classes = (f & kClassified) ? probs : uniform_;
     gain_[i] = static_cast<float>(model_.known_voxel_gain(
-        p, std::span<const float>(classes.data(), static_cast<std::size_t>(num_classes_)), 1.0));
+        probability_of_log_odds(log_odds_[i]),
+        std::span<const float>(classes.data(), static_cast<std::size_t>(num_classes_))));
+  } else if (frontier_gain) {
+    update_unknown_frontier_gain(i, cell);  // the relevance of the surface it continues
   } else {
     gain_[i] = static_cast<float>(model_.unknown_voxel_gain(1.0));
   }

@@ -20,14 +20,8 @@ double weighted_semantic_entropy(std::span<const float> probabilities,
   return h;
 }
 
-VoxelGainModel::VoxelGainModel(GainKind kind, std::vector<double> weights, double clamp_min,
-                               double clamp_max)
-    : kind_(kind), weights_(std::move(weights)), clamp_min_(clamp_min), clamp_max_(clamp_max) {
-  if (!(clamp_min > 0.0 && clamp_min < 0.5 && clamp_max > 0.5 && clamp_max < 1.0)) {
-    throw std::invalid_argument("VoxelGainModel: clamping must satisfy 0 < min < 0.5 < max < 1");
-  }
-  floor_min_ = occupancy_entropy(clamp_min);
-  floor_max_ = occupancy_entropy(clamp_max);
+VoxelGainModel::VoxelGainModel(GainKind kind, std::vector<double> weights)
+    : kind_(kind), weights_(std::move(weights)) {
   if (weights_.size() < 2) {
     throw std::invalid_argument("VoxelGainModel: needs one weight per class (at least 2)");
   }
@@ -44,31 +38,18 @@ VoxelGainModel::VoxelGainModel(GainKind kind, std::vector<double> weights, doubl
   }
   const double k = static_cast<double>(weights_.size());
   semantic_norm_ = std::numbers::ln2 * std::log(k) / k;  // sum_k w_k = 1
-  reducible_norm_ = occupancy_entropy(0.5) - reducible_floor(0.5);
 }
 
-double VoxelGainModel::reducible_floor(double p) const {
-  const double t = (p - clamp_min_) / (clamp_max_ - clamp_min_);
-  return floor_min_ + (floor_max_ - floor_min_) * t;
-}
-
-double VoxelGainModel::reducible_occupancy_entropy(double p) const {
-  if (!(p > clamp_min_ && p < clamp_max_)) return 0.0;
-  return std::max(0.0, occupancy_entropy(p) - reducible_floor(p)) / reducible_norm_;
-}
-
-double VoxelGainModel::known_voxel_gain(double p, std::span<const float> probabilities,
-                                        double relevance) const {
+double VoxelGainModel::known_voxel_gain(double p, std::span<const float> probabilities) const {
   switch (kind_) {
     case GainKind::kBircher:
+    case GainKind::kSemanticFrontier:
       return 0.0;
     case GainKind::kOccupancy:
       return occupancy_entropy(p) / std::numbers::ln2;
     case GainKind::kSemantic:
       return occupancy_entropy(p) * weighted_semantic_entropy(probabilities, weights_) /
              semantic_norm_;
-    case GainKind::kSemanticFrontier:
-      return reducible_occupancy_entropy(p) * relevance;
   }
   return 0.0;
 }

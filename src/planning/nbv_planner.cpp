@@ -291,6 +291,12 @@ PlanResult NbvPlanner::plan(const ExplorationGrid& grid, const Eigen::Vector3d& 
     }
     std::reverse(chain.begin(), chain.end());
     for (std::size_t i : chain) result.branch.push_back({nodes[i].position, nodes[i].yaw});
+    if (config_.yaw_mode == YawMode::kBestNext) {
+      Waypoint& first = result.branch.front();
+      first.yaw = best_view_yaw(grid, frustum_, first.position, config_.yaw_sectors);
+      nodes[chain.front()].yaw = first.yaw;
+      nodes[chain.front()].view_gain = view_gain(grid, frustum_, first.position, first.yaw).gain;
+    }
     result.next = result.branch.front();
     result.next_view_gain = nodes[chain.front()].view_gain;
     result.best_gain = nodes[best].gain;

@@ -24,7 +24,15 @@ std::string_view to_string(GainKind kind) {
 }
 
 std::string_view to_string(YawMode mode) {
-  return mode == YawMode::kRandom ? "random" : "best_sector";
+  switch (mode) {
+    case YawMode::kRandom:
+      return "random";
+    case YawMode::kBestSector:
+      return "best_sector";
+    case YawMode::kBestNext:
+      return "best_next";
+  }
+  return "random";
 }
 
 void PlannerConfig::validate() const {
@@ -155,8 +163,10 @@ PlannerConfig PlannerConfig::from_config(const ConfigReader& root, int num_class
     c.yaw_mode = YawMode::kRandom;
   } else if (yaw == "best_sector") {
     c.yaw_mode = YawMode::kBestSector;
+  } else if (yaw == "best_next") {
+    c.yaw_mode = YawMode::kBestNext;
   } else {
-    r.fail("yaw_mode", "must be random or best_sector, got '" + yaw + "'");
+    r.fail("yaw_mode", "must be random, best_sector or best_next, got '" + yaw + "'");
   }
   if (!r.has("class_weights") && num_classes > 0) {
     // Without weights in the file every class counts the same (the struct's default is

@@ -8,26 +8,21 @@
 //   semantic           H_o(p) * sum_k w_k H_s,k(P) / (ln 2 * ln K / K)   (the paper; sum w = 1)
 //   semantic_frontier  unknown: rho, the class relevance K * w_c of the most relevant mapped
 //                      surface class c within planner.surface_radius cells, else
-//                      rho_open = min_k K w_k; known: R(p) / R(0.5) * rho_open      (ours)
+//                      rho_open = min_k K w_k; known: 0                              (ours)
 //
-// semantic_frontier (ExplorationGrid computes rho; this model scales it):
-// 1. The class weights act where the map says what a view will reveal. An unknown cell near
-//    a mapped surface continues that surface, so it takes the surface's class relevance (3
-//    for the hull at the vessel-biased weights (0.6 of 5 classes), 0.5 for walls and floor);
-//    open space, unknown or known, counts as the least relevant class, so free space beside
-//    the hull borrows no bias from it. (The paper's semantic gain cannot prefer never-seen
-//    voxels of a weighted class: every unknown voxel has the same uniform distribution.)
-// 2. Only the uncertainty a view can still remove. The map clamps occupancy to
-//    [clamp_min, clamp_max] (0.12, 0.97), so a voxel observed free a hundred times keeps
-//    H_o(0.12) = 0.37 nats, 53 % of an unknown voxel's: with H_o itself, mapped free space
-//    stays almost as attractive as unexplored space and the paper's entropy gains circle in
-//    known space. R(p) = H_o(p) - F(p) is the entropy above the floor F that the clamping
-//    leaves, F interpolating linearly between H_o(clamp_min) and H_o(clamp_max); R is 0 at
-//    both clamps (converged cells give nothing) and largest near p = 0.5. Known cells are
-//    not weighted by their own class: re-observing hull voxels whose occupancy hovers
-//    between hits and misses then does not outweigh the unseen hull (measured: with the
-//    hull's own weight on known cells the vessel-biased flights covered less of the hull).
-// With uniform weights every relevance is 1: Bircher's gain plus the removable entropy.
+// semantic_frontier is Bircher's gain with each unknown voxel weighted by what the map says
+// a view of it will reveal (ExplorationGrid computes rho; this model returns it):
+// - An unknown cell near a mapped surface continues that surface, so it takes the surface's
+//   class relevance (3 for the hull at the vessel-biased weights, 0.6 of 5 classes; 0.5 for
+//   walls and floor); open unknown space counts as the least relevant class. (The paper's
+//   semantic gain cannot prefer never-seen voxels of a weighted class: every unknown voxel
+//   has the same uniform distribution.)
+// - Known cells give nothing, whatever their class or occupancy: "done" means the unknown
+//   is used up, and neither free space beside the hull nor re-observed hull voxels whose
+//   occupancy hovers between hits and misses draws the vehicle back. (Measured: giving
+//   known cells their occupancy entropy above what the clamping leaves covered less of the
+//   vessel, 0.110 against 0.153 of it at 100 iterations, seed 0.)
+// With uniform weights every relevance is 1: Bircher's gain exactly.
 
 #include <cmath>
 #include <span>
@@ -44,20 +39,12 @@ namespace semex {
                                                std::span<const double> weights);
 class VoxelGainModel {
  public:
-  // weights: one per class, >= 0, summing to 1; the clamping bounds of the map (used by
-  // semantic_frontier) with 0 < clamp_min < 0.5 < clamp_max < 1. std::invalid_argument
-  // otherwise.
-  VoxelGainModel(GainKind kind, std::vector<double> weights, double clamp_min = 0.12,
-                 double clamp_max = 0.97);
-
-  // R(p) / R(0.5): the removable occupancy entropy, in unknown-voxel units.
-  [[nodiscard]] double reducible_occupancy_entropy(double p) const;
+  // weights: one per class, >= 0, summing to 1; std::invalid_argument otherwise.
+  VoxelGainModel(GainKind kind, std::vector<double> weights);
 
   // Gain of a voxel in the map with occupancy probability p and class distribution
-  // `probabilities` (K entries; uniform when never classified), for semantic_frontier scaled
-  // by `relevance`.
-  [[nodiscard]] double known_voxel_gain(double p, std::span<const float> probabilities,
-                                        double relevance) const;
+  // `probabilities` (K entries; uniform when never classified).
+  [[nodiscard]] double known_voxel_gain(double p, std::span<const float> probabilities) const;
   // Gain of a never-observed voxel: 1 for bircher, occupancy and semantic (the unit);
   // `relevance` for semantic_frontier.
   [[nodiscard]] double unknown_voxel_gain(double relevance) const;
@@ -67,15 +54,9 @@ class VoxelGainModel {
   [[nodiscard]] const std::vector<double>& weights() const { return weights_; }
 
  private:
-  // F(p): H_o at the clamps, interpolated linearly in p.
-  [[nodiscard]] double reducible_floor(double p) const;
-
   GainKind kind_;
   std::vector<double> weights_;
   double semantic_norm_;  // ln 2 * sum_k w_k ln K / K: the semantic gain of an unknown voxel
-  double clamp_min_, clamp_max_;
-  double floor_min_, floor_max_;  // H_o at the clamps
-  double reducible_norm_;         // R(0.5)
 };
 
 }  // namespace semex

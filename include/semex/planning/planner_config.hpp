@@ -26,6 +26,9 @@ enum class GainKind {
 enum class YawMode {
   kRandom,      // nbvplanner: each node gets a uniformly random yaw
   kBestSector,  // each node looks where its view gain is highest (of yaw_sectors)
+  // Random yaws in the tree, and the pose flown next turned to its best sector: the heading
+  // flown is chosen as under best_sector, for one sector search a plan instead of one a node.
+  kBestNext,
 };
 
 [[nodiscard]] std::string_view to_string(YawMode mode);

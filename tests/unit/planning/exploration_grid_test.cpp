@@ -280,20 +280,12 @@ TEST(ExplorationGridTest, FrontierGainWeighsUnknownCellsByTheSurfaceTheyContinue
   EXPECT_FLOAT_EQ(g.gain(g.index({4, 5, 3})), 3.0f);  // unknown, a diagonal neighbour of hull
   EXPECT_FLOAT_EQ(g.gain(g.index({1, 1, 1})), 0.5f);  // unknown beside the wall
   EXPECT_FLOAT_EQ(g.gain(g.index({8, 6, 4})), 0.5f);  // open unknown: the least relevant class
-  // Known open space borrows no class from the hull beside it: the converged cell gives
-  // nothing, the less sure one its removable entropy at the open relevance 0.5, as does a
-  // likely but unclassified surface.
-  EXPECT_NEAR(g.gain(g.index({5, 4, 2})), 0.0, 1e-3);
-  const double p_free = probability_of_log_odds(-0.4);
-  EXPECT_NEAR(g.gain(g.index({3, 4, 2})), 0.5 * g.model().reducible_occupancy_entropy(p_free),
-              1e-6);
-  const double p_likely = probability_of_log_odds(0.4);
-  EXPECT_NEAR(g.gain(g.index({6, 0, 0})), 0.5 * g.model().reducible_occupancy_entropy(p_likely),
-              1e-6);
-  // The hull voxel itself: known, so only its removable entropy, as open space.
-  const double p_hull = probability_of_log_odds(2.0);
-  EXPECT_NEAR(g.gain(g.index({4, 4, 2})), 0.5 * g.model().reducible_occupancy_entropy(p_hull),
-              1e-6);
+  // Known cells give nothing: open space borrows no class from the hull beside it, converged
+  // or not, nor does a likely but unclassified surface or the hull voxel itself.
+  for (const Eigen::Vector3i& known : {Eigen::Vector3i(5, 4, 2), Eigen::Vector3i(3, 4, 2),
+                                       Eigen::Vector3i(6, 0, 0), Eigen::Vector3i(4, 4, 2)}) {
+    EXPECT_FLOAT_EQ(g.gain(g.index(known)), 0.0f) << known.transpose();
+  }
   // An unknown cell touching both keeps the most relevant: the hull's.
   EXPECT_EQ(g.adjacent_surface_class({4, 5, 3}), 2);
   EXPECT_DOUBLE_EQ(g.adjacent_surface_relevance({8, 6, 4}), 0.5);

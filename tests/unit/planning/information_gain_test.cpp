@@ -21,26 +21,26 @@ constexpr double kH07 = 0.6108643020548935;
 TEST(InformationGainTest, BircherCountsOnlyUnknownVoxels) {
   const VoxelGainModel m(GainKind::kBircher, kUniform);
   EXPECT_DOUBLE_EQ(m.unknown_voxel_gain(1.0), 1.0);
-  EXPECT_DOUBLE_EQ(m.known_voxel_gain(0.5, kUniformP, 1.0), 0.0);
-  EXPECT_DOUBLE_EQ(m.known_voxel_gain(0.7, kVesselP, 1.0), 0.0);
+  EXPECT_DOUBLE_EQ(m.known_voxel_gain(0.5, kUniformP), 0.0);
+  EXPECT_DOUBLE_EQ(m.known_voxel_gain(0.7, kVesselP), 0.0);
 }
 
 TEST(InformationGainTest, OccupancyIsBinaryEntropyOverLn2) {
   const VoxelGainModel m(GainKind::kOccupancy, kVessel);
   EXPECT_DOUBLE_EQ(m.unknown_voxel_gain(3.0), 1.0);
-  EXPECT_NEAR(m.known_voxel_gain(0.5, kVesselP, 1.0), 1.0, 1e-12);
-  EXPECT_NEAR(m.known_voxel_gain(0.7, kVesselP, 1.0), kH07 / std::numbers::ln2, 1e-12);
-  EXPECT_NEAR(m.known_voxel_gain(0.97, kUniformP, 1.0), 0.134742 / std::numbers::ln2, 1e-6);
+  EXPECT_NEAR(m.known_voxel_gain(0.5, kVesselP), 1.0, 1e-12);
+  EXPECT_NEAR(m.known_voxel_gain(0.7, kVesselP), kH07 / std::numbers::ln2, 1e-12);
+  EXPECT_NEAR(m.known_voxel_gain(0.97, kUniformP), 0.134742 / std::numbers::ln2, 1e-6);
 }
 
 TEST(InformationGainTest, SemanticIsPaperFormulaNormalisedByUnknownVoxel) {
   const VoxelGainModel m(GainKind::kSemantic, kVessel);
   // Unknown / uniform classes at p = 0.5: exactly 1.
-  EXPECT_NEAR(m.known_voxel_gain(0.5, kUniformP, 1.0), 1.0, 1e-6);
+  EXPECT_NEAR(m.known_voxel_gain(0.5, kUniformP), 1.0, 1e-6);
   // p = 0.7, P = {.05 .05 .8 .05 .05}: sum_k w_k H_k = 0.4 * (-.05 ln .05) + 0.6 * (-.8 ln .8)
   //   = 0.4 * 0.149787 + 0.6 * 0.178515 = 0.059915 + 0.107109 = 0.167024;
   // norm = ln 2 * ln 5 / 5 = 0.223115; gain = 0.610864 * 0.167024 / 0.223115 = 0.457290.
-  EXPECT_NEAR(m.known_voxel_gain(0.7, kVesselP, 1.0), 0.457290, 1e-5);
+  EXPECT_NEAR(m.known_voxel_gain(0.7, kVesselP), 0.457290, 1e-5);
   EXPECT_NEAR(weighted_semantic_entropy(kVesselP, kVessel), 0.167024, 1e-6);
 }
 
@@ -48,39 +48,33 @@ TEST(InformationGainTest, SemanticWeightsDoNotChangeAnUnknownVoxel) {
   // With uniform classes the weighted sum is the same for every w.
   const VoxelGainModel uniform(GainKind::kSemantic, kUniform);
   const VoxelGainModel vessel(GainKind::kSemantic, kVessel);
-  EXPECT_NEAR(uniform.known_voxel_gain(0.6, kUniformP, 1.0),
-              vessel.known_voxel_gain(0.6, kUniformP, 1.0), 1e-12);
+  EXPECT_NEAR(uniform.known_voxel_gain(0.6, kUniformP), vessel.known_voxel_gain(0.6, kUniformP),
+              1e-12);
 }
 
-TEST(InformationGainTest, ReducibleEntropyIsWhatTheClampingLeavesToRemove) {
-  const VoxelGainModel m(GainKind::kSemanticFrontier, kVessel, 0.12, 0.97);
-  // H(0.12) = 0.366925, H(0.97) = 0.134742; the floor at p is their linear interpolation.
-  // p = 0.5: floor 0.263126, R = 0.430021 (the unit). p = 0.7: floor 0.208495,
-  // R = 0.402369, 0.935697 units.
-  EXPECT_NEAR(m.reducible_occupancy_entropy(0.5), 1.0, 1e-12);
-  EXPECT_NEAR(m.reducible_occupancy_entropy(0.7), 0.935697, 1e-5);
-  EXPECT_DOUBLE_EQ(m.reducible_occupancy_entropy(0.12), 0.0);
-  EXPECT_DOUBLE_EQ(m.reducible_occupancy_entropy(0.97), 0.0);
-  EXPECT_DOUBLE_EQ(m.reducible_occupancy_entropy(0.05), 0.0);
-  EXPECT_GT(m.reducible_occupancy_entropy(0.13), 0.0);
-  EXPECT_THROW(VoxelGainModel(GainKind::kSemanticFrontier, kVessel, 0.6, 0.97),
-               std::invalid_argument);
-}
-
-TEST(InformationGainTest, FrontierScalesRemovableEntropyAndUnknownVoxelsByTheirRelevance) {
+TEST(InformationGainTest, FrontierGivesUnknownVoxelsTheirRelevanceAndKnownOnesNothing) {
   const VoxelGainModel m(GainKind::kSemanticFrontier, kVessel);
-  // The grid passes the relevance: 0.935697 units at p = 0.7, times 0.5 (open space at the
-  // vessel-biased weights: 5 * 0.1).
-  EXPECT_NEAR(m.known_voxel_gain(0.7, kVesselP, 0.5), 0.935697 * 0.5, 1e-5);
-  EXPECT_NEAR(m.known_voxel_gain(0.5, kUniformP, 3.0), 3.0, 1e-12);
-  // Free space observed to the clamp has nothing left to give (the paper's gains keep 53 %).
-  EXPECT_DOUBLE_EQ(m.known_voxel_gain(0.12, kUniformP, 1.0), 0.0);
-  const VoxelGainModel paper(GainKind::kSemantic, kVessel);
-  EXPECT_NEAR(paper.known_voxel_gain(0.12, kUniformP, 1.0), 0.366925 / std::numbers::ln2, 1e-5);
   EXPECT_DOUBLE_EQ(m.unknown_voxel_gain(3.0), 3.0);
   EXPECT_DOUBLE_EQ(m.unknown_voxel_gain(0.5), 0.5);
-  // The paper's gains ignore the relevance.
+  // Known cells give nothing, converged or not, hull or open space.
+  EXPECT_DOUBLE_EQ(m.known_voxel_gain(0.5, kUniformP), 0.0);
+  EXPECT_DOUBLE_EQ(m.known_voxel_gain(0.7, kVesselP), 0.0);
+  EXPECT_DOUBLE_EQ(m.known_voxel_gain(0.12, kUniformP), 0.0);
+  // The paper's gains ignore the relevance and keep 53 % of an unknown voxel's entropy in
+  // free space converged at the lower clamp.
+  const VoxelGainModel paper(GainKind::kSemantic, kVessel);
   EXPECT_DOUBLE_EQ(paper.unknown_voxel_gain(3.0), 1.0);
+  EXPECT_NEAR(paper.known_voxel_gain(0.12, kUniformP), 0.366925 / std::numbers::ln2, 1e-5);
+}
+
+TEST(InformationGainTest, FrontierWithUniformWeightsIsBirchersGain) {
+  const VoxelGainModel frontier(GainKind::kSemanticFrontier, {0.2, 0.2, 0.2, 0.2, 0.2});
+  const VoxelGainModel bircher(GainKind::kBircher, {0.2, 0.2, 0.2, 0.2, 0.2});
+  // Every relevance is 5 * 0.2 = 1 (ExplorationGrid's open and class relevance alike).
+  EXPECT_DOUBLE_EQ(frontier.unknown_voxel_gain(1.0), bircher.unknown_voxel_gain(1.0));
+  for (double p : {0.12, 0.4, 0.5, 0.7, 0.97}) {
+    EXPECT_DOUBLE_EQ(frontier.known_voxel_gain(p, kVesselP), bircher.known_voxel_gain(p, kVesselP));
+  }
 }
 
 TEST(InformationGainTest, RejectsBadWeights) {

@@ -266,6 +266,28 @@ TEST(NbvPlannerTest, BestSectorYawFacesTheUnknown) {
   EXPECT_LE(std::fabs(r.next.yaw), M_PI / 4 + 1e-9);
 }
 
+TEST(NbvPlannerTest, BestNextTurnsOnlyThePoseFlownNextToTheUnknown) {
+  HalfKnown m;
+  PlannerConfig c = test_config();
+  c.yaw_mode = YawMode::kBestNext;
+  c.yaw_sectors = 8;
+  NbvPlanner p(c, test_frustum(), kBody, 2);
+  const PlanResult r = p.plan(m.grid, {8.0, 5.0, 2.5}, 3.0);
+  ASSERT_EQ(r.status, PlanStatus::kPlanned);
+  EXPECT_LE(std::fabs(r.next.yaw), M_PI / 4 + 1e-9);
+  EXPECT_DOUBLE_EQ(r.next_view_gain,
+                   view_gain(m.grid, test_frustum(), r.next.position, r.next.yaw).gain);
+  // The tree itself keeps nbvplanner's random yaws: the same as a random-yaw plan's.
+  c.yaw_mode = YawMode::kRandom;
+  NbvPlanner random(c, test_frustum(), kBody, 2);
+  const PlanResult q = random.plan(m.grid, {8.0, 5.0, 2.5}, 3.0);
+  ASSERT_EQ(q.tree.size(), r.tree.size());
+  for (std::size_t i = 0; i < q.tree.size(); ++i) {
+    EXPECT_EQ(q.tree[i].position, r.tree[i].position) << i;
+    if (q.tree[i].position != r.next.position) EXPECT_EQ(q.tree[i].yaw, r.tree[i].yaw) << i;
+  }
+}
+
 TEST(NbvPlannerTest, RejectsBadConfig) {
   PlannerConfig c = test_config();
   c.class_weights = {0.5, 0.6};
