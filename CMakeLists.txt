@@ -47,22 +47,27 @@ find_package(octomap REQUIRED)
 include(OpenCVModules)
 
 set(SEMEX_WARNINGS -Wall -Wextra -Wpedantic)
+# __FILE__ (in OpenCV's CV_Assert messages, say) names files relative to the source tree, so
+# no source path is compiled into what is installed.
+add_compile_options(-fmacro-prefix-map=${PROJECT_SOURCE_DIR}/=)
 # Nothing reads errno after a math call; without it sqrt/exp/log inline to single
 # instructions instead of calls that check for domain errors (renderer hot path).
 add_compile_options(-fno-math-errno)
+
+include(GNUInstallDirs)
 
 # Core library: every area of src/. Sources are globbed per area so a new file in an area
 # needs no CMake edit; CONFIGURE_DEPENDS re-globs on each build.
 file(GLOB_RECURSE SEMEX_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_library(semex_core ${SEMEX_CORE_SOURCES})
-target_include_directories(semex_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(semex_core PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+                                             $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_compile_options(semex_core PRIVATE ${SEMEX_WARNINGS})
-# OctoMap's headers warn under -Wpedantic; SYSTEM keeps our warnings about our code only.
-target_include_directories(semex_core SYSTEM PUBLIC ${OCTOMAP_INCLUDE_DIRS})
-target_compile_definitions(semex_core PUBLIC SEMEX_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+# OctoMap's imported targets: their headers warn under -Wpedantic, and the includes of an
+# imported target are SYSTEM, so our warnings stay about our code only.
 target_link_libraries(semex_core
   PUBLIC Eigen3::Eigen semex_opencv_core semex_opencv_imgproc semex_opencv_imgcodecs semex_opencv_dnn
-         yaml-cpp spdlog::spdlog TBB::tbb Threads::Threads ${OCTOMAP_LIBRARIES}
+         yaml-cpp spdlog::spdlog TBB::tbb Threads::Threads octomap octomath
   PRIVATE nlohmann_json::nlohmann_json)
 
 # Latency recorder, histograms, Chrome traces (DESIGN §6): the runtime records through it, so
@@ -73,7 +78,9 @@ add_subdirectory(profiling/recorder)
 file(GLOB_RECURSE SEMEX_PIPELINE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/pipeline/*.cpp)
 list(FILTER SEMEX_PIPELINE_SOURCES EXCLUDE REGEX "pipeline/app/main\\.cpp$")
 add_library(semex_pipeline ${SEMEX_PIPELINE_SOURCES})
-target_include_directories(semex_pipeline PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+# Installed, these headers keep their "pipeline/..." include paths under include/semex/.
+target_include_directories(semex_pipeline PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
+                                                 $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/semex>)
 target_compile_options(semex_pipeline PRIVATE ${SEMEX_WARNINGS})
 target_link_libraries(semex_pipeline PUBLIC semex_core semex_profiling CLI11::CLI11
                                             nlohmann_json::nlohmann_json)
@@ -81,6 +88,15 @@ target_link_libraries(semex_pipeline PUBLIC semex_core semex_profiling CLI11::CL
 add_executable(semex pipeline/app/main.cpp)
 target_compile_options(semex PRIVATE ${SEMEX_WARNINGS})
 target_link_libraries(semex PRIVATE semex_pipeline)
+
+# The build tree mirrors the install layout's data directory (semex/core/data_directory.hpp):
+# share/semex/config and share/semex/models link to the source tree's folders, so a binary in
+# the build tree finds them as an installed one finds <prefix>/share/semex, and no source path
+# is compiled into anything.
+file(MAKE_DIRECTORY ${PROJECT_BINARY_DIR}/share/semex)
+foreach(data config models)
+  file(CREATE_LINK ${PROJECT_SOURCE_DIR}/${data} ${PROJECT_BINARY_DIR}/share/semex/${data} SYMBOLIC)
+endforeach()
 
 if(SEMEX_BUILD_BENCHMARKS)
   add_subdirectory(profiling)
@@ -90,3 +106,5 @@ if(SEMEX_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
+
+include(cmake/Install.cmake)

@@ -1,5 +1,9 @@
 # Debian ships OpenCV's CMake package only in libopencv-dev, which drags in VTK, Qt and GTK.
 # We install the four module packages we use and make imported targets for them here.
+# Installed as semexOpenCVModules.cmake, semexConfig.cmake includes it for its consumers.
+if(TARGET semex_opencv_core)
+  return()
+endif()
 find_path(SEMEX_OPENCV_INCLUDE_DIR opencv2/core.hpp PATH_SUFFIXES opencv4 REQUIRED)
 foreach(module core imgproc imgcodecs dnn)
   find_library(SEMEX_OPENCV_${module}_LIBRARY NAMES opencv_${module} REQUIRED)

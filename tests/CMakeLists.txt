@@ -18,8 +18,9 @@ function(semex_add_test_area area)
   endif()
   target_include_directories(semex_test_${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(semex_test_${name} PRIVATE semex_pipeline GTest::gtest GTest::gtest_main)
+  # The tests read the source tree's config/ and test data; nothing installed does.
   target_compile_definitions(semex_test_${name} PRIVATE
-    SEMEX_CLI_PATH="$<TARGET_FILE:semex>")
+    SEMEX_CLI_PATH="$<TARGET_FILE:semex>" SEMEX_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   add_dependencies(semex_test_${name} semex)
   gtest_discover_tests(semex_test_${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${name})
 endfunction()
@@ -28,3 +29,13 @@ foreach(area unit/core unit/sim unit/io unit/segmentation unit/projection unit/m
              unit/planning unit/pipeline unit/app integration stress)
   semex_add_test_area(${area})
 endforeach()
+
+# The installed package and a consumer built against it (tests/install/install_test.sh, about
+# a minute: most of it compiles the example). Not in the sanitizer builds: their libraries
+# need the sanitizer runtime in every program that links them.
+if(NOT SEMEX_SANITIZE)
+  add_test(NAME install.consumer
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/install_test.sh ${PROJECT_BINARY_DIR}
+                   ${PROJECT_SOURCE_DIR})
+  set_tests_properties(install.consumer PROPERTIES LABELS install TIMEOUT 900)
+endif()

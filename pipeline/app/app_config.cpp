@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "semex/core/config/config_reader.hpp"
+#include "semex/core/data_directory.hpp"
 #include "semex/core/errors.hpp"
 #include "semex/sim/scene_loader.hpp"
 
@@ -11,7 +12,7 @@ namespace semex::app {
 std::filesystem::path default_config_path() {
   const std::filesystem::path local = "config/default.yaml";
   if (std::filesystem::exists(local)) return local;
-  return std::filesystem::path(SEMEX_SOURCE_DIR) / "config" / "default.yaml";
+  return data_file(std::filesystem::path("config") / "default.yaml");
 }
 
 AppConfig load_app_config(const std::filesystem::path& file,

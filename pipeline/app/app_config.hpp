@@ -38,7 +38,8 @@ struct AppConfig {
   ObservabilityConfig observability;  // metrics.observable
 };
 
-// config/default.yaml of the working directory if there is one, else the source tree's.
+// config/default.yaml of the working directory if there is one, else the data directory's
+// (semex/core/data_directory.hpp: the installation's share/semex, or the build tree's).
 [[nodiscard]] std::filesystem::path default_config_path();
 
 // Loads `file`, applies the --set assignments, reads and validates every section.

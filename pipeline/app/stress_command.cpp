@@ -31,6 +31,7 @@
 #include "semex/core/atomic_file.hpp"
 #include "semex/core/config/config_document.hpp"
 #include "semex/core/config/config_reader.hpp"
+#include "semex/core/data_directory.hpp"
 #include "semex/core/errors.hpp"
 
 namespace semex::app {
@@ -73,11 +74,11 @@ class FaultyCamera final : public pipeline::FrameSource {
   pipeline::FaultySource faulty_;
 };
 
-// A file beside the root config if it is there, else the source tree's.
+// A file beside the root config if it is there, else the data directory's.
 fs::path beside_config(const std::string& config_file, const fs::path& relative) {
   const fs::path local = fs::path(config_file).parent_path() / relative;
   if (fs::exists(local)) return local;
-  return fs::path(SEMEX_SOURCE_DIR) / "config" / relative;
+  return data_file(fs::path("config") / relative);
 }
 
 // `--set stress.*` belongs to config/stress.yaml, every other one to the root config.

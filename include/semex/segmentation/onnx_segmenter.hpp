@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "semex/core/class_set.hpp"
+#include "semex/core/data_directory.hpp"
 #include "semex/segmentation/segmenter.hpp"
 
 namespace semex {
@@ -29,8 +30,9 @@ struct LayerTime {
 };
 
 struct OnnxConfig {
-  // Path to the .onnx file (its .json sidecar beside it); by default the shipped model.
-  std::string model = SEMEX_SOURCE_DIR "/models/bisenet_shipyard.onnx";
+  // Path to the .onnx file (its .json sidecar beside it); by default the shipped model in the
+  // data directory (semex/core/data_directory.hpp).
+  std::string model = data_file("models/bisenet_shipyard.onnx").string();
   int threads = 2;  // OpenCV's worker threads (process-wide: cv::setNumThreads)
 
   void validate() const;  // throws InvalidField
