@@ -56,38 +56,102 @@ add_compile_options(-fno-math-errno)
 
 include(GNUInstallDirs)
 
-# Core library: every area of src/. Sources are globbed per area so a new file in an area
-# needs no CMake edit; CONFIGURE_DEPENDS re-globs on each build.
-file(GLOB_RECURSE SEMEX_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
-add_library(semex_core ${SEMEX_CORE_SOURCES})
-target_include_directories(semex_core PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
-                                             $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_compile_options(semex_core PRIVATE ${SEMEX_WARNINGS})
+# One library per area, each linking what its own sources use (PUBLIC when its headers need
+# it too). The link graph is the layering tools/check_layers enforces on the includes, lowest
+# first: core; io, sim, segmentation, projection; mapping; metrics; planning; profiling;
+# runtime (the stage threads, queues and frame sources: no simulator); faults; mission (the
+# sequential and the threaded exploration missions, AppConfig); cli. Sources are globbed per
+# area, so a new file in an area needs no CMake edit; CONFIGURE_DEPENDS re-globs on each build.
+# In the build tree every target is also known as semex::<area>, as find_package(semex) names it.
+function(semex_add_library area)
+  cmake_parse_arguments(ARG "" "" "SOURCES;PUBLIC;PRIVATE" ${ARGN})
+  add_library(semex_${area} ${ARG_SOURCES})
+  add_library(semex::${area} ALIAS semex_${area})
+  set_target_properties(semex_${area} PROPERTIES EXPORT_NAME ${area})
+  # include/ holds the areas' headers (semex/...), the source root the runtime's (pipeline/...
+  # and profiling/...); installed, both are under include/ and include/semex/.
+  target_include_directories(semex_${area} PUBLIC
+    $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/semex>)
+  target_compile_options(semex_${area} PRIVATE ${SEMEX_WARNINGS})
+  target_link_libraries(semex_${area} PUBLIC ${ARG_PUBLIC} PRIVATE ${ARG_PRIVATE})
+  set_property(GLOBAL APPEND PROPERTY SEMEX_LIBRARIES semex_${area})
+endfunction()
+
+function(semex_area_sources var dir)
+  file(GLOB_RECURSE sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/${dir}/*.cpp)
+  set(${var} ${sources} PARENT_SCOPE)
+endfunction()
+
+foreach(area core io sim segmentation projection mapping metrics planning)
+  semex_area_sources(SEMEX_${area}_SOURCES src/${area})
+endforeach()
+
+semex_add_library(core SOURCES ${SEMEX_core_SOURCES}
+  PUBLIC Eigen3::Eigen semex_opencv_core yaml-cpp)
+semex_add_library(io SOURCES ${SEMEX_io_SOURCES}
+  PUBLIC semex_core
+  PRIVATE semex_opencv_imgproc semex_opencv_imgcodecs nlohmann_json::nlohmann_json spdlog::spdlog)
+semex_add_library(sim SOURCES ${SEMEX_sim_SOURCES}
+  PUBLIC semex_core
+  PRIVATE nlohmann_json::nlohmann_json spdlog::spdlog TBB::tbb)
+semex_add_library(segmentation SOURCES ${SEMEX_segmentation_SOURCES}
+  PUBLIC semex_core semex_opencv_dnn
+  PRIVATE semex_opencv_imgproc nlohmann_json::nlohmann_json)
+semex_add_library(projection SOURCES ${SEMEX_projection_SOURCES}
+  PUBLIC semex_core
+  PRIVATE TBB::tbb)
 # OctoMap's imported targets: their headers warn under -Wpedantic, and the includes of an
 # imported target are SYSTEM, so our warnings stay about our code only.
-target_link_libraries(semex_core
-  PUBLIC Eigen3::Eigen semex_opencv_core semex_opencv_imgproc semex_opencv_imgcodecs semex_opencv_dnn
-         yaml-cpp spdlog::spdlog TBB::tbb Threads::Threads octomap octomath
-  PRIVATE nlohmann_json::nlohmann_json)
+semex_add_library(mapping SOURCES ${SEMEX_mapping_SOURCES}
+  PUBLIC semex_projection octomap octomath
+  PRIVATE semex_io TBB::tbb)
+semex_add_library(metrics SOURCES ${SEMEX_metrics_SOURCES}
+  PUBLIC semex_mapping semex_sim nlohmann_json::nlohmann_json)
+semex_add_library(planning SOURCES ${SEMEX_planning_SOURCES}
+  PUBLIC semex_mapping
+  PRIVATE semex_metrics TBB::tbb)
 
-# Latency recorder, histograms, Chrome traces (DESIGN §6): the runtime records through it, so
-# it is built with or without the benchmarks.
-add_subdirectory(profiling/recorder)
+# Latency recorder, histograms, Chrome traces, the profile report (DESIGN §6): the runtime
+# records through it, so it is built with or without the benchmarks.
+semex_add_library(profiling
+  SOURCES ${PROJECT_SOURCE_DIR}/profiling/recorder/latency_histogram.cpp
+          ${PROJECT_SOURCE_DIR}/profiling/recorder/stage_recorder.cpp
+          ${PROJECT_SOURCE_DIR}/profiling/recorder/chrome_trace.cpp
+          ${PROJECT_SOURCE_DIR}/profiling/recorder/thread_cpu.cpp
+          ${PROJECT_SOURCE_DIR}/profiling/recorder/machine_load.cpp
+          ${PROJECT_SOURCE_DIR}/profiling/report/profile_report.cpp
+  PUBLIC semex_core nlohmann_json::nlohmann_json
+  PRIVATE semex_io)
 
-# Runtime library: the commands and (later) stage threads and queues; the CLI is a thin main.
-file(GLOB_RECURSE SEMEX_PIPELINE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/pipeline/*.cpp)
-list(FILTER SEMEX_PIPELINE_SOURCES EXCLUDE REGEX "pipeline/app/main\\.cpp$")
-add_library(semex_pipeline ${SEMEX_PIPELINE_SOURCES})
-# Installed, these headers keep their "pipeline/..." include paths under include/semex/.
-target_include_directories(semex_pipeline PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
-                                                 $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/semex>)
-target_compile_options(semex_pipeline PRIVATE ${SEMEX_WARNINGS})
-target_link_libraries(semex_pipeline PUBLIC semex_core semex_profiling CLI11::CLI11
-                                            nlohmann_json::nlohmann_json)
+# pipeline/: the runtime is every file at its top but the missions'; closed_loop/ and those
+# files make the mission; faults/ and stress/ the fault injection; app/ the CLI.
+set(SEMEX_MISSION_TOP_SOURCES ${PROJECT_SOURCE_DIR}/pipeline/exploration_mission.cpp
+    ${PROJECT_SOURCE_DIR}/pipeline/mission_ground_truth.cpp ${PROJECT_SOURCE_DIR}/pipeline/app_config.cpp)
+file(GLOB SEMEX_RUNTIME_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/pipeline/*.cpp)
+list(REMOVE_ITEM SEMEX_RUNTIME_SOURCES ${SEMEX_MISSION_TOP_SOURCES})
+semex_add_library(runtime SOURCES ${SEMEX_RUNTIME_SOURCES}
+  PUBLIC semex_io semex_segmentation semex_mapping semex_profiling nlohmann_json::nlohmann_json
+         Threads::Threads
+  PRIVATE semex_opencv_imgproc spdlog::spdlog TBB::tbb)
+file(GLOB SEMEX_FAULTS_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/pipeline/faults/*.cpp
+     ${PROJECT_SOURCE_DIR}/pipeline/stress/*.cpp)
+semex_add_library(faults SOURCES ${SEMEX_FAULTS_SOURCES}
+  PUBLIC semex_runtime
+  PRIVATE semex_opencv_imgproc spdlog::spdlog)
+semex_area_sources(SEMEX_CLOSED_LOOP_SOURCES pipeline/closed_loop)
+semex_add_library(mission SOURCES ${SEMEX_MISSION_TOP_SOURCES} ${SEMEX_CLOSED_LOOP_SOURCES}
+  PUBLIC semex_runtime semex_planning semex_metrics semex_sim TBB::tbb
+  PRIVATE spdlog::spdlog)
+file(GLOB SEMEX_CLI_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/pipeline/app/*.cpp)
+list(REMOVE_ITEM SEMEX_CLI_SOURCES ${PROJECT_SOURCE_DIR}/pipeline/app/main.cpp)
+semex_add_library(cli SOURCES ${SEMEX_CLI_SOURCES}
+  PUBLIC semex_mission semex_faults CLI11::CLI11
+  PRIVATE semex_opencv_imgproc semex_opencv_imgcodecs spdlog::spdlog TBB::tbb)
 
 add_executable(semex pipeline/app/main.cpp)
 target_compile_options(semex PRIVATE ${SEMEX_WARNINGS})
-target_link_libraries(semex PRIVATE semex_pipeline)
+target_link_libraries(semex PRIVATE semex_cli)
 
 # The build tree mirrors the install layout's data directory (semex/core/data_directory.hpp):
 # share/semex/config and share/semex/models link to the source tree's folders, so a binary in

@@ -11,11 +11,8 @@ include(CMakePackageConfigHelpers)
 set(SEMEX_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/semex)
 set(SEMEX_INSTALL_DATADIR ${CMAKE_INSTALL_DATADIR}/semex)
 
-set_target_properties(semex_core PROPERTIES EXPORT_NAME core)
-set_target_properties(semex_profiling PROPERTIES EXPORT_NAME profiling)
-set_target_properties(semex_pipeline PROPERTIES EXPORT_NAME pipeline)
-
-install(TARGETS semex_core semex_profiling semex_pipeline EXPORT semexTargets
+get_property(SEMEX_LIBRARIES GLOBAL PROPERTY SEMEX_LIBRARIES)
+install(TARGETS ${SEMEX_LIBRARIES} EXPORT semexTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
         INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

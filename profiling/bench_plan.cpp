@@ -24,7 +24,7 @@
 #include <vector>
 
 #include "bench_support.hpp"
-#include "pipeline/app/app_config.hpp"
+#include "pipeline/app_config.hpp"
 #include "pipeline/exploration_mission.hpp"
 #include "semex/core/errors.hpp"
 #include "semex/planning/global_planner.hpp"

@@ -15,7 +15,7 @@
 #include <vector>
 
 #include "bench_support.hpp"
-#include "pipeline/app/app_config.hpp"
+#include "pipeline/app_config.hpp"
 #include "semex/sim/renderer.hpp"
 
 int main(int argc, char** argv) {

@@ -28,7 +28,7 @@
 #include <vector>
 
 #include "bench_support.hpp"
-#include "pipeline/app/app_config.hpp"
+#include "pipeline/app_config.hpp"
 #include "semex/core/errors.hpp"
 #include "semex/segmentation/confusion_matrix.hpp"
 #include "semex/segmentation/onnx_segmenter.hpp"

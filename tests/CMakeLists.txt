@@ -17,7 +17,7 @@ function(semex_add_test_area area)
     target_compile_options(semex_test_${name} PRIVATE -O0)
   endif()
   target_include_directories(semex_test_${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  target_link_libraries(semex_test_${name} PRIVATE semex_pipeline GTest::gtest GTest::gtest_main)
+  target_link_libraries(semex_test_${name} PRIVATE semex_cli GTest::gtest GTest::gtest_main)
   # The tests read the source tree's config/ and test data; nothing installed does.
   target_compile_definitions(semex_test_${name} PRIVATE
     SEMEX_CLI_PATH="$<TARGET_FILE:semex>" SEMEX_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -39,3 +39,9 @@ if(NOT SEMEX_SANITIZE)
                    ${PROJECT_SOURCE_DIR})
   set_tests_properties(install.consumer PROPERTIES LABELS install TIMEOUT 900)
 endif()
+
+# tools/check_layers: no layer includes one above it, and a copy of the tree with an upward
+# include fails the check (tests/layers/layer_check_test.sh, a few seconds).
+add_test(NAME layers.check
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/layers/layer_check_test.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(layers.check PROPERTIES LABELS layers)

@@ -12,7 +12,7 @@ endif()
 find_package(semex 0.1 REQUIRED)
 
 add_executable(map_sequence main.cpp)
-target_link_libraries(map_sequence PRIVATE semex::pipeline)
+target_link_libraries(map_sequence PRIVATE semex::mission)
 # The installed configuration, as the default of --config.
 target_compile_definitions(map_sequence PRIVATE
   SEMEX_EXAMPLE_CONFIG="${semex_DATA_DIR}/config/default.yaml")

@@ -15,7 +15,7 @@
 #include <string>
 #include <string_view>
 
-#include "pipeline/app/app_config.hpp"
+#include "pipeline/app_config.hpp"
 #include "pipeline/frame_source.hpp"
 #include "pipeline/staged_pipeline.hpp"
 #include "semex/io/tum_sequence_writer.hpp"

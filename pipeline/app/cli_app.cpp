@@ -5,7 +5,6 @@
 #include <CLI/CLI.hpp>
 #include <iostream>
 
-#include "pipeline/app/app_config.hpp"
 #include "pipeline/app/dataset_command.hpp"
 #include "pipeline/app/eval_seg_command.hpp"
 #include "pipeline/app/experiment_command.hpp"
@@ -17,6 +16,7 @@
 #include "pipeline/app/render_command.hpp"
 #include "pipeline/app/run_command.hpp"
 #include "pipeline/app/stress_command.hpp"
+#include "pipeline/app_config.hpp"
 #include "semex/core/errors.hpp"
 
 namespace semex::app {

@@ -4,13 +4,13 @@
 
 #include <chrono>
 
-#include "pipeline/app/app_config.hpp"
 #include "pipeline/app/global_options.hpp"
 #include "pipeline/app/stop_signal.hpp"
+#include "pipeline/app_config.hpp"
 #include "semex/core/config/config_reader.hpp"
 #include "semex/core/errors.hpp"
 #include "semex/io/image_file.hpp"
-#include "semex/io/segmentation_dataset.hpp"
+#include "semex/sim/segmentation_dataset.hpp"
 
 namespace semex::app {
 namespace {

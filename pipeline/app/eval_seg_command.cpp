@@ -10,15 +10,15 @@
 #include <optional>
 #include <sstream>
 
-#include "pipeline/app/app_config.hpp"
 #include "pipeline/app/dataset_command.hpp"
 #include "pipeline/app/global_options.hpp"
 #include "pipeline/app/json_number.hpp"
+#include "pipeline/app_config.hpp"
 #include "semex/core/atomic_file.hpp"
 #include "semex/io/image_file.hpp"
-#include "semex/io/segmentation_dataset.hpp"
 #include "semex/segmentation/calibration.hpp"
 #include "semex/segmentation/confusion_matrix.hpp"
+#include "semex/sim/segmentation_dataset.hpp"
 
 namespace semex::app {
 namespace {

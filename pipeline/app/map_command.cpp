@@ -19,7 +19,6 @@
 #include <utility>
 #include <vector>
 
-#include "pipeline/app/app_config.hpp"
 #include "pipeline/app/global_options.hpp"
 #include "pipeline/app/json_number.hpp"
 #include "pipeline/app/mission_watcher.hpp"
@@ -27,13 +26,14 @@
 #include "pipeline/app/scoring_segmenter.hpp"
 #include "pipeline/app/stop_signal.hpp"
 #include "pipeline/app/waypoint_flight.hpp"
+#include "pipeline/app_config.hpp"
 #include "pipeline/frame_source.hpp"
 #include "pipeline/staged_pipeline.hpp"
 #include "semex/core/atomic_file.hpp"
+#include "semex/core/class_colours.hpp"
 #include "semex/core/errors.hpp"
 #include "semex/core/number_text.hpp"
 #include "semex/io/tum_sequence_reader.hpp"
-#include "semex/mapping/class_colours.hpp"
 #include "semex/mapping/map_export.hpp"
 #include "semex/mapping/map_picture.hpp"
 #include "semex/metrics/fusion_versus_frames.hpp"

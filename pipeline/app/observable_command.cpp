@@ -5,9 +5,9 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 
-#include "pipeline/app/app_config.hpp"
 #include "pipeline/app/global_options.hpp"
 #include "pipeline/app/json_number.hpp"
+#include "pipeline/app_config.hpp"
 #include "semex/core/atomic_file.hpp"
 #include "semex/core/config/config_reader.hpp"
 #include "semex/metrics/observability_config.hpp"

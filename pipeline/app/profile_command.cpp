@@ -9,10 +9,10 @@
 #include <optional>
 #include <string>
 
-#include "pipeline/app/app_config.hpp"
 #include "pipeline/app/mission_watcher.hpp"
 #include "pipeline/app/output_set.hpp"
 #include "pipeline/app/stop_signal.hpp"
+#include "pipeline/app_config.hpp"
 #include "pipeline/closed_loop/threaded_mission.hpp"
 #include "profiling/recorder/machine_load.hpp"
 #include "profiling/recorder/stage_names.hpp"

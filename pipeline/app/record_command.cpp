@@ -4,10 +4,10 @@
 
 #include <memory>
 
-#include "pipeline/app/app_config.hpp"
 #include "pipeline/app/global_options.hpp"
 #include "pipeline/app/stop_signal.hpp"
 #include "pipeline/app/waypoint_flight.hpp"
+#include "pipeline/app_config.hpp"
 #include "semex/core/errors.hpp"
 #include "semex/io/tum_sequence_writer.hpp"
 #include "semex/sim/depth_noise.hpp"

@@ -6,9 +6,9 @@
 #include <memory>
 #include <optional>
 
-#include "pipeline/app/app_config.hpp"
 #include "pipeline/app/depth_visualization.hpp"
 #include "pipeline/app/global_options.hpp"
+#include "pipeline/app_config.hpp"
 #include "semex/io/depth_encoding.hpp"
 #include "semex/io/image_file.hpp"
 #include "semex/sim/domain_randomization.hpp"

@@ -7,11 +7,11 @@
 #include <cstdio>
 #include <memory>
 
-#include "pipeline/app/app_config.hpp"
 #include "pipeline/app/mission_watcher.hpp"
 #include "pipeline/app/output_set.hpp"
 #include "pipeline/app/run_report.hpp"
 #include "pipeline/app/stop_signal.hpp"
+#include "pipeline/app_config.hpp"
 #include "pipeline/closed_loop/threaded_mission.hpp"
 #include "pipeline/exploration_mission.hpp"
 #include "semex/core/atomic_file.hpp"

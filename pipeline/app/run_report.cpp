@@ -11,12 +11,12 @@
 #include "pipeline/app/output_set.hpp"
 #include "pipeline/app/stop_signal.hpp"
 #include "semex/core/atomic_file.hpp"
+#include "semex/core/class_colours.hpp"
 #include "semex/core/errors.hpp"
 #include "semex/core/number_text.hpp"
 #include "semex/io/image_file.hpp"
 #include "semex/io/line_plot.hpp"
 #include "semex/io/tum_index_file.hpp"
-#include "semex/mapping/class_colours.hpp"
 #include "semex/mapping/map_export.hpp"
 #include "semex/mapping/map_picture.hpp"
 

@@ -16,9 +16,9 @@
 #include <thread>
 #include <vector>
 
-#include "pipeline/app/app_config.hpp"
 #include "pipeline/app/output_set.hpp"
 #include "pipeline/app/stop_signal.hpp"
+#include "pipeline/app_config.hpp"
 #include "pipeline/closed_loop/threaded_mission.hpp"
 #include "pipeline/faults/bad_probs_segmenter.hpp"
 #include "pipeline/faults/fault_plan.hpp"

@@ -4,7 +4,7 @@
 
 #include <string>
 
-#include "pipeline/app/app_config.hpp"
+#include "pipeline/app_config.hpp"
 #include "semex/sim/vehicle.hpp"
 
 namespace semex::app {

@@ -15,8 +15,8 @@
 #include <mutex>
 #include <vector>
 
+#include "semex/core/waypoint.hpp"
 #include "semex/sim/vehicle.hpp"
-#include "semex/sim/waypoint.hpp"
 
 namespace semex::pipeline {
 

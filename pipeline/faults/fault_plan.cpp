@@ -5,8 +5,8 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "semex/core/seed_hash.hpp"
 #include "semex/core/text_trim.hpp"
-#include "semex/sim/depth_noise.hpp"
 
 namespace semex::pipeline {
 namespace {

@@ -6,8 +6,8 @@
 #include <vector>
 
 #include "semex/core/errors.hpp"
+#include "semex/core/seed_hash.hpp"
 #include "semex/segmentation/label_probabilities.hpp"
-#include "semex/sim/depth_noise.hpp"
 
 namespace semex {
 

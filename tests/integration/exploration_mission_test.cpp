@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-#include "pipeline/app/app_config.hpp"
+#include "pipeline/app_config.hpp"
 
 namespace semex {
 namespace {

@@ -9,7 +9,7 @@
 #include <fstream>
 #include <opencv2/core.hpp>
 
-#include "pipeline/app/app_config.hpp"
+#include "pipeline/app_config.hpp"
 #include "semex/io/depth_encoding.hpp"
 #include "semex/io/tum_sequence_reader.hpp"
 #include "semex/sim/depth_noise.hpp"

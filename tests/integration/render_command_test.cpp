@@ -9,7 +9,7 @@
 #include <filesystem>
 #include <opencv2/imgcodecs.hpp>
 
-#include "pipeline/app/app_config.hpp"
+#include "pipeline/app_config.hpp"
 
 namespace semex {
 namespace {

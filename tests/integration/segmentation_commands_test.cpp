@@ -15,7 +15,7 @@
 #include <string>
 #include <vector>
 
-#include "semex/io/segmentation_dataset.hpp"
+#include "semex/sim/segmentation_dataset.hpp"
 #include "support/cli_test.hpp"
 #include "support/file_text.hpp"
 #include "support/spawned_cli.hpp"

@@ -21,7 +21,7 @@
 #include <thread>
 #include <vector>
 
-#include "pipeline/app/app_config.hpp"
+#include "pipeline/app_config.hpp"
 #include "semex/io/tum_sequence_writer.hpp"
 #include "semex/sim/depth_noise.hpp"
 #include "semex/sim/renderer.hpp"

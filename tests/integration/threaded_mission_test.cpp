@@ -25,7 +25,7 @@
 #include <thread>
 #include <vector>
 
-#include "pipeline/app/app_config.hpp"
+#include "pipeline/app_config.hpp"
 #include "pipeline/closed_loop/planning_stage.hpp"
 #include "pipeline/exploration_mission.hpp"
 #include "semex/mapping/map_fuser.hpp"
@@ -423,8 +423,17 @@ TEST_F(PlanningStageEdgeTest, NoLostNoticeNoRebuild) {
   EXPECT_EQ(stage.grid_rebuilds(), 0u);
 }
 
+// Frames the fusion stage completed, for a planner stalled until some more are fused.
+struct FusedFrames {
+  std::mutex mutex;
+  std::condition_variable fused_cv;
+  std::uint64_t fused = 0;
+};
+
 // The whole mission with a lossy edge: under real-time pacing the planner plans while frames
 // keep arriving, so a one-slot edge drops notices whenever a plan takes longer than a frame.
+// The first plan is held until three more frames are fused (counted, not timed), so notices
+// are lost on any machine.
 void expect_lossy_mission_completes(QueuePolicy policy, std::uint64_t seed) {
   PipelineConfig pc;
   pc.pacing = CapturePacing::kRealTime;
@@ -432,6 +441,24 @@ void expect_lossy_mission_completes(QueuePolicy policy, std::uint64_t seed) {
   ThreadedMissionOptions options;
   options.iterations = 2;
   options.rate_hz = 100.0;
+  auto frames = std::make_shared<FusedFrames>();
+  options.hooks.after_stage[static_cast<int>(Stage::kFusion)] = [frames](std::uint64_t,
+                                                                         FrameOutcome outcome) {
+    if (outcome != FrameOutcome::kCompleted) return;
+    {
+      const std::lock_guard lock(frames->mutex);
+      ++frames->fused;
+    }
+    frames->fused_cv.notify_all();
+  };
+  options.before_plan = [frames](int iteration) {
+    if (iteration != 1) return;
+    std::unique_lock lock(frames->mutex);
+    const std::uint64_t from = frames->fused;
+    // The bound only keeps a broken run from hanging; the assertions below then fail.
+    frames->fused_cv.wait_for(lock, std::chrono::seconds(20),
+                              [&] { return frames->fused >= from + 3; });
+  };
   ThreadedMission mission(quick_mission(), pc, seed, options);
   const ThreadedMissionResult result = mission.run();
   EXPECT_EQ(result.termination, Termination::kIterations);
@@ -443,11 +470,8 @@ void expect_lossy_mission_completes(QueuePolicy policy, std::uint64_t seed) {
   const nlohmann::json q = mission.report(result)["planning"]["queue"];
   std::uint64_t lost = 0;
   for (const auto& [reason, n] : q["dropped"].items()) lost += n.get<std::uint64_t>();
-  if (lost > 0) {
-    EXPECT_GT(result.grid_rebuilds, 0u) << lost << " notices lost, no rebuild";
-  } else {
-    std::cout << "[ note     ] no notice was dropped this run (" << to_string(policy) << ")\n";
-  }
+  EXPECT_GT(lost, 0u) << to_string(policy);
+  EXPECT_GT(result.grid_rebuilds, 0u) << lost << " notices lost, no rebuild";
 }
 
 TEST(ThreadedMissionTest, DropNewestPlanningEdgeStillCompletes) {

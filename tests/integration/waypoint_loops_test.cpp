@@ -8,8 +8,8 @@
 #include <ostream>
 #include <string>
 
-#include "pipeline/app/app_config.hpp"
 #include "pipeline/app/waypoint_flight.hpp"
+#include "pipeline/app_config.hpp"
 
 namespace semex::app {
 namespace {

@@ -9,8 +9,8 @@
 #include <string>
 #include <vector>
 
+#include "semex/core/class_colours.hpp"
 #include "semex/io/line_plot.hpp"
-#include "semex/mapping/class_colours.hpp"
 
 namespace semex {
 

@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "semex/mapping/class_colours.hpp"
+#include "semex/core/class_colours.hpp"
 
 namespace semex {
 

@@ -9,7 +9,7 @@
 #include <filesystem>
 #include <memory>
 
-#include "semex/mapping/class_colours.hpp"
+#include "semex/core/class_colours.hpp"
 #include "semex/mapping/semantic_octree.hpp"
 
 namespace semex {

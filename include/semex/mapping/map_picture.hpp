@@ -10,7 +10,7 @@
 #include <opencv2/core.hpp>
 #include <optional>
 
-#include "semex/mapping/class_colours.hpp"
+#include "semex/core/class_colours.hpp"
 #include "semex/mapping/semantic_octree.hpp"
 
 namespace semex {

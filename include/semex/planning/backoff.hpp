@@ -5,7 +5,7 @@
 
 #include <vector>
 
-#include "semex/sim/waypoint.hpp"
+#include "semex/core/waypoint.hpp"
 
 namespace semex {
 

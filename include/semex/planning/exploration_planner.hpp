@@ -23,10 +23,10 @@
 #include <cstdint>
 #include <vector>
 
+#include "semex/core/waypoint.hpp"
 #include "semex/planning/exploration_grid.hpp"
 #include "semex/planning/global_planner.hpp"
 #include "semex/planning/nbv_planner.hpp"
-#include "semex/sim/waypoint.hpp"
 
 namespace semex {
 

@@ -25,10 +25,10 @@
 #include <map>
 #include <vector>
 
+#include "semex/core/waypoint.hpp"
 #include "semex/planning/exploration_grid.hpp"
 #include "semex/planning/flight_distance_field.hpp"
 #include "semex/planning/nbv_planner.hpp"
-#include "semex/sim/waypoint.hpp"
 
 namespace semex {
 

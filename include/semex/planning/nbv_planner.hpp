@@ -30,10 +30,10 @@
 #include <random>
 #include <vector>
 
+#include "semex/core/waypoint.hpp"
 #include "semex/planning/exploration_grid.hpp"
 #include "semex/planning/planner_config.hpp"
 #include "semex/planning/view_gain.hpp"
-#include "semex/sim/waypoint.hpp"
 
 namespace semex {
 

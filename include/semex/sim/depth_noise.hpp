@@ -5,14 +5,9 @@
 #include <cmath>
 #include <cstdint>
 
-namespace semex {
+#include "semex/core/seed_hash.hpp"
 
-[[nodiscard]] inline std::uint64_t splitmix64(std::uint64_t x) {
-  x += 0x9E3779B97F4A7C15ull;
-  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
-  x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
-  return x ^ (x >> 31);
-}
+namespace semex {
 
 // Standard normal sample for (seed, index), by Box-Muller: indices 2k and 2k+1 share one
 // pair of uniforms and take its cos and sin, two independent normals.
@@ -24,12 +19,6 @@ namespace semex {
   const double r = std::sqrt(-2.0 * std::log(u1));
   const double a = 2.0 * M_PI * u2;
   return (index & 1u) ? r * std::sin(a) : r * std::cos(a);
-}
-
-// The noise seed of frame `frame_id` of a recording made with `seed`: distinct per frame,
-// so noise is independent across frames, and reproducible from (seed, frame id).
-[[nodiscard]] inline std::uint64_t frame_noise_seed(std::uint64_t seed, std::uint64_t frame_id) {
-  return splitmix64(seed) ^ splitmix64(frame_id + 0x632BE59BD9B4E019ull);
 }
 
 [[nodiscard]] inline double axial_noise_sigma(double lambda_a, double range) {

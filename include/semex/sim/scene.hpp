@@ -8,11 +8,11 @@
 #include <string>
 #include <vector>
 
+#include "semex/core/waypoint.hpp"
 #include "semex/sim/bvh.hpp"
 #include "semex/sim/lighting.hpp"
 #include "semex/sim/material.hpp"
 #include "semex/sim/triangle_mesh.hpp"
-#include "semex/sim/waypoint.hpp"
 
 namespace semex {
 

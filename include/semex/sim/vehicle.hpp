@@ -9,7 +9,7 @@
 #include <cstddef>
 #include <vector>
 
-#include "semex/sim/waypoint.hpp"
+#include "semex/core/waypoint.hpp"
 
 namespace semex {
 

@@ -13,7 +13,7 @@
 #include <string_view>
 #include <vector>
 
-#include "semex/sim/waypoint.hpp"
+#include "semex/core/waypoint.hpp"
 
 namespace semex {
 

@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-#include "pipeline/app/app_config.hpp"
+#include "pipeline/app_config.hpp"
 #include "semex/core/camera_config.hpp"
 #include "semex/core/config/config_reader.hpp"
 #include "semex/core/errors.hpp"

@@ -6,7 +6,7 @@
 #include <cmath>
 #include <vector>
 
-#include "pipeline/app/app_config.hpp"
+#include "pipeline/app_config.hpp"
 #include "semex/projection/cloud_projector.hpp"
 #include "semex/segmentation/label_probabilities.hpp"
 #include "semex/sim/renderer.hpp"

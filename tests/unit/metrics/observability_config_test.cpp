@@ -8,7 +8,7 @@
 #include <cmath>
 #include <filesystem>
 
-#include "pipeline/app/app_config.hpp"
+#include "pipeline/app_config.hpp"
 #include "semex/mapping/sensor_model.hpp"
 #include "unit/core/config_test_support.hpp"
 

@@ -91,7 +91,12 @@ TEST(LatencyHistogramTest, PastTheCapKeepsAUniformSampleAndExactExtremes) {
   EXPECT_EQ(s.min_ns, 1);
   EXPECT_EQ(s.max_ns, 1000);
   EXPECT_DOUBLE_EQ(s.mean_ns, 500.5);
-  EXPECT_GE(s.p50_ns, 1.0);
+  // The kept four are spread over the stream: keeping the first four would give a median of
+  // 2.5, keeping the last four 998.5.
+  EXPECT_GT(s.p50_ns, 4.0);
+  EXPECT_LT(s.p50_ns, 997.0);
+  EXPECT_LE(s.p50_ns, s.p95_ns);
+  EXPECT_LE(s.p95_ns, s.p99_ns);
   EXPECT_LE(s.p99_ns, 1000.0);
   // Repeatable: the reservoir's generator has a fixed seed.
   LatencyHistogram again(4);

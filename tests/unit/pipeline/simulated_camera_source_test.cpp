@@ -16,7 +16,7 @@
 #include <thread>
 #include <vector>
 
-#include "pipeline/app/app_config.hpp"
+#include "pipeline/app_config.hpp"
 #include "pipeline/exploration_mission.hpp"
 #include "profiling/recorder/stage_recorder.hpp"
 #include "semex/core/errors.hpp"

@@ -7,7 +7,7 @@
 #include <iterator>
 #include <nlohmann/json.hpp>
 
-#include "pipeline/app/app_config.hpp"
+#include "pipeline/app_config.hpp"
 #include "semex/segmentation/confusion_matrix.hpp"
 #include "semex/segmentation/segmentation_config.hpp"
 #include "semex/sim/renderer.hpp"

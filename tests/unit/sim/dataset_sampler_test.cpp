@@ -5,7 +5,7 @@
 #include <cmath>
 #include <set>
 
-#include "pipeline/app/app_config.hpp"
+#include "pipeline/app_config.hpp"
 #include "semex/core/errors.hpp"
 
 namespace semex {

@@ -2,7 +2,7 @@
 
 #include <gtest/gtest.h>
 
-#include "pipeline/app/app_config.hpp"
+#include "pipeline/app_config.hpp"
 #include "test_scenes.hpp"
 
 namespace semex {

@@ -4,7 +4,7 @@
 
 #include <set>
 
-#include "pipeline/app/app_config.hpp"
+#include "pipeline/app_config.hpp"
 #include "semex/core/errors.hpp"
 #include "semex/sim/primitive_meshes.hpp"
 #include "support/box_scene.hpp"

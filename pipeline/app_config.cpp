@@ -1,4 +1,4 @@
-#include "pipeline/app/app_config.hpp"
+#include "pipeline/app_config.hpp"
 
 #include <cmath>
 

@@ -1,4 +1,4 @@
-#include "semex/io/segmentation_dataset.hpp"
+#include "semex/sim/segmentation_dataset.hpp"
 
 #include <gtest/gtest.h>
 
