@@ -5,6 +5,7 @@
 #include <chrono>
 
 #include "pipeline/app/global_options.hpp"
+#include "pipeline/app/output_set.hpp"
 #include "pipeline/app/stop_signal.hpp"
 #include "pipeline/app_config.hpp"
 #include "semex/core/config/config_reader.hpp"
@@ -43,6 +44,7 @@ void run_dataset(const GlobalOptions& global, const DatasetOptions& opt) {
   info.height = config.camera.height;
   for (const auto& c : config.classes.all()) info.class_names.push_back(c.name);
   const std::filesystem::path out(opt.out_dir);
+  create_output_directory(out);
   if (opt.png > 0) {
     std::error_code ec;
     std::filesystem::create_directories(out / "png", ec);

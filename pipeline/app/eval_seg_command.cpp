@@ -13,6 +13,7 @@
 #include "pipeline/app/dataset_command.hpp"
 #include "pipeline/app/global_options.hpp"
 #include "pipeline/app/json_number.hpp"
+#include "pipeline/app/output_set.hpp"
 #include "pipeline/app_config.hpp"
 #include "semex/core/atomic_file.hpp"
 #include "semex/io/image_file.hpp"
@@ -129,7 +130,7 @@ void run_eval(const GlobalOptions& global, const EvalOptions& opt) {
     source = dataset_scene_file(global.config_file, split, opt.scene_file).string();
   }
   const std::filesystem::path out(opt.out_dir);
-  std::filesystem::create_directories(out);
+  create_output_directory(out);
 
   ConfusionMatrix confusion(K);
   CalibrationStats calibration(K);

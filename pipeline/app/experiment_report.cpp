@@ -14,6 +14,7 @@
 #include <sstream>
 #include <system_error>
 
+#include "pipeline/app/output_set.hpp"
 #include "semex/core/atomic_file.hpp"
 #include "semex/core/errors.hpp"
 #include "semex/core/number_text.hpp"
@@ -821,9 +822,7 @@ void write_curve_plot(const fs::path& png, const ExperimentReport& report,
 }  // namespace
 
 void write_experiment_report(const fs::path& out, const ExperimentReport& report) {
-  std::error_code ec;
-  fs::create_directories(out, ec);
-  if (ec) throw IoError(out, "cannot create the report directory: " + ec.message());
+  create_output_directory(out);
   write_file_atomically(out / "runs.csv", runs_csv(report));
   write_file_atomically(out / "timing.csv", timing_csv(report));
   write_file_atomically(out / "gain.csv", gain_csv(report));

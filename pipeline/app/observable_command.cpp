@@ -7,6 +7,7 @@
 
 #include "pipeline/app/global_options.hpp"
 #include "pipeline/app/json_number.hpp"
+#include "pipeline/app/output_set.hpp"
 #include "pipeline/app_config.hpp"
 #include "semex/core/atomic_file.hpp"
 #include "semex/core/config/config_reader.hpp"
@@ -83,7 +84,7 @@ void run_observable(const GlobalOptions& global, const ObservableOptions& opt) {
                                 : std::nan(""))},
       {"classes", classes}};
   const std::filesystem::path out(opt.out_dir);
-  std::filesystem::create_directories(out);
+  create_output_directory(out);
   write_file_atomically(out / "observable.json", report.dump(2) + "\n");
   spdlog::info("scene '{}': {} of {} surface voxels observable ({}; {:.1f} s); wrote {}",
                scene.name, total_seen, total, load.from_cache ? "from the cache" : "computed",

@@ -59,11 +59,19 @@ bool older_than(const fs::path& file, std::chrono::minutes age) {
 
 }  // namespace
 
-void prepare_output_directory(const fs::path& dir) {
+void create_output_directory(const fs::path& dir) {
   std::error_code ec;
+  if (fs::exists(dir, ec) && !fs::is_directory(dir, ec)) {
+    throw IoError(dir, "the output path is not a directory");
+  }
   fs::create_directories(dir, ec);
   if (ec) throw IoError(dir, "cannot create the output directory: " + ec.message());
   if (!fs::is_directory(dir, ec)) throw IoError(dir, "the output path is not a directory");
+}
+
+void prepare_output_directory(const fs::path& dir) {
+  create_output_directory(dir);
+  std::error_code ec;
   try {
     write_file_atomically(dir / ".semex_write_check", "");
   } catch (const Error& e) {

@@ -11,10 +11,14 @@
 
 namespace semex::app {
 
-// Creates `dir` if missing and writes and removes a file in it, so a mission does not fly to
-// its end with nowhere to put its map. Also removes the temporaries that writers killed
-// mid-write (by a second signal) left there: `.<stem>.tmp<pid>-<tag><ext>` of a process that
-// no longer runs, untouched for 10 minutes. Throws IoError naming `dir`.
+// Creates `dir` and its parents if missing. Throws IoError naming `dir` when it cannot be made
+// a directory (a file has its name, say), never a bare filesystem error.
+void create_output_directory(const std::filesystem::path& dir);
+
+// Creates `dir` if missing (create_output_directory) and writes and removes a file in it, so a
+// mission does not fly to its end with nowhere to put its map. Also removes the temporaries that
+// writers killed mid-write (by a second signal) left there: `.<stem>.tmp<pid>-<tag><ext>` of a
+// process that no longer runs, untouched for 10 minutes. Throws IoError naming `dir`.
 void prepare_output_directory(const std::filesystem::path& dir);
 
 class OutputSet {

@@ -5,6 +5,7 @@
 #include <memory>
 
 #include "pipeline/app/global_options.hpp"
+#include "pipeline/app/output_set.hpp"
 #include "pipeline/app/stop_signal.hpp"
 #include "pipeline/app/waypoint_flight.hpp"
 #include "pipeline/app_config.hpp"
@@ -33,6 +34,7 @@ void run_record(const GlobalOptions& global, const RecordOptions& opt) {
   TumWriteOptions write_options;
   write_options.overwrite = opt.overwrite;
   write_options.write_labels = !opt.no_labels;
+  create_output_directory(opt.out_dir);
   TumSequenceWriter writer(opt.out_dir, renderer.camera(), write_options);
   const StopSignal stop;
   std::uint64_t id = 0;

@@ -8,6 +8,7 @@
 
 #include "pipeline/app/depth_visualization.hpp"
 #include "pipeline/app/global_options.hpp"
+#include "pipeline/app/output_set.hpp"
 #include "pipeline/app_config.hpp"
 #include "semex/io/depth_encoding.hpp"
 #include "semex/io/image_file.hpp"
@@ -44,7 +45,7 @@ void run_render(const GlobalOptions& global, const RenderOptions& opt) {
   const RenderedImages images = renderer.render_body(T_W_B, opt.seed);
 
   const std::filesystem::path out(opt.out_dir);
-  std::filesystem::create_directories(out);
+  create_output_directory(out);
   write_png_atomically(out / "rgb.png", images.bgr);
   write_png_atomically(out / "depth.png", colourise_depth(images.depth, config.camera.min_range,
                                                           config.camera.max_range));

@@ -238,7 +238,7 @@ void write_summary(const MissionOutcome& mission, const std::vector<IterationRec
 
 void write_run_outputs(const MissionOutcome& mission, const std::vector<IterationRecord>& records,
                        const RunInfo& info, const fs::path& out) {
-  fs::create_directories(out);
+  create_output_directory(out);
   const ClassColours colours = class_colours(mission.config.classes);
   // summary.json says a run is complete (`semex experiment` resumes by it): a stale one
   // must not outlive a rewrite that fails.

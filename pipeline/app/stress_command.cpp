@@ -342,7 +342,7 @@ void run_stress(const GlobalOptions& global, const StressOptions& opt) {
   queues.push_back(mission_result.planning_queue);
 
   const fs::path out(opt.out_dir);
-  fs::create_directories(out);
+  create_output_directory(out);
   const fs::path map_file = out / "map.ot";
   std::size_t nodes = 0;
   std::vector<pipeline::Invariant> invariants = monitor->invariants();

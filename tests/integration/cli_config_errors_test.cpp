@@ -196,3 +196,25 @@ TEST_F(CliConfigErrorsTest, RenderWithTheDefaultConfigUsesItsCameraSize) {
 }
 
 }  // namespace
+
+// An --out that names a file is a failure (status 1) whose message names that path, for the
+// commands that create their output directory themselves and for those that prepare it.
+TEST(CliOutputDirectory, AnOutThatIsAFileIsNamedInAClearError) {
+  const semex::test::TempDir temp;
+  const std::filesystem::path file = temp.path() / "a_file";
+  std::ofstream(file) << "not a directory\n";
+  const std::filesystem::path waypoints = temp.path() / "waypoints.txt";
+  std::ofstream(waypoints) << "30 4 3 90\n31 4 3 90\n";
+  const std::string small =
+      "--set camera.width=64 --set camera.height=36 --set segmentation.backend=oracle ";
+  const std::string out = " --out " + quoted(file.string());
+  for (const std::string& command :
+       {std::string("render"), std::string("dataset --count 1"),
+        "record --waypoints " + quoted(waypoints.string()), std::string("eval-seg --count 1"),
+        std::string("run --iterations 1")}) {
+    const RunResult r = run_semex(small + command + out);
+    EXPECT_EQ(r.exit_status, 1) << command << "\n" << r.output;
+    EXPECT_TRUE(contains(r.output, file.string())) << command << "\n" << r.output;
+    EXPECT_FALSE(contains(r.output, "unexpected error")) << command << "\n" << r.output;
+  }
+}

@@ -333,13 +333,16 @@ TEST_F(MapCommand, FusesWithTheNetworkAndScoresItsPixelsAgainstTheLabels) {
   std::ifstream in(out / "map_report.json");
   const nlohmann::json report = nlohmann::json::parse(in);
   EXPECT_EQ(report["segmentation"]["backend"], "onnx");
-  EXPECT_GT(report["segmentation"]["pixel_accuracy"].get<double>(), 0.5);
+  // Along the hull's south side the network labels 99.8 % of the pixels right and every
+  // scored voxel (about 400) ends up with its true class; 0.9 leaves room for another
+  // machine's floating point, not for a network or a fusion that is wrong.
+  EXPECT_GT(report["segmentation"]["pixel_accuracy"].get<double>(), 0.9);
   EXPECT_LE(report["segmentation"]["pixel_accuracy"].get<double>(), 1.0);
   EXPECT_GT(report["fused"].get<int>(), 10);
   const auto& f = report["fusion_versus_frames"];
-  EXPECT_GT(f["voxels"].get<std::uint64_t>(), 0u);
+  EXPECT_GT(f["voxels"].get<std::uint64_t>(), 100u);
   for (const char* key : {"single_frame_accuracy", "majority_vote_accuracy", "fused_accuracy"}) {
-    EXPECT_GE(f[key].get<double>(), 0.0) << key;
+    EXPECT_GT(f[key].get<double>(), 0.9) << key;
     EXPECT_LE(f[key].get<double>(), 1.0) << key;
   }
   // --confidence belongs to the oracle.

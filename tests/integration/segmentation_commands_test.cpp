@@ -176,8 +176,11 @@ TEST_F(SegmentationCommands, EvalSegRunsTheNetworkOnRenderedFramesOfAnotherSize)
       << log();
   const auto j = nlohmann::json::parse(test::read_text(out / "seg_eval.json"));
   EXPECT_EQ(j["backend"], "onnx");
-  EXPECT_GE(j["overall_acc"].get<double>(), 0.0);
+  // The network on two 64x36 test-dock frames scores 0.85 overall (mIoU 0.70); a broken
+  // resize of the input or of the probability planes scores far less.
+  EXPECT_GT(j["overall_acc"].get<double>(), 0.7);
   EXPECT_LE(j["overall_acc"].get<double>(), 1.0);
+  EXPECT_GT(j["miou"].get<double>(), 0.5);
   EXPECT_EQ(j["rejected"].get<int>(), 0);
 }
 

@@ -474,6 +474,27 @@ void expect_lossy_mission_completes(QueuePolicy policy, std::uint64_t seed) {
   EXPECT_GT(result.grid_rebuilds, 0u) << lost << " notices lost, no rebuild";
 }
 
+// The wall-clock limit: the camera stops when it passes, the stages drain what they hold,
+// and the mission ends kTimeLimit with every captured frame fused, long before its
+// iteration cap.
+TEST(ThreadedMissionTest, TimeLimitEndsTheMissionAndDrainsThePipeline) {
+  PipelineConfig pc;
+  pc.pacing = CapturePacing::kRealTime;
+  ThreadedMissionOptions options;
+  options.iterations = 300;
+  options.duration_s = 1.0;
+  options.rate_hz = 30.0;
+  ThreadedMission mission(quick_mission(), pc, 3, options);
+  const ThreadedMissionResult result = mission.run();
+  EXPECT_EQ(result.termination, Termination::kTimeLimit);
+  EXPECT_GE(result.wall_s, 1.0);
+  expect_balanced(result);
+  EXPECT_GT(result.pipeline.counts.captured, 0u);
+  EXPECT_EQ(result.pipeline.counts.completed, result.pipeline.counts.captured);
+  EXPECT_EQ(result.pipeline.counts.in_flight_at_stop, 0u);
+  EXPECT_LT(mission.records().size(), 300u);
+}
+
 TEST(ThreadedMissionTest, DropNewestPlanningEdgeStillCompletes) {
   expect_lossy_mission_completes(QueuePolicy::kDropNewest, 6);
 }

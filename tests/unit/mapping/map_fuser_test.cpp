@@ -365,6 +365,21 @@ TEST(MapFuser, ApplyRefusesATreeOfAnotherResolutionOrClassCount) {
   EXPECT_THROW(fuser.apply(other_k), std::invalid_argument);
 }
 
+// A rejected prepare() discards what an accepted one before it prepared: apply() then writes
+// nothing, and no updates are reported for the planner's mirror.
+TEST(MapFuser, ApplyAfterARejectedPrepareWritesNothing) {
+  MapFuser fuser(config_for(FusionMode::kGeometric), 3);
+  auto tree = make_semantic_octree(fuser.config(), 3);
+  ASSERT_TRUE(fuser.prepare(cloud_of({0.1f, 0.2f, 0.2f}, {{2.1f, 0.2f, 0.2f}})).ok());
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  const FusionResult rejected = fuser.prepare(cloud_of({nan, 0.2f, 0.2f}, {{2.1f, 0.2f, 0.2f}}));
+  ASSERT_EQ(rejected.reason, FusionReject::kBadOrigin);
+  EXPECT_NO_THROW((void)fuser.apply(*tree));
+  EXPECT_EQ(tree->size(), 0u);
+  EXPECT_TRUE(fuser.last_applied_updates().empty());
+  EXPECT_TRUE(fuser.last_applied_class_rows().empty());
+}
+
 TEST(MapFuser, EmptyCloudChangesNothing) {
   MapFuser fuser(config_for(FusionMode::kSemantic), 3);
   auto tree = make_semantic_octree(fuser.config(), 3);
