@@ -351,6 +351,36 @@ TEST_F(MapCommand, FusesWithTheNetworkAndScoresItsPixelsAgainstTheLabels) {
       2);
 }
 
+// `semex profile --sequence`: the open loop on a recording, paced by its stamps, reported in
+// the closed loop's profile.json schema: every stage and the capture -> map latency of every
+// frame, no planning stage.
+TEST_F(MapCommand, ProfileOfARecordedSequenceReportsStageAndEndToEndLatencies) {
+  const fs::path seq = record_sequence();
+  const fs::path out = dir_ / "profile";
+  ASSERT_EQ(run("--set segmentation.backend=oracle profile --sequence " + seq.string() +
+                " --rate 4 --out " + out.string()),
+            0)
+      << log();
+  for (const char* name : {"profile.json", "profile.md", "trace.json", "map.ot"}) {
+    EXPECT_TRUE(fs::exists(out / name)) << name;
+  }
+  std::ifstream in(out / "profile.json");
+  const nlohmann::json p = nlohmann::json::parse(in);
+  const std::uint64_t frames = p["sequence"]["frames"].get<std::uint64_t>();
+  EXPECT_GT(frames, 10u);
+  EXPECT_EQ(p["frames"]["captured"].get<std::uint64_t>(), frames);
+  EXPECT_EQ(p["frames"]["completed"].get<std::uint64_t>(), frames);
+  EXPECT_TRUE(p["frames"]["accounting_holds"].get<bool>());
+  EXPECT_DOUBLE_EQ(p["sequence"]["replay_rate"].get<double>(), 4.0);
+  for (const char* stage : {"capture", "segmentation", "projection", "fusion"}) {
+    EXPECT_EQ(p["stages"][stage]["count"].get<std::uint64_t>(), frames) << stage;
+  }
+  EXPECT_EQ(p["stages"]["planning"]["count"].get<std::uint64_t>(), 0u);
+  EXPECT_EQ(p["end_to_end"]["capture_to_map"]["count"].get<std::uint64_t>(), frames);
+  EXPECT_GT(p["end_to_end"]["capture_to_map"]["p99_ms"].get<double>(), 0.0);
+  EXPECT_EQ(p["pipeline"]["pacing"], "recorded_stamps");
+}
+
 TEST_F(MapCommand, NeedsExactlyOneSource) {
   EXPECT_EQ(run("map --out " + (dir_ / "m").string()), 2) << log();
   EXPECT_NE(log().find("exactly one of --sequence"), std::string::npos) << log();
