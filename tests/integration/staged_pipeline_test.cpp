@@ -372,6 +372,44 @@ class FailingSegmenter final : public Segmenter {
   std::unique_ptr<Segmenter> inner_;
 };
 
+// A stage that outlives stop_timeout after a stop: the run reports stop_timed_out, still
+// joins every thread (they use the pipeline) and accounts for every frame; the stalled frame
+// is not fused after the stop.
+TEST_F(StagedPipelineTest, AStageOverrunningTheStopTimeoutIsReportedAndStillJoined) {
+  PipelineConfig config = all_edges(1);
+  config.stop_timeout_ms = 50;
+
+  std::latch release_fusion(1);
+  std::latch capture_blocked(1);
+  PipelineHooks hooks;
+  hooks.before_stage[static_cast<int>(Stage::kFusion)] = [&](const Frame& f) {
+    if (f.id == 0) release_fusion.wait();
+  };
+  StagedPipeline pipeline(config, components(), hooks);
+  GeneratorSource source = frames(kFrames, {}, [&](std::size_t i) {
+    if (i == 6) capture_blocked.count_down();
+  });
+  std::optional<PipelineResult> result;
+  std::thread runner([&] { result = pipeline.run(source); });
+  capture_blocked.wait();
+
+  pipeline.request_stop();
+  // Held six times stop_timeout past the stop: an overrun on any machine.
+  std::this_thread::sleep_for(6 * config.stop_timeout());
+  release_fusion.count_down();
+  runner.join();
+
+  ASSERT_TRUE(result.has_value());
+  const PipelineResult& r = *result;
+  EXPECT_TRUE(r.stopped);
+  EXPECT_TRUE(r.stop_timed_out);
+  EXPECT_GE(r.stop_latency, config.stop_timeout());
+  expect_balanced(r);
+  EXPECT_EQ(r.counts.completed, 0u);
+  EXPECT_EQ(r.counts.in_flight_at_stop, r.counts.captured);
+  pipeline.map().read([](const SemanticOcTree& t) { EXPECT_EQ(t.size(), 0u); });
+}
+
 TEST_F(StagedPipelineTest, AStageThatThrowsStopsTheRunAndTheErrorComesUp) {
   for (const bool threaded : {true, false}) {
     MappingComponents c = components();
