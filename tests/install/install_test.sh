@@ -19,7 +19,12 @@ mv "$work/staging" "$work/prefix"
 prefix="$work/prefix"
 
 step "no source or build path in the installed files"
-if grep -rlF -e "$source_dir" -e "$build_dir" "$prefix"; then
+# (A path as short as /src could match bytes of any binary: such a path is not looked for.)
+patterns=()
+for d in "$source_dir" "$build_dir"; do
+  if [ "${#d}" -ge 8 ]; then patterns+=(-e "$d"); else echo "install_test: $d too short to look for"; fi
+done
+if [ "${#patterns[@]}" -gt 0 ] && grep -rlF "${patterns[@]}" "$prefix"; then
   echo "install_test: the files above name the source or build tree" >&2
   exit 1
 fi
