@@ -17,9 +17,10 @@ function(semex_add_test_area area)
     target_compile_options(semex_test_${name} PRIVATE -O0)
   endif()
   target_include_directories(semex_test_${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  target_link_libraries(semex_test_${name} PRIVATE semex_pipeline GTest::gtest GTest::gtest_main)
+  target_link_libraries(semex_test_${name} PRIVATE semex_cli GTest::gtest GTest::gtest_main)
+  # The tests read the source tree's config/ and test data; nothing installed does.
   target_compile_definitions(semex_test_${name} PRIVATE
-    SEMEX_CLI_PATH="$<TARGET_FILE:semex>")
+    SEMEX_CLI_PATH="$<TARGET_FILE:semex>" SEMEX_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   add_dependencies(semex_test_${name} semex)
   gtest_discover_tests(semex_test_${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${name})
 endfunction()
@@ -28,3 +29,19 @@ foreach(area unit/core unit/sim unit/io unit/segmentation unit/projection unit/m
              unit/planning unit/pipeline unit/app integration stress)
   semex_add_test_area(${area})
 endforeach()
+
+# The installed package and a consumer built against it (tests/install/install_test.sh, about
+# a minute: most of it compiles the example). Not in the sanitizer builds: their libraries
+# need the sanitizer runtime in every program that links them.
+if(NOT SEMEX_SANITIZE)
+  add_test(NAME install.consumer
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/install_test.sh ${PROJECT_BINARY_DIR}
+                   ${PROJECT_SOURCE_DIR})
+  set_tests_properties(install.consumer PROPERTIES LABELS install TIMEOUT 900)
+endif()
+
+# tools/check_layers: no layer includes one above it, and a copy of the tree with an upward
+# include fails the check (tests/layers/layer_check_test.sh, a few seconds).
+add_test(NAME layers.check
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/layers/layer_check_test.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(layers.check PROPERTIES LABELS layers)

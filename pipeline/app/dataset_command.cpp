@@ -4,13 +4,14 @@
 
 #include <chrono>
 
-#include "pipeline/app/app_config.hpp"
 #include "pipeline/app/global_options.hpp"
+#include "pipeline/app/output_set.hpp"
 #include "pipeline/app/stop_signal.hpp"
+#include "pipeline/app_config.hpp"
 #include "semex/core/config/config_reader.hpp"
 #include "semex/core/errors.hpp"
 #include "semex/io/image_file.hpp"
-#include "semex/io/segmentation_dataset.hpp"
+#include "semex/sim/segmentation_dataset.hpp"
 
 namespace semex::app {
 namespace {
@@ -43,6 +44,7 @@ void run_dataset(const GlobalOptions& global, const DatasetOptions& opt) {
   info.height = config.camera.height;
   for (const auto& c : config.classes.all()) info.class_names.push_back(c.name);
   const std::filesystem::path out(opt.out_dir);
+  create_output_directory(out);
   if (opt.png > 0) {
     std::error_code ec;
     std::filesystem::create_directories(out / "png", ec);

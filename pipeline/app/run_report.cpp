@@ -11,12 +11,12 @@
 #include "pipeline/app/output_set.hpp"
 #include "pipeline/app/stop_signal.hpp"
 #include "semex/core/atomic_file.hpp"
+#include "semex/core/class_colours.hpp"
 #include "semex/core/errors.hpp"
 #include "semex/core/number_text.hpp"
 #include "semex/io/image_file.hpp"
 #include "semex/io/line_plot.hpp"
 #include "semex/io/tum_index_file.hpp"
-#include "semex/mapping/class_colours.hpp"
 #include "semex/mapping/map_export.hpp"
 #include "semex/mapping/map_picture.hpp"
 
@@ -238,7 +238,7 @@ void write_summary(const MissionOutcome& mission, const std::vector<IterationRec
 
 void write_run_outputs(const MissionOutcome& mission, const std::vector<IterationRecord>& records,
                        const RunInfo& info, const fs::path& out) {
-  fs::create_directories(out);
+  create_output_directory(out);
   const ClassColours colours = class_colours(mission.config.classes);
   // summary.json says a run is complete (`semex experiment` resumes by it): a stale one
   // must not outlive a rewrite that fails.

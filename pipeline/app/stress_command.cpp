@@ -16,9 +16,9 @@
 #include <thread>
 #include <vector>
 
-#include "pipeline/app/app_config.hpp"
 #include "pipeline/app/output_set.hpp"
 #include "pipeline/app/stop_signal.hpp"
+#include "pipeline/app_config.hpp"
 #include "pipeline/closed_loop/threaded_mission.hpp"
 #include "pipeline/faults/bad_probs_segmenter.hpp"
 #include "pipeline/faults/fault_plan.hpp"
@@ -31,6 +31,7 @@
 #include "semex/core/atomic_file.hpp"
 #include "semex/core/config/config_document.hpp"
 #include "semex/core/config/config_reader.hpp"
+#include "semex/core/data_directory.hpp"
 #include "semex/core/errors.hpp"
 
 namespace semex::app {
@@ -73,11 +74,11 @@ class FaultyCamera final : public pipeline::FrameSource {
   pipeline::FaultySource faulty_;
 };
 
-// A file beside the root config if it is there, else the source tree's.
+// A file beside the root config if it is there, else the data directory's.
 fs::path beside_config(const std::string& config_file, const fs::path& relative) {
   const fs::path local = fs::path(config_file).parent_path() / relative;
   if (fs::exists(local)) return local;
-  return fs::path(SEMEX_SOURCE_DIR) / "config" / relative;
+  return data_file(fs::path("config") / relative);
 }
 
 // `--set stress.*` belongs to config/stress.yaml, every other one to the root config.
@@ -341,7 +342,7 @@ void run_stress(const GlobalOptions& global, const StressOptions& opt) {
   queues.push_back(mission_result.planning_queue);
 
   const fs::path out(opt.out_dir);
-  fs::create_directories(out);
+  create_output_directory(out);
   const fs::path map_file = out / "map.ot";
   std::size_t nodes = 0;
   std::vector<pipeline::Invariant> invariants = monitor->invariants();

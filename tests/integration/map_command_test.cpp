@@ -333,19 +333,52 @@ TEST_F(MapCommand, FusesWithTheNetworkAndScoresItsPixelsAgainstTheLabels) {
   std::ifstream in(out / "map_report.json");
   const nlohmann::json report = nlohmann::json::parse(in);
   EXPECT_EQ(report["segmentation"]["backend"], "onnx");
-  EXPECT_GT(report["segmentation"]["pixel_accuracy"].get<double>(), 0.5);
+  // Along the hull's south side the network labels 99.8 % of the pixels right and every
+  // scored voxel (about 400) ends up with its true class; 0.9 leaves room for another
+  // machine's floating point, not for a network or a fusion that is wrong.
+  EXPECT_GT(report["segmentation"]["pixel_accuracy"].get<double>(), 0.9);
   EXPECT_LE(report["segmentation"]["pixel_accuracy"].get<double>(), 1.0);
   EXPECT_GT(report["fused"].get<int>(), 10);
   const auto& f = report["fusion_versus_frames"];
-  EXPECT_GT(f["voxels"].get<std::uint64_t>(), 0u);
+  EXPECT_GT(f["voxels"].get<std::uint64_t>(), 100u);
   for (const char* key : {"single_frame_accuracy", "majority_vote_accuracy", "fused_accuracy"}) {
-    EXPECT_GE(f[key].get<double>(), 0.0) << key;
+    EXPECT_GT(f[key].get<double>(), 0.9) << key;
     EXPECT_LE(f[key].get<double>(), 1.0) << key;
   }
   // --confidence belongs to the oracle.
   EXPECT_EQ(
       run("map --confidence 0.9 --waypoints " + waypoints().string() + " --out " + out.string()),
       2);
+}
+
+// `semex profile --sequence`: the open loop on a recording, paced by its stamps, reported in
+// the closed loop's profile.json schema: every stage and the capture -> map latency of every
+// frame, no planning stage.
+TEST_F(MapCommand, ProfileOfARecordedSequenceReportsStageAndEndToEndLatencies) {
+  const fs::path seq = record_sequence();
+  const fs::path out = dir_ / "profile";
+  ASSERT_EQ(run("--set segmentation.backend=oracle profile --sequence " + seq.string() +
+                " --rate 4 --out " + out.string()),
+            0)
+      << log();
+  for (const char* name : {"profile.json", "profile.md", "trace.json", "map.ot"}) {
+    EXPECT_TRUE(fs::exists(out / name)) << name;
+  }
+  std::ifstream in(out / "profile.json");
+  const nlohmann::json p = nlohmann::json::parse(in);
+  const std::uint64_t frames = p["sequence"]["frames"].get<std::uint64_t>();
+  EXPECT_GT(frames, 10u);
+  EXPECT_EQ(p["frames"]["captured"].get<std::uint64_t>(), frames);
+  EXPECT_EQ(p["frames"]["completed"].get<std::uint64_t>(), frames);
+  EXPECT_TRUE(p["frames"]["accounting_holds"].get<bool>());
+  EXPECT_DOUBLE_EQ(p["sequence"]["replay_rate"].get<double>(), 4.0);
+  for (const char* stage : {"capture", "segmentation", "projection", "fusion"}) {
+    EXPECT_EQ(p["stages"][stage]["count"].get<std::uint64_t>(), frames) << stage;
+  }
+  EXPECT_EQ(p["stages"]["planning"]["count"].get<std::uint64_t>(), 0u);
+  EXPECT_EQ(p["end_to_end"]["capture_to_map"]["count"].get<std::uint64_t>(), frames);
+  EXPECT_GT(p["end_to_end"]["capture_to_map"]["p99_ms"].get<double>(), 0.0);
+  EXPECT_EQ(p["pipeline"]["pacing"], "recorded_stamps");
 }
 
 TEST_F(MapCommand, NeedsExactlyOneSource) {
