@@ -58,9 +58,9 @@ include(GNUInstallDirs)
 
 # One library per area, each linking what its own sources use (PUBLIC when its headers need
 # it too). The link graph is the layering tools/check_layers enforces on the includes, lowest
-# first: core; io, sim, segmentation, projection; mapping; metrics; planning; profiling;
-# runtime (the stage threads, queues and frame sources: no simulator); faults; mission (the
-# sequential and the threaded exploration missions, AppConfig); cli. Sources are globbed per
+# first: core; io, sim, segmentation, projection; mapping; metrics, planning; profiling;
+# runtime (the stage threads, queues, frame sources and the onboard closed loop: no
+# simulator); faults; mission (the simulated missions, sequential and threaded, AppConfig); cli. Sources are globbed per
 # area, so a new file in an area needs no CMake edit; CONFIGURE_DEPENDS re-globs on each build.
 # In the build tree every target is also known as semex::<area>, as find_package(semex) names it.
 function(semex_add_library area)
@@ -105,12 +105,12 @@ semex_add_library(projection SOURCES ${SEMEX_projection_SOURCES}
 # imported target are SYSTEM, so our warnings stay about our code only.
 semex_add_library(mapping SOURCES ${SEMEX_mapping_SOURCES}
   PUBLIC semex_projection octomap octomath
-  PRIVATE semex_io TBB::tbb)
+  PRIVATE semex_io nlohmann_json::nlohmann_json TBB::tbb)
 semex_add_library(metrics SOURCES ${SEMEX_metrics_SOURCES}
   PUBLIC semex_mapping semex_sim nlohmann_json::nlohmann_json)
 semex_add_library(planning SOURCES ${SEMEX_planning_SOURCES}
   PUBLIC semex_mapping
-  PRIVATE semex_metrics TBB::tbb)
+  PRIVATE TBB::tbb)
 
 # Latency recorder, histograms, Chrome traces, the profile report (DESIGN §6): the runtime
 # records through it, so it is built with or without the benchmarks.
@@ -124,23 +124,23 @@ semex_add_library(profiling
   PUBLIC semex_core nlohmann_json::nlohmann_json
   PRIVATE semex_io)
 
-# pipeline/: the runtime is every file at its top but the missions'; closed_loop/ and those
-# files make the mission; faults/ and stress/ the fault injection; app/ the CLI.
+# pipeline/: the runtime (the onboard closed loop included) is every file at its top but the
+# simulated missions'; simulation/ and those files make the mission; faults/ and stress/ the fault injection; app/ the CLI.
 set(SEMEX_MISSION_TOP_SOURCES ${PROJECT_SOURCE_DIR}/pipeline/exploration_mission.cpp
     ${PROJECT_SOURCE_DIR}/pipeline/mission_ground_truth.cpp ${PROJECT_SOURCE_DIR}/pipeline/app_config.cpp)
 file(GLOB SEMEX_RUNTIME_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/pipeline/*.cpp)
 list(REMOVE_ITEM SEMEX_RUNTIME_SOURCES ${SEMEX_MISSION_TOP_SOURCES})
 semex_add_library(runtime SOURCES ${SEMEX_RUNTIME_SOURCES}
-  PUBLIC semex_io semex_segmentation semex_mapping semex_profiling nlohmann_json::nlohmann_json
-         Threads::Threads
-  PRIVATE semex_opencv_imgproc spdlog::spdlog TBB::tbb)
+  PUBLIC semex_io semex_segmentation semex_mapping semex_planning semex_profiling
+         nlohmann_json::nlohmann_json TBB::tbb Threads::Threads
+  PRIVATE semex_opencv_imgproc spdlog::spdlog)
 file(GLOB SEMEX_FAULTS_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/pipeline/faults/*.cpp
      ${PROJECT_SOURCE_DIR}/pipeline/stress/*.cpp)
 semex_add_library(faults SOURCES ${SEMEX_FAULTS_SOURCES}
   PUBLIC semex_runtime
   PRIVATE semex_opencv_imgproc spdlog::spdlog)
-semex_area_sources(SEMEX_CLOSED_LOOP_SOURCES pipeline/closed_loop)
-semex_add_library(mission SOURCES ${SEMEX_MISSION_TOP_SOURCES} ${SEMEX_CLOSED_LOOP_SOURCES}
+semex_area_sources(SEMEX_SIMULATION_SOURCES pipeline/simulation)
+semex_add_library(mission SOURCES ${SEMEX_MISSION_TOP_SOURCES} ${SEMEX_SIMULATION_SOURCES}
   PUBLIC semex_runtime semex_planning semex_metrics semex_sim TBB::tbb
   PRIVATE spdlog::spdlog)
 file(GLOB SEMEX_CLI_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/pipeline/app/*.cpp)

@@ -12,24 +12,6 @@
 
 namespace semex {
 
-const char* to_string(Termination t) {
-  switch (t) {
-    case Termination::kRunning:
-      return "running";
-    case Termination::kComplete:
-      return "complete";
-    case Termination::kStuck:
-      return "stuck";
-    case Termination::kIterations:
-      return "iterations";
-    case Termination::kStopped:
-      return "stopped";
-    case Termination::kTimeLimit:
-      return "time_limit";
-  }
-  return "running";
-}
-
 namespace {
 
 using Clock = std::chrono::steady_clock;
@@ -38,78 +20,16 @@ double ms_since(Clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
 }
 
-void log_global_plan(int iteration, const PlanStep& step) {
-  if (!step.global_planned) return;
-  const GlobalPlan& g = step.global;
-  // A comparison step plans globally beside a local plan; only a flown global plan is news.
-  if (step.local.status == PlanStatus::kPlanned && step.kind != StepKind::kGlobal) return;
-  if (g.found) {
-    spdlog::info(
-        "iteration {}: {}; global re-positioning to ({:.1f}, {:.1f}, {:.1f}), view gain {:.0f}, "
-        "{:.1f} m away ({} clusters, {} viewpoints scored, {:.1f} ms)",
-        iteration,
-        step.local.status == PlanStatus::kPlanned ? "the global goal beats the local tree"
-                                                  : "the local tree found nothing",
-        g.goal.position.x(), g.goal.position.y(), g.goal.position.z(), g.view_gain, g.path_length,
-        g.clusters, g.evaluated, static_cast<double>(g.total_ns) / 1e6);
-  } else {
-    spdlog::info("iteration {}: no reachable viewpoint of {} frontier clusters gains enough",
-                 iteration, g.clusters);
-  }
-}
-
-void log_complete(int iteration, double gain_threshold) {
-  spdlog::info(
-      "iteration {}: no reachable view gains more than {} unknown voxels: exploration complete",
-      iteration, gain_threshold);
-}
-
 }  // namespace
 
-ExplorationGrid make_exploration_grid(const MissionConfig& c) {
-  const Aabb& ws = c.scene.workspace;
-  return ExplorationGrid(ws.min.cast<double>(), ws.max.cast<double>(), c.mapping.resolution,
-                         c.mapping.occupied_threshold,
-                         VoxelGainModel(c.planner.gain, c.planner.class_weights),
-                         c.planner.surface_radius);
-}
-
-ViewFrustum make_view_frustum(const MissionConfig& c) {
-  return ViewFrustum::of_camera(c.camera.intrinsics(), c.camera.T_B_C(), c.planner.gain_range);
-}
-
-Waypoint mission_start_pose(const PlannerConfig& p) {
-  return {p.start_position, p.start_yaw_deg * std::numbers::pi / 180.0};
-}
-
-std::vector<Waypoint> turn_on_spot(const Waypoint& from, double degrees) {
-  std::vector<Waypoint> path;
-  const int steps = static_cast<int>(std::ceil(degrees / 90.0 - 1e-9));
-  for (int i = 1; i <= steps; ++i) {
-    const double yaw = from.yaw + degrees * std::numbers::pi / 180.0 * i / steps;
-    path.push_back({from.position, std::remainder(yaw, 2.0 * std::numbers::pi)});
-  }
-  return path;
-}
-
-void record_step(const PlanStep& step, double gain_threshold, IterationRecord& r) {
-  r.planning_ms = static_cast<double>(step.total_ns) / 1e6;
-  r.nodes = step.local.nodes;
-  r.best_gain = step.local.best_gain;
-  log_global_plan(r.iteration, step);
-  switch (step.kind) {
-    case StepKind::kLocal:
-    case StepKind::kGlobal:
-      r.action = to_string(step.kind);
-      r.view_gain = step.view_gain;
-      break;
-    case StepKind::kComplete:
-      r.action = to_string(step.kind);
-      log_complete(r.iteration, gain_threshold);
-      break;
-    case StepKind::kStuck:
-      break;  // the loop decides: back off or end
-  }
+ClosedLoopConfig closed_loop_config(const MissionConfig& c) {
+  ClosedLoopConfig out;
+  out.camera = c.camera;
+  out.mapping = c.mapping;
+  out.planner = c.planner;
+  out.workspace = c.scene.workspace;
+  out.body_half_extents = c.vehicle.body_half_extents;
+  return out;
 }
 
 void measure_map(const SemanticOcTree& tree, const MissionConfig& config,
@@ -135,9 +55,9 @@ ExplorationMission::ExplorationMission(MissionConfig config, std::uint64_t seed)
       projector_(config_.projection, renderer_.camera(), config_.classes.size()),
       fuser_(config_.mapping, config_.classes.size()),
       tree_(make_semantic_octree(config_.mapping, config_.classes.size())),
-      grid_(make_exploration_grid(config_)),
-      planner_(config_.planner, make_view_frustum(config_), config_.vehicle.body_half_extents,
-               seed),
+      grid_(make_exploration_grid(config_.scene.workspace, config_.mapping, config_.planner)),
+      planner_(config_.planner, make_view_frustum(config_.camera, config_.planner),
+               config_.vehicle.body_half_extents, seed),
       vehicle_(config_.vehicle, mission_start_pose(config_.planner)),
       ground_truth_(load_mission_ground_truth(config_)) {}
 

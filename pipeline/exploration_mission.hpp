@@ -18,6 +18,8 @@
 #include <string>
 #include <vector>
 
+#include "pipeline/closed_loop_config.hpp"
+#include "pipeline/iteration_record.hpp"
 #include "semex/core/camera_config.hpp"
 #include "semex/core/class_set.hpp"
 #include "semex/mapping/map_fuser.hpp"
@@ -50,44 +52,8 @@ struct MissionConfig {
   ObservabilityConfig observability;  // metrics.observable
 };
 
-// Shared by the sequential mission and the threaded closed loop (closed_loop/).
-[[nodiscard]] ExplorationGrid make_exploration_grid(const MissionConfig& config);
-[[nodiscard]] ViewFrustum make_view_frustum(const MissionConfig& config);
-[[nodiscard]] Waypoint mission_start_pose(const PlannerConfig& planner);
-// Turns of at most 90 degrees each, adding up to `degrees`, at `from`'s position.
-[[nodiscard]] std::vector<Waypoint> turn_on_spot(const Waypoint& from, double degrees);
-
-// kTimeLimit: a threaded run's wall-clock duration (semex profile --duration) ran out.
-enum class Termination { kRunning, kComplete, kStuck, kIterations, kStopped, kTimeLimit };
-
-[[nodiscard]] const char* to_string(Termination t);
-
-// One row of metrics.csv.
-struct IterationRecord {
-  int iteration = 0;        // 0: the initial turn
-  std::string action;       // "turn", "planned", "global", "backoff", "complete", "stuck"
-  double sim_time_s = 0.0;  // vehicle time at the end of the iteration
-  double path_length_m = 0.0;
-  double occupancy_entropy = 0.0;  // nats, over the workspace
-  double semantic_entropy = 0.0;
-  double view_gain = 0.0;  // of the pose flown to (unknown-voxel units)
-  double best_gain = 0.0;  // G of the best branch
-  std::size_t nodes = 0;   // RRT nodes
-  std::uint64_t occupied_total = 0;
-  std::vector<std::uint64_t> occupied_per_class;
-  double coverage_total = 0.0;  // ground-truth surface coverage
-  std::vector<double> coverage_per_class;
-  // Coverage of the observable ground truth (the voxels some allowed pose sees); NaN for a
-  // class with no observable voxel.
-  double coverage_observable_total = 0.0;
-  std::vector<double> coverage_observable_per_class;
-  double planning_ms = 0.0;
-  double mapping_ms = 0.0;  // segmentation + projection + fusion + grid, all frames
-  double render_ms = 0.0;   // the simulated camera (not part of mapping)
-  std::size_t frames = 0;   // frames fused in this iteration
-
-  [[nodiscard]] double entropy_total() const { return occupancy_entropy + semantic_entropy; }
-};
+// The closed loop's share of the configuration.
+[[nodiscard]] ClosedLoopConfig closed_loop_config(const MissionConfig& config);
 
 // The ground truth a mission measures coverage against: every surface voxel, and those some
 // allowed pose sees.
@@ -99,10 +65,6 @@ struct MissionGroundTruth {
 // The surface voxels of the scene and the observable ones (from the cache in
 // config.observability's directory when it holds them, else computed and cached).
 [[nodiscard]] MissionGroundTruth load_mission_ground_truth(const MissionConfig& config);
-
-// What both loops record of a step: its planning time, tree size and best gain, and for a
-// step flown or the end its action and view gain; logs a global plan and the end.
-void record_step(const PlanStep& step, double gain_threshold, IterationRecord& record);
 
 // Fills the map metrics of `record` (entropies, occupied counts, raw and observable
 // coverage) from `tree`.

@@ -13,7 +13,7 @@
 #include <thread>
 
 #include "pipeline/app/stop_signal.hpp"
-#include "pipeline/closed_loop/threaded_mission.hpp"
+#include "pipeline/simulation/threaded_mission.hpp"
 
 namespace semex::app {
 

@@ -12,8 +12,8 @@
 #include "pipeline/app/run_report.hpp"
 #include "pipeline/app/stop_signal.hpp"
 #include "pipeline/app_config.hpp"
-#include "pipeline/closed_loop/threaded_mission.hpp"
 #include "pipeline/exploration_mission.hpp"
+#include "pipeline/simulation/threaded_mission.hpp"
 #include "semex/core/atomic_file.hpp"
 
 namespace semex::app {

@@ -7,7 +7,7 @@
 #include <sstream>
 
 #include "semex/core/errors.hpp"
-#include "semex/metrics/voxel_box.hpp"
+#include "semex/mapping/voxel_box.hpp"
 #include "surface_metrics_detail.hpp"
 
 namespace semex {

@@ -5,9 +5,9 @@
 #include <stdexcept>
 #include <string>
 
+#include "semex/mapping/map_statistics.hpp"
 #include "semex/mapping/sensor_model.hpp"
 #include "semex/mapping/voxel_key.hpp"
-#include "semex/metrics/map_statistics.hpp"
 
 namespace semex {
 

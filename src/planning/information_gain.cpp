@@ -5,7 +5,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "semex/metrics/map_statistics.hpp"
+#include "semex/mapping/map_statistics.hpp"
 
 namespace semex {
 

@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # The installed package as a user gets it: `cmake --install` into a temporary prefix, which is
 # then moved (nothing may point at where it was installed, nor at the source or build tree);
-# the example consumer (examples/map_sequence, its own CMake project) is built against the
-# moved prefix with find_package(semex) and run, and the installed `semex render` and
+# the example consumers (examples/map_sequence and examples/closed_loop, each its own CMake
+# project) are built against the moved prefix with find_package(semex) and run, and the installed `semex render` and
 # `semex run` run from a directory without a config/, finding their config and model beside
 # the binary. Also checks that no source or build path is in any installed file.
 #   install_test.sh BUILD_DIR SOURCE_DIR
@@ -34,19 +34,27 @@ for f in bin/semex lib/cmake/semex/semexConfig.cmake lib/cmake/semex/semexConfig
   [ -e "$prefix/$f" ] || { echo "install_test: $f not installed" >&2; exit 1; }
 done
 
-step "build examples/map_sequence against the prefix"
-cp -r "$source_dir/examples/map_sequence" "$work/example"
-cmake -S "$work/example" -B "$work/example-build" -DCMAKE_PREFIX_PATH="$prefix" > "$work/example.log"
-cmake --build "$work/example-build" -j2 >> "$work/example.log" || { cat "$work/example.log"; exit 1; }
+for example in map_sequence closed_loop; do
+  step "build examples/$example against the prefix"
+  cp -r "$source_dir/examples/$example" "$work/$example"
+  cmake -S "$work/$example" -B "$work/$example-build" -DCMAKE_PREFIX_PATH="$prefix" \
+    > "$work/$example.log"
+  cmake --build "$work/$example-build" -j2 >> "$work/$example.log" || { cat "$work/$example.log"; exit 1; }
+done
 
 # Nothing of the source tree is reachable from here: no config/ in the working directory.
 mkdir "$work/elsewhere"
 cd "$work/elsewhere"
 
 step "run the example"
-"$work/example-build/map_sequence" --frames 8 --out out | tee "$work/example_run.log"
+"$work/map_sequence-build/map_sequence" --frames 8 --out out | tee "$work/example_run.log"
 grep -q "captured 8 fused 8" "$work/example_run.log"
 [ -s out/map.ot ]
+
+step "run the closed-loop example (its own vehicle and camera)"
+"$work/closed_loop-build/closed_loop" --iterations 3 --out loop | tee "$work/loop_run.log"
+grep -qE "^termination (iterations|complete) iterations 3 " "$work/loop_run.log"
+[ -s loop/map.ot ]
 
 step "installed semex render"
 "$prefix/bin/semex" render --out render > "$work/render.log" 2>&1 || { cat "$work/render.log"; exit 1; }

@@ -5,7 +5,7 @@
 // promptly with the frames in flight counted; a lossy fusion_to_planning edge costs grid
 // rebuilds, not the mission. Synchronisation by hooks, latches and condition variables only.
 
-#include "pipeline/closed_loop/threaded_mission.hpp"
+#include "pipeline/simulation/threaded_mission.hpp"
 
 #include <gtest/gtest.h>
 
@@ -26,8 +26,8 @@
 #include <vector>
 
 #include "pipeline/app_config.hpp"
-#include "pipeline/closed_loop/planning_stage.hpp"
 #include "pipeline/exploration_mission.hpp"
+#include "pipeline/planning_stage.hpp"
 #include "semex/mapping/map_fuser.hpp"
 
 namespace semex::pipeline {
@@ -354,6 +354,7 @@ class PlanningStageEdgeTest : public ::testing::Test {
  protected:
   PlanningStageEdgeTest()
       : config_(small_mission()),
+        loop_config_(closed_loop_config(config_)),
         map_(make_semantic_octree(config_.mapping, config_.classes.size())),
         recorder_(budgets()),
         trace_(profiling::steady_now_ns()),
@@ -375,6 +376,7 @@ class PlanningStageEdgeTest : public ::testing::Test {
   }
 
   MissionConfig config_;
+  ClosedLoopConfig loop_config_;
   PipelineConfig pipeline_;
   SharedMap map_;
   FrameAccounting accounting_;
@@ -388,7 +390,7 @@ TEST_F(PlanningStageEdgeTest, DroppedNoticesMakeTheGridRebuild) {
   pipeline_.edges[static_cast<int>(Edge::kFusionToPlanning)] = {1, QueuePolicy::kDropNewest};
   PlanningStageOptions options;
   options.iterations = 1;
-  PlanningStage stage(config_, pipeline_, flight_, map_, accounting_, recorder_, trace_, 1,
+  PlanningStage stage(loop_config_, pipeline_, flight_, map_, accounting_, recorder_, trace_, 1,
                       options);
   for (int i = 0; i < 3; ++i) (void)stage.updates().push(std::make_unique<MapUpdate>());
   ASSERT_EQ(stage.updates().stats().dropped_full, 2u);
@@ -402,7 +404,7 @@ TEST_F(PlanningStageEdgeTest, SupersededNoticesMakeTheGridRebuild) {
   pipeline_.edges[static_cast<int>(Edge::kFusionToPlanning)] = {4, QueuePolicy::kLatest};
   PlanningStageOptions options;
   options.iterations = 1;
-  PlanningStage stage(config_, pipeline_, flight_, map_, accounting_, recorder_, trace_, 1,
+  PlanningStage stage(loop_config_, pipeline_, flight_, map_, accounting_, recorder_, trace_, 1,
                       options);
   for (int i = 0; i < 3; ++i) (void)stage.updates().push(std::make_unique<MapUpdate>());
   run_one_plan(stage);
@@ -415,7 +417,7 @@ TEST_F(PlanningStageEdgeTest, NoLostNoticeNoRebuild) {
   pipeline_.pacing = CapturePacing::kFast;
   PlanningStageOptions options;
   options.iterations = 1;
-  PlanningStage stage(config_, pipeline_, flight_, map_, accounting_, recorder_, trace_, 1,
+  PlanningStage stage(loop_config_, pipeline_, flight_, map_, accounting_, recorder_, trace_, 1,
                       options);
   for (int i = 0; i < 3; ++i) (void)stage.updates().push(std::make_unique<MapUpdate>());
   run_one_plan(stage);

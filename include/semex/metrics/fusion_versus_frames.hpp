@@ -14,8 +14,8 @@
 #include <unordered_map>
 #include <vector>
 
+#include "semex/mapping/map_statistics.hpp"
 #include "semex/mapping/semantic_octree.hpp"
-#include "semex/metrics/map_statistics.hpp"
 #include "semex/sim/ground_truth.hpp"
 
 namespace semex {

@@ -6,8 +6,8 @@
 #include <nlohmann/json_fwd.hpp>
 #include <optional>
 
+#include "semex/mapping/map_statistics.hpp"
 #include "semex/mapping/semantic_octree.hpp"
-#include "semex/metrics/map_statistics.hpp"
 #include "semex/metrics/surface_coverage.hpp"
 #include "semex/sim/bvh.hpp"
 #include "semex/sim/ground_truth.hpp"

@@ -8,8 +8,8 @@
 #include <nlohmann/json_fwd.hpp>
 #include <vector>
 
+#include "semex/mapping/map_statistics.hpp"
 #include "semex/mapping/semantic_octree.hpp"
-#include "semex/metrics/map_statistics.hpp"
 #include "semex/sim/ground_truth.hpp"
 
 namespace semex {

@@ -32,7 +32,7 @@
 
 namespace semex {
 
-// (The binary entropy H_o is semex::occupancy_entropy of semex/metrics/map_statistics.hpp.)
+// (The binary entropy H_o is semex::occupancy_entropy of semex/mapping/map_statistics.hpp.)
 
 // sum_k w_k (-P_k ln P_k).
 [[nodiscard]] double weighted_semantic_entropy(std::span<const float> probabilities,

@@ -11,25 +11,9 @@
 #include <optional>
 #include <vector>
 
+#include "semex/core/aabb.hpp"
+
 namespace semex {
-
-struct Aabb {
-  Eigen::Vector3f min = Eigen::Vector3f::Constant(std::numeric_limits<float>::max());
-  Eigen::Vector3f max = Eigen::Vector3f::Constant(-std::numeric_limits<float>::max());
-
-  void extend(const Eigen::Vector3f& p) {
-    min = min.cwiseMin(p);
-    max = max.cwiseMax(p);
-  }
-  void extend(const Aabb& b) {
-    min = min.cwiseMin(b.min);
-    max = max.cwiseMax(b.max);
-  }
-  [[nodiscard]] bool contains(const Eigen::Vector3f& p) const {
-    return (p.array() >= min.array()).all() && (p.array() <= max.array()).all();
-  }
-  [[nodiscard]] bool valid() const { return (min.array() <= max.array()).all(); }
-};
 
 struct TriangleHit {
   float t = 0.0f;     // distance along the (unit) direction

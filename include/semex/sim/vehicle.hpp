@@ -36,12 +36,6 @@ struct VehicleConfig {
   [[nodiscard]] static VehicleConfig from_config(const ConfigReader& root);
 };
 
-// One pose sample of a flight, at a camera frame's stamp (seconds of vehicle time).
-struct StampedPose {
-  double stamp = 0.0;
-  Eigen::Isometry3d T_W_B = Eigen::Isometry3d::Identity();
-};
-
 // A waypoint of the path reached during Vehicle::fly(): the index in `poses` of the first
 // pose at it, and the distance flown (Vehicle::path_length) at that pose.
 struct WaypointReached {

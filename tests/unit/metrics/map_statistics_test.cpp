@@ -1,7 +1,7 @@
 // MapStatistics: entropies and voxel counts in the workspace, checked against values worked
 // out by hand on tiny maps (unknown voxels count ln 2 and ln K each).
 
-#include "semex/metrics/map_statistics.hpp"
+#include "semex/mapping/map_statistics.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,7 +1,7 @@
 // VoxelBox: which finest voxels of a workspace count, found arithmetically and identical to
 // the ground truth's centre-inside predicate.
 
-#include "semex/metrics/voxel_box.hpp"
+#include "semex/mapping/voxel_box.hpp"
 
 #include <gtest/gtest.h>
 

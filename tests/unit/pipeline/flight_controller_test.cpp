@@ -4,7 +4,7 @@
 // No sleeps: a waiter signals a latch before it waits, and a generous timeout only a lost
 // notification would run into.
 
-#include "pipeline/closed_loop/flight_controller.hpp"
+#include "pipeline/simulation/flight_controller.hpp"
 
 #include <gtest/gtest.h>
 
@@ -78,7 +78,7 @@ TEST(FlightControllerTest, FlightTimeMatchesTheVehicleOnALongLeg) {
   const VehicleConfig c;
   const double rate = 100.0;
   FlightController flight(c, at(0, 0), rate);
-  flight.extend({at(10, 0)}, true);
+  flight.extend({at(10, 0)});
   int steps = 0;
   while (!flight.path_end().hovering && steps < 5000) {
     (void)flight.step();
@@ -106,7 +106,7 @@ TEST(FlightControllerTest, PathEndHoversAtRestAndReportsTheRemainingPath) {
   EXPECT_DOUBLE_EQ(end.pose.yaw, 0.5);
   EXPECT_EQ(end.sim_time_s, 0.0);
 
-  flight.extend({at(11, 2, 3, 0.5)}, true);
+  flight.extend({at(11, 2, 3, 0.5)});
   end = flight.path_end();
   EXPECT_FALSE(end.hovering);
   EXPECT_EQ(end.pose.position, Eigen::Vector3d(11, 2, 3));
@@ -125,13 +125,13 @@ TEST(FlightControllerTest, ExtendAppendsAfterTheRemainingPath) {
   FlightController flight(VehicleConfig{}, at(0, 0), 20.0);
   const Waypoint a = at(2, 0);
   const Waypoint b = at(2, 2);
-  flight.extend({a}, true);
+  flight.extend({a});
   for (int i = 0; i < 10; ++i) (void)flight.step();  // half a second: on the way to a
   const Eigen::Vector3d mid = flight.trajectory().back().T_W_B.translation();
   ASSERT_GT(mid.x(), 0.0);
   ASSERT_LT(mid.x(), 2.0);
 
-  flight.extend({b}, true);
+  flight.extend({b});
   const PathEnd end = flight.path_end();
   EXPECT_FALSE(end.hovering);
   EXPECT_EQ(end.pose.position, b.position);
@@ -155,19 +155,13 @@ TEST(FlightControllerTest, ExtendAppendsAfterTheRemainingPath) {
   EXPECT_TRUE(reached_a);
   ASSERT_TRUE(flight.path_end().hovering);
   EXPECT_NEAR((flight.trajectory().back().T_W_B.translation() - b.position).norm(), 0.0, 1e-9);
-  // The flown path holds every waypoint given with record_flown, in order.
-  const std::vector<Waypoint> flown = flight.flown();
-  ASSERT_EQ(flown.size(), 3u);
-  EXPECT_EQ(flown[0].position, Eigen::Vector3d(0, 0, 1));
-  EXPECT_EQ(flown[1].position, a.position);
-  EXPECT_EQ(flown[2].position, b.position);
 }
 
 TEST(FlightControllerTest, ExtendWhileHoveringFliesFromWhereTheVehicleIs) {
   FlightController flight(VehicleConfig{}, at(0, 0), 20.0);
-  flight.extend({at(1, 0)}, true);
+  flight.extend({at(1, 0)});
   while (!flight.path_end().hovering) (void)flight.step();
-  flight.extend({at(1, 1)}, false);
+  flight.extend({at(1, 1)});
   const PathEnd end = flight.path_end();
   EXPECT_FALSE(end.hovering);
   EXPECT_EQ(end.pose.position, Eigen::Vector3d(1, 1, 1));
@@ -176,23 +170,21 @@ TEST(FlightControllerTest, ExtendWhileHoveringFliesFromWhereTheVehicleIs) {
     const Eigen::Vector3d p = flight.step().T_W_B.translation();
     EXPECT_NEAR(p.x(), 1.0, 1e-9);
   }
-  EXPECT_EQ(flight.flown().size(), 2u);  // record_flown false: (1, 1) not added
   EXPECT_NEAR(flight.path_length(), 2.0, 1e-9);
 }
 
 TEST(FlightControllerTest, ExtendWithABadWaypointThrowsAndChangesNothing) {
   FlightController flight(VehicleConfig{}, at(0, 0), 10.0);
-  flight.extend({at(3, 0)}, true);
+  flight.extend({at(3, 0)});
   Waypoint bad = at(5, 0);
   bad.position.y() = std::numeric_limits<double>::quiet_NaN();
-  EXPECT_THROW(flight.extend({at(4, 0), bad}, true), Error);
+  EXPECT_THROW(flight.extend({at(4, 0), bad}), Error);
   EXPECT_EQ(flight.path_end().pose.position, Eigen::Vector3d(3, 0, 1));
-  EXPECT_EQ(flight.flown().size(), 2u);
 }
 
 TEST(FlightControllerTest, WaitForPathReturnsAtOnceWithAPath) {
   FlightController flight(VehicleConfig{}, at(0, 0), 10.0);
-  flight.extend({at(1, 0)}, true);
+  flight.extend({at(1, 0)});
   const auto t0 = Clock::now();
   EXPECT_TRUE(flight.wait_for_path(kLongWait));
   EXPECT_LT(test::seconds_since(t0), 1.0);
@@ -205,7 +197,7 @@ TEST(FlightControllerTest, WaitForPathTimesOutWithoutAPath) {
 
 TEST(FlightControllerTest, WaitForPathIsFalseAfterEndEvenWithAPath) {
   FlightController flight(VehicleConfig{}, at(0, 0), 10.0);
-  flight.extend({at(1, 0)}, true);
+  flight.extend({at(1, 0)});
   EXPECT_FALSE(flight.ended());
   flight.end();
   EXPECT_TRUE(flight.ended());
@@ -226,7 +218,7 @@ TEST(FlightControllerTest, WaitForPathIsWokenByExtendFromAnotherThread) {
     waited_s = test::seconds_since(t0);
   });
   waiting.wait();
-  flight.extend({at(1, 0)}, true);
+  flight.extend({at(1, 0)});
   waiter.join();
   EXPECT_TRUE(result);
   EXPECT_LT(waited_s, 5.0);  // woken, not timed out
@@ -274,7 +266,7 @@ TEST(FlightControllerTest, WakeReleasesAWaiterOnceWithoutAPath) {
 TEST(FlightControllerTest, TrajectoryRecordsEveryPoseAtTheFrameStamps) {
   const double rate = 10.0;
   FlightController flight(VehicleConfig{}, at(0, 0), rate);
-  flight.extend({at(5, 0)}, true);
+  flight.extend({at(5, 0)});
   const StampedPose first = flight.current();
   EXPECT_EQ(first.stamp, 0.0);
   EXPECT_EQ(first.T_W_B.translation(), Eigen::Vector3d(0, 0, 1));

@@ -4,7 +4,7 @@
 // release time of a frame is its capture started_ns, taken after the pacing wait. Sleeps
 // appear only to make the consumer late, never to synchronise threads.
 
-#include "pipeline/closed_loop/simulated_camera_source.hpp"
+#include "pipeline/simulation/simulated_camera_source.hpp"
 
 #include <gtest/gtest.h>
 
@@ -58,7 +58,7 @@ TEST_F(SimulatedCameraSourceTest, RejectsABadRate) {
 TEST_F(SimulatedCameraSourceTest, FastPacingRendersTheFlightAtTheFrameRate) {
   const double rate = 10.0;
   FlightController flight(config_.vehicle, start_, rate);
-  flight.extend(turn_on_spot(start_, 90.0), true);  // 2 s at 45 deg/s
+  flight.extend(turn_on_spot(start_, 90.0));  // 2 s at 45 deg/s
   SimulatedCameraSource source(renderer_, flight, CapturePacing::kFast, rate, 7);
   EXPECT_EQ(source.camera().width, 128);
 
@@ -97,7 +97,7 @@ TEST_F(SimulatedCameraSourceTest, FastPacingRendersTheFlightAtTheFrameRate) {
 
 TEST_F(SimulatedCameraSourceTest, FastPacingWaitsForThePlannersNextPath) {
   FlightController flight(config_.vehicle, start_, 10.0);
-  flight.extend(turn_on_spot(start_, 45.0), true);
+  flight.extend(turn_on_spot(start_, 45.0));
   SimulatedCameraSource source(renderer_, flight, CapturePacing::kFast, 10.0, 7);
   while (!flight.path_end().hovering) ASSERT_NE(source.next(), nullptr);
   const std::size_t rendered = flight.trajectory_size();
@@ -114,7 +114,7 @@ TEST_F(SimulatedCameraSourceTest, FastPacingWaitsForThePlannersNextPath) {
   });
   waiting.wait();
   const Waypoint here = flight.path_end().pose;
-  flight.extend({{here.position + Eigen::Vector3d(1.0, 0.0, 0.0), here.yaw}}, true);
+  flight.extend({{here.position + Eigen::Vector3d(1.0, 0.0, 0.0), here.yaw}});
   capture.join();
   ASSERT_NE(next, nullptr);
   EXPECT_LT(waited_s, 5.0);
@@ -124,7 +124,7 @@ TEST_F(SimulatedCameraSourceTest, FastPacingWaitsForThePlannersNextPath) {
 
 TEST_F(SimulatedCameraSourceTest, NextReturnsNullptrAfterEnd) {
   FlightController flight(config_.vehicle, start_, 10.0);
-  flight.extend(turn_on_spot(start_, 90.0), true);
+  flight.extend(turn_on_spot(start_, 90.0));
   SimulatedCameraSource source(renderer_, flight, CapturePacing::kFast, 10.0, 7);
   ASSERT_NE(source.next(), nullptr);
   ASSERT_NE(source.next(), nullptr);
@@ -173,7 +173,7 @@ TEST_F(SimulatedCameraSourceTest, RequestStopWakesAWaitingNext) {
   EXPECT_FALSE(got_frame);
   EXPECT_LT(waited_s, 5.0);
   // Stopped for good, even with a path now.
-  flight.extend(turn_on_spot(start_, 90.0), true);
+  flight.extend(turn_on_spot(start_, 90.0));
   EXPECT_EQ(source.next(), nullptr);
 }
 

@@ -7,8 +7,8 @@
 #include <random>
 
 #include "planning_maps.hpp"
+#include "semex/mapping/map_statistics.hpp"
 #include "semex/mapping/sensor_model.hpp"
-#include "semex/metrics/map_statistics.hpp"
 
 namespace semex {
 namespace {

@@ -284,7 +284,9 @@ TEST(NbvPlannerTest, BestNextTurnsOnlyThePoseFlownNextToTheUnknown) {
   ASSERT_EQ(q.tree.size(), r.tree.size());
   for (std::size_t i = 0; i < q.tree.size(); ++i) {
     EXPECT_EQ(q.tree[i].position, r.tree[i].position) << i;
-    if (q.tree[i].position != r.next.position) EXPECT_EQ(q.tree[i].yaw, r.tree[i].yaw) << i;
+    if (q.tree[i].position != r.next.position) {
+      EXPECT_EQ(q.tree[i].yaw, r.tree[i].yaw) << i;
+    }
   }
 }
 

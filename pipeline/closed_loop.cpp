@@ -1,8 +1,9 @@
-#include "pipeline/closed_loop/threaded_mission.hpp"
+#include "pipeline/closed_loop.hpp"
 
 #include <spdlog/spdlog.h>
 
 #include <chrono>
+#include <cmath>
 #include <thread>
 #include <utility>
 
@@ -21,66 +22,40 @@ double service_ms(const Frame& frame, Stage stage) {
   return static_cast<double>(s.finished_ns - s.started_ns) * 1e-6;
 }
 
-MappingComponents mapping_components(const MissionConfig& c, const PinholeCamera& camera,
-                                     std::uint64_t seed) {
-  MappingChainConfig chain;
-  chain.classes = c.classes;
-  chain.segmentation = c.segmentation;
-  chain.projection = c.projection;
-  chain.mapping = c.mapping;
-  chain.seed = seed;
-  return MappingComponents::make(chain, camera);
-}
-
-double checked_rate(const ThreadedMissionOptions& o, const MissionConfig& c) {
-  const double rate = o.rate_hz > 0.0 ? o.rate_hz : c.camera.rate_hz;
-  check_field(std::isfinite(rate) && rate > 0.0 && rate <= 1000.0, "rate_hz",
-              "must be in (0, 1000] frames per second");
+const ClosedLoopOptions& checked(const ClosedLoopOptions& o) {
   check_field(std::isfinite(o.duration_s) && o.duration_s >= 0.0, "duration_s",
               "must be >= 0 seconds (0 = no limit)");
   check_field(o.iterations >= 0, "iterations", "must be >= 0");
-  return rate;
+  return o;
 }
 
 }  // namespace
 
-ThreadedMission::ThreadedMission(MissionConfig config, PipelineConfig pipeline, std::uint64_t seed,
-                                 ThreadedMissionOptions options)
-    : config_(std::move(config)),
-      options_(std::move(options)),
-      rate_hz_(checked_rate(options_, config_)),
-      renderer_(config_.scene, config_.camera, config_.sky_class) {
+ClosedLoop::ClosedLoop(ClosedLoopConfig config, PipelineConfig pipeline,
+                       MappingComponents components, FrameSource& source, VehicleLink& vehicle,
+                       std::uint64_t seed, ClosedLoopOptions options)
+    : config_(std::move(config)), options_(checked(options)), source_(source), vehicle_(vehicle) {
   pipeline.validate();
-  flight_ = std::make_unique<FlightController>(config_.vehicle, mission_start_pose(config_.planner),
-                                               rate_hz_);
-  MappingComponents components = mapping_components(config_, renderer_.camera(), seed);
-  if (options_.wrap_segmenter) {
-    components.segmenter = options_.wrap_segmenter(std::move(components.segmenter));
-  }
   pipeline_ = std::make_unique<StagedPipeline>(pipeline, std::move(components), options_.hooks);
   PlanningStageOptions planning;
   planning.iterations = options_.iterations;
   planning.measure_each = options_.measure_each;
   planning.before_plan = options_.before_plan;
+  planning.measure = options_.measure;
+  // The mission is over once the vehicle has flown its last path: the source ends, and the
+  // pipeline drains what it delivered (as at a recorded sequence's end: not a stop).
+  planning.on_end = [this] { source_.request_stop(); };
   planning_ = std::make_unique<PlanningStage>(
-      config_, pipeline_->config(), *flight_, pipeline_->map(), pipeline_->accounting(),
-      pipeline_->recorder(), pipeline_->trace(), seed, planning);
-  // The initial turn on the spot, so the first plan sees the surroundings.
-  flight_->extend(
-      turn_on_spot(mission_start_pose(config_.planner), config_.planner.initial_turn_deg), true);
-  auto camera = std::make_unique<SimulatedCameraSource>(renderer_, *flight_,
-                                                        pipeline_->config().pacing, rate_hz_, seed);
-  camera_raw_ = camera.get();
-  source_ = options_.wrap_source ? options_.wrap_source(std::move(camera)) : std::move(camera);
-  if (!source_) throw Error("threaded mission: wrap_source returned no source");
+      config_, pipeline_->config(), vehicle_, pipeline_->map(), pipeline_->accounting(),
+      pipeline_->recorder(), pipeline_->trace(), seed, std::move(planning));
   pipeline_->set_fusion_listener([this](const Frame& frame, std::span<const VoxelUpdate> updates) {
     on_fused(frame, updates);
   });
 }
 
-ThreadedMission::~ThreadedMission() = default;
+ClosedLoop::~ClosedLoop() = default;
 
-void ThreadedMission::on_fused(const Frame& frame, std::span<const VoxelUpdate> updates) {
+void ClosedLoop::on_fused(const Frame& frame, std::span<const VoxelUpdate> updates) {
   auto update = std::make_unique<MapUpdate>();
   update->frame_id = frame.id;
   update->captured_ns = frame.stamps[static_cast<int>(Stage::kCapture)].started_ns;
@@ -97,7 +72,7 @@ void ThreadedMission::on_fused(const Frame& frame, std::span<const VoxelUpdate> 
   pipeline_->recorder().record_queue_depth(queue.name(), steady_now_ns(), queue.depth());
 }
 
-void ThreadedMission::request_stop() {
+void ClosedLoop::request_stop() {
   pipeline_->request_stop();
   planning_->stop();
   {
@@ -107,19 +82,19 @@ void ThreadedMission::request_stop() {
   finished_cv_.notify_all();
 }
 
-void ThreadedMission::request_finish() {
-  flight_->end();  // no more paths
-  // The camera stops (a paced wait for its next frame ends at once, however slow its rate),
+void ClosedLoop::request_finish() {
+  vehicle_.end();  // no more paths
+  // The source stops (a paced wait for its next frame ends at once, however slow its rate),
   // and the stages finish what they hold; the result says it was stopped.
   pipeline_->request_finish();
 }
 
-void ThreadedMission::planning_thread() {
+void ClosedLoop::planning_thread() {
   try {
     planning_->run();
     planning_cpu_s_ = static_cast<double>(profiling::this_thread_cpu_time().count()) * 1e-9;
   } catch (...) {
-    spdlog::error("threaded mission: the planning stage failed");
+    spdlog::error("closed loop: the planning stage failed");
     {
       const std::lock_guard lock(mutex_);
       planning_error_ = std::current_exception();
@@ -129,8 +104,9 @@ void ThreadedMission::planning_thread() {
   }
 }
 
-ThreadedMissionResult ThreadedMission::run() {
-  if (started_.exchange(true)) throw Error("threaded mission: a mission runs only once");
+ClosedLoopResult ClosedLoop::run() {
+  if (started_.exchange(true)) throw Error("closed loop: a mission runs only once");
+  planning_->start_turn();
   const auto t0 = std::chrono::steady_clock::now();
   std::thread planner([this] { planning_thread(); });
   std::atomic<bool> time_limit_hit{false};
@@ -141,14 +117,15 @@ ThreadedMissionResult ThreadedMission::run() {
       const auto limit = std::chrono::duration<double>(options_.duration_s);
       if (!finished_cv_.wait_for(lock, limit, [this] { return finished_; })) {
         time_limit_hit.store(true);
-        flight_->end();  // the camera stops; the pipeline drains what it holds
+        vehicle_.end();
+        source_.request_stop();  // the pipeline drains what it holds
       }
     });
   }
   std::exception_ptr pipeline_error;
-  ThreadedMissionResult result;
+  ClosedLoopResult result;
   try {
-    result.pipeline = pipeline_->run(*source_);
+    result.pipeline = pipeline_->run(source_);
   } catch (...) {
     pipeline_error = std::current_exception();
   }
@@ -169,18 +146,16 @@ ThreadedMissionResult ThreadedMission::run() {
   if (result.termination == Termination::kRunning) {
     result.termination = time_limit_hit.load() ? Termination::kTimeLimit : Termination::kStopped;
   }
-  result.rate_hz_requested = rate_hz_;
   result.rate_hz_achieved =
       result.wall_s > 0.0 ? static_cast<double>(result.pipeline.counts.captured) / result.wall_s
                           : 0.0;
-  result.late_frames = camera_raw_->late_frames();
   if (planning_cpu_s_ > 0.0) result.pipeline.thread_cpu_s["planning"] = planning_cpu_s_;
   result.grid_rebuilds = planning_->grid_rebuilds();
   result.planning_queue = planning_->updates().stats();
   return result;
 }
 
-std::map<std::string, std::size_t> ThreadedMission::rejected() const {
+std::map<std::string, std::size_t> ClosedLoop::rejected() const {
   std::map<std::string, std::size_t> out;
   for (const auto& [key, n] : pipeline_->accounting().counts().rejected) {
     out[key.first + ": " + key.second] += static_cast<std::size_t>(n);
@@ -188,7 +163,7 @@ std::map<std::string, std::size_t> ThreadedMission::rejected() const {
   return out;
 }
 
-nlohmann::json ThreadedMission::report(const ThreadedMissionResult& result) const {
+nlohmann::json ClosedLoop::report(const ClosedLoopResult& result) const {
   nlohmann::json j = pipeline_->report(result.pipeline);
   j["termination"] = to_string(result.termination);
   j["pacing"] = to_string(pipeline_->config().pacing);

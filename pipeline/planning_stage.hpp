@@ -16,8 +16,11 @@
 // Outcomes as ExplorationMission::iterate (one ExplorationPlanner step): planned or global
 // (append the edge), complete (the mission ends), stuck (back off along the flown path, or turn on
 // the spot; the mission ends after planner.max_stuck in a row). The iteration limit ends the
-// mission too. Ending means FlightController::end() once the vehicle has flown its path: the camera
-// stops and the pipeline drains what it holds.
+// mission too. Ending means VehicleLink::end() once the vehicle has flown its path: a camera
+// paced by the vehicle stops, and the pipeline drains what it holds.
+//
+// The vehicle is any VehicleLink (vehicle_link.hpp). The flown path the stage backs off along
+// is its own: every waypoint it gives the vehicle, in order, less what a back-off retraces.
 //
 // Records: record i (ExplorationMission's metrics.csv row) holds plan i's figures, the frames
 // of the flight of its edge, and the map measured when that flight is over (at plan i + 1,
@@ -27,6 +30,10 @@
 // refreshed in batches, not per frame; its state does not depend on the refresh order.
 // Under real-time pacing plan i + 1 starts replan_lead_s before edge i is flown, so record i
 // misses that last second of frames (they count in record i + 1).
+//
+// Map figures: the runtime measures what needs no ground truth (entropies, occupied voxels);
+// a mission that holds a ground truth (the simulator's) plugs in PlanningStageOptions::measure
+// instead, which fills the coverage columns too.
 //
 // Profiling: per plan, service time (grid refresh excluded) and capture -> plan (capture of
 // the newest frame the grid held when the plan began -> plan published) into the recorder;
@@ -41,17 +48,17 @@
 #include <mutex>
 #include <vector>
 
-#include "pipeline/closed_loop/flight_controller.hpp"
-#include "pipeline/exploration_mission.hpp"
+#include "pipeline/closed_loop_config.hpp"
 #include "pipeline/frame_accounting.hpp"
 #include "pipeline/frame_queue.hpp"
+#include "pipeline/iteration_record.hpp"
 #include "pipeline/pipeline_config.hpp"
 #include "pipeline/stage_shared_map.hpp"
+#include "pipeline/vehicle_link.hpp"
 #include "profiling/recorder/chrome_trace.hpp"
 #include "profiling/recorder/stage_recorder.hpp"
 #include "semex/planning/exploration_grid.hpp"
 #include "semex/planning/exploration_planner.hpp"
-#include "semex/sim/ground_truth.hpp"
 
 namespace semex::pipeline {
 
@@ -72,15 +79,26 @@ struct PlanningStageOptions {
   // Called on the planning thread as each plan begins (its 1-based iteration), inside the
   // plan's timed span: the stress run's stall fault. Empty: none.
   std::function<void(int)> before_plan;
+  // Fills a record's map figures from the map (under the reader lock, on the planning thread).
+  // Empty: measure_map_statistics over the workspace (no coverage: the runtime has no ground
+  // truth).
+  std::function<void(const SemanticOcTree&, IterationRecord&)> measure;
+  // Called on the planning thread once the mission is over and the vehicle ended (the
+  // owner stops its frame source). Empty: nothing.
+  std::function<void()> on_end;
 };
 
 class PlanningStage {
  public:
   // Everything referenced must outlive the stage. Throws InvalidField for a bad config.
-  PlanningStage(const MissionConfig& config, const PipelineConfig& pipeline,
-                FlightController& flight, const SharedMap& map, const FrameAccounting& accounting,
+  PlanningStage(const ClosedLoopConfig& config, const PipelineConfig& pipeline,
+                VehicleLink& vehicle, const SharedMap& map, const FrameAccounting& accounting,
                 profiling::StageRecorder& recorder, profiling::ChromeTrace& trace,
                 std::uint64_t seed, PlanningStageOptions options);
+
+  // Before run(), on the caller's thread: the initial turn on the spot where the vehicle
+  // holds (planner.initial_turn_deg), so the first plan sees the surroundings.
+  void start_turn();
 
   // The fusion_to_planning edge: the fusion thread pushes, this stage's thread pops.
   [[nodiscard]] FrameQueue<std::unique_ptr<MapUpdate>>& updates() { return updates_; }
@@ -107,23 +125,24 @@ class PlanningStage {
   void refresh_grid();
   [[nodiscard]] bool plan_due() const;
   void plan();
+  // Gives `path` to the vehicle; record_flown: it joins the flown path.
+  void fly(const std::vector<Waypoint>& path, bool record_flown);
   // The mission ends once the vehicle is at the end of its path (ending_).
   void end_mission(Termination why);
   [[nodiscard]] static IterationRecord first_record();
   // Measures the open record and appends it to records_.
   void close_record();
 
-  const MissionConfig& config_;
+  const ClosedLoopConfig& config_;
   PipelineConfig pipeline_;
   PlanningStageOptions options_;
-  FlightController& flight_;
+  VehicleLink& vehicle_;
   const SharedMap& map_;
   const FrameAccounting& accounting_;
   profiling::StageRecorder& recorder_;
   profiling::ChromeTrace& trace_;
   ExplorationGrid grid_;
   ExplorationPlanner planner_;
-  MissionGroundTruth ground_truth_;
   FrameQueue<std::unique_ptr<MapUpdate>> updates_;
   // The planner's parallel gain evaluation runs in an arena of stages.planning.tbb_threads.
   std::unique_ptr<tbb::task_arena> arena_;
@@ -134,6 +153,7 @@ class PlanningStage {
   bool stale_ = false;                   // a notice was lost: rebuild before planning
   std::int64_t newest_captured_ns_ = 0;  // of the frames the grid holds
   std::size_t trajectory_seen_ = 0;
+  std::vector<Waypoint> flown_;  // the waypoints given to fly, oldest first (back-offs retrace)
   // The record of the edge being flown (iteration 0: the initial turn): frames and mapping
   // time accumulate in it; it is measured when the next plan starts (or at the end).
   IterationRecord open_ = first_record();

@@ -7,8 +7,8 @@
 #include <array>
 #include <cstdint>
 
+#include "semex/core/aabb.hpp"
 #include "semex/mapping/voxel_key.hpp"  // OcTreeKey, kKeyOffset
-#include "semex/sim/bvh.hpp"
 
 namespace semex {
 

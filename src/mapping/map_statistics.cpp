@@ -1,11 +1,11 @@
-#include "semex/metrics/map_statistics.hpp"
+#include "semex/mapping/map_statistics.hpp"
 
 #include <cmath>
 #include <nlohmann/json.hpp>
 #include <string>
 
 #include "semex/core/errors.hpp"
-#include "semex/metrics/voxel_box.hpp"
+#include "semex/mapping/voxel_box.hpp"
 
 namespace semex {
 

@@ -1,4 +1,4 @@
-#include "semex/metrics/voxel_box.hpp"
+#include "semex/mapping/voxel_box.hpp"
 
 #include <algorithm>
 #include <cmath>

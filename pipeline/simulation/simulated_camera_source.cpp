@@ -1,4 +1,4 @@
-#include "pipeline/closed_loop/simulated_camera_source.hpp"
+#include "pipeline/simulation/simulated_camera_source.hpp"
 
 #include <cmath>
 

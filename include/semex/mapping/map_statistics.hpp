@@ -8,8 +8,8 @@
 #include <nlohmann/json_fwd.hpp>
 #include <vector>
 
+#include "semex/core/aabb.hpp"
 #include "semex/mapping/semantic_octree.hpp"
-#include "semex/sim/bvh.hpp"
 
 namespace semex {
 

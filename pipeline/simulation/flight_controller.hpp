@@ -2,12 +2,11 @@
 // The simulated vehicle as the closed loop shares it (DESIGN §5): the capture thread steps
 // it one frame period at a time while the planning thread looks at where its path ends and
 // extends the path, so the vehicle flies continuously while the next view is planned.
-// Thread safe: one mutex around the Vehicle and the paths.
+// Thread safe: one mutex around the Vehicle and the paths. The simulator's VehicleLink.
 //
 // Paths: the planner appends waypoints to whatever is left of the current path (extend), so
-// a plan made before the vehicle arrives takes effect without a stop. The flown path (what
-// back-offs retrace) holds every waypoint given with record_flown, in order: the kinematic
-// vehicle always reaches its waypoints, so a waypoint given is a waypoint that will be flown.
+// a plan made before the vehicle arrives takes effect without a stop. The kinematic vehicle
+// always reaches its waypoints: a waypoint given is a waypoint that will be flown.
 
 #include <chrono>
 #include <condition_variable>
@@ -15,20 +14,13 @@
 #include <mutex>
 #include <vector>
 
+#include "pipeline/vehicle_link.hpp"
 #include "semex/core/waypoint.hpp"
 #include "semex/sim/vehicle.hpp"
 
 namespace semex::pipeline {
 
-// Where the vehicle will be when its current path is done.
-struct PathEnd {
-  Waypoint pose;             // the last waypoint of the path, or the vehicle's pose when hovering
-  double remaining_s = 0.0;  // estimated flight time until it gets there (0 when hovering)
-  bool hovering = false;     // the path is done: the vehicle holds its pose
-  double sim_time_s = 0.0;   // vehicle time now
-};
-
-class FlightController {
+class FlightController final : public VehicleLink {
  public:
   // Starts at rest at `start`, stepping 1 / rate_hz per frame. Throws InvalidField for a bad
   // vehicle config, semex::Error for a bad start or a rate that is not positive and finite.
@@ -44,25 +36,23 @@ class FlightController {
   [[nodiscard]] bool wait_for_path(std::chrono::nanoseconds timeout);
 
   // -- the planning thread
-  [[nodiscard]] PathEnd path_end() const;
-  // Appends `path` after the current path's end. record_flown: the waypoints join the flown
-  // path. Throws semex::Error naming a non-finite waypoint (nothing changes then).
-  void extend(const std::vector<Waypoint>& path, bool record_flown);
-  [[nodiscard]] std::vector<Waypoint> flown() const;
-  void set_flown(std::vector<Waypoint> flown);
+  [[nodiscard]] PathEnd path_end() const override;
+  // Appends `path` after the current path's end. Throws semex::Error naming a non-finite
+  // waypoint (nothing changes then).
+  void extend(const std::vector<Waypoint>& path) override;
   // No more paths will come: wait_for_path returns false from now on.
-  void end();
+  void end() override;
   [[nodiscard]] bool ended() const;
   // Wakes a wait_for_path (a stop request).
   void wake();
 
   // -- any thread
   // Poses of the trajectory from index `from` on (the planner marks them flown).
-  [[nodiscard]] std::vector<StampedPose> trajectory_since(std::size_t from) const;
+  [[nodiscard]] std::vector<StampedPose> trajectory_since(std::size_t from) const override;
   [[nodiscard]] std::vector<StampedPose> trajectory() const;
-  [[nodiscard]] std::size_t trajectory_size() const;
-  [[nodiscard]] double path_length() const;
-  [[nodiscard]] double time() const;
+  [[nodiscard]] std::size_t trajectory_size() const override;
+  [[nodiscard]] double path_length() const override;
+  [[nodiscard]] double time() const override;
   [[nodiscard]] const VehicleConfig& config() const { return config_; }
 
   // The time a vehicle at rest at `from` needs for `path` (each leg: accelerating, cruising
@@ -80,7 +70,6 @@ class FlightController {
   mutable std::mutex mutex_;
   std::condition_variable path_cv_;
   Vehicle vehicle_;
-  std::vector<Waypoint> flown_;
   std::vector<StampedPose> trajectory_;
   bool ended_ = false;
   bool woken_ = false;

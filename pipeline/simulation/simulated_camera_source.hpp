@@ -21,9 +21,9 @@
 #include <mutex>
 #include <optional>
 
-#include "pipeline/closed_loop/flight_controller.hpp"
 #include "pipeline/frame_source.hpp"
 #include "pipeline/pipeline_config.hpp"
+#include "pipeline/simulation/flight_controller.hpp"
 #include "semex/sim/renderer.hpp"
 
 namespace semex::pipeline {

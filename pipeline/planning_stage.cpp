@@ -1,4 +1,4 @@
-#include "pipeline/closed_loop/planning_stage.hpp"
+#include "pipeline/planning_stage.hpp"
 
 #include <spdlog/spdlog.h>
 
@@ -15,26 +15,37 @@ using profiling::steady_now_ns;
 
 }  // namespace
 
-PlanningStage::PlanningStage(const MissionConfig& config, const PipelineConfig& pipeline,
-                             FlightController& flight, const SharedMap& map,
+PlanningStage::PlanningStage(const ClosedLoopConfig& config, const PipelineConfig& pipeline,
+                             VehicleLink& vehicle, const SharedMap& map,
                              const FrameAccounting& accounting, profiling::StageRecorder& recorder,
                              profiling::ChromeTrace& trace, std::uint64_t seed,
                              PlanningStageOptions options)
     : config_(config),
       pipeline_(pipeline),
       options_(options),
-      flight_(flight),
+      vehicle_(vehicle),
       map_(map),
       accounting_(accounting),
       recorder_(recorder),
       trace_(trace),
-      grid_(make_exploration_grid(config)),
-      planner_(config.planner, make_view_frustum(config), config.vehicle.body_half_extents, seed),
-      ground_truth_(load_mission_ground_truth(config)),
+      grid_(make_exploration_grid(config.workspace, config.mapping, config.planner)),
+      planner_(config.planner, make_view_frustum(config.camera, config.planner),
+               config.body_half_extents, seed),
       updates_(pipeline.queue_options(Edge::kFusionToPlanning)) {
   options_.refresh_chunk = std::max<std::size_t>(options_.refresh_chunk, 1);
   const int n = pipeline.stage(Stage::kPlanning).tbb_threads;
   arena_ = n > 0 ? std::make_unique<tbb::task_arena>(n) : std::make_unique<tbb::task_arena>();
+}
+
+void PlanningStage::start_turn() {
+  const Waypoint start = vehicle_.path_end().pose;
+  flown_.push_back(start);
+  fly(turn_on_spot(start, config_.planner.initial_turn_deg), true);
+}
+
+void PlanningStage::fly(const std::vector<Waypoint>& path, bool record_flown) {
+  vehicle_.extend(path);  // throws before anything changes
+  if (record_flown) flown_.insert(flown_.end(), path.begin(), path.end());
 }
 
 void PlanningStage::stop() {
@@ -59,7 +70,7 @@ void PlanningStage::take(std::unique_ptr<MapUpdate> update) {
 
 void PlanningStage::refresh_grid() {
   // The vehicle's box has been at every pose flown so far: free space for the planner.
-  for (const StampedPose& p : flight_.trajectory_since(trajectory_seen_)) {
+  for (const StampedPose& p : vehicle_.trajectory_since(trajectory_seen_)) {
     grid_.mark_flown(p.T_W_B.translation(), planner_.local().check_half_extents());
     ++trajectory_seen_;
   }
@@ -67,7 +78,7 @@ void PlanningStage::refresh_grid() {
   if (stale_) {
     map_.read([&](const SemanticOcTree& tree) { grid_.rebuild(tree); });
     // rebuild() forgets the flown cells: mark the whole trajectory again.
-    for (const StampedPose& p : flight_.trajectory_since(0)) {
+    for (const StampedPose& p : vehicle_.trajectory_since(0)) {
       grid_.mark_flown(p.T_W_B.translation(), planner_.local().check_half_extents());
     }
     stale_ = false;
@@ -100,7 +111,7 @@ void PlanningStage::refresh_grid() {
 
 bool PlanningStage::plan_due() const {
   if (termination_ != Termination::kRunning) return false;
-  const PathEnd end = flight_.path_end();
+  const PathEnd end = vehicle_.path_end();
   if (pipeline_.pacing == CapturePacing::kRealTime) {
     return end.hovering || end.remaining_s <= pipeline_.replan_lead_s;
   }
@@ -109,15 +120,21 @@ bool PlanningStage::plan_due() const {
   // frame's notice is queued before it counts as completed), and every notice is taken.
   // (Rendered = the trajectory: a pose is appended before its frame is handed over.)
   const FrameCounts c = accounting_.counts();
-  return c.captured >= flight_.trajectory_size() &&
+  return c.captured >= vehicle_.trajectory_size() &&
          c.captured == c.completed + c.dropped_total() + c.rejected_total() &&
          updates_.depth() == 0;
 }
 
 void PlanningStage::measure(IterationRecord& r) const {
-  r.sim_time_s = flight_.time();
-  r.path_length_m = flight_.path_length();
-  map_.read([&](const SemanticOcTree& tree) { measure_map(tree, config_, ground_truth_, r); });
+  r.sim_time_s = vehicle_.time();
+  r.path_length_m = vehicle_.path_length();
+  map_.read([&](const SemanticOcTree& tree) {
+    if (options_.measure) {
+      options_.measure(tree, r);
+    } else {
+      measure_map_statistics(tree, config_.workspace, config_.mapping.occupied_threshold, r);
+    }
+  });
 }
 
 IterationRecord PlanningStage::first_record() {
@@ -131,8 +148,8 @@ void PlanningStage::close_record() {
   if (options_.measure_each) {
     measure(open_);
   } else {
-    open_.sim_time_s = flight_.time();
-    open_.path_length_m = flight_.path_length();
+    open_.sim_time_s = vehicle_.time();
+    open_.path_length_m = vehicle_.path_length();
   }
   if (open_.iteration > 0 && open_.iteration % 25 == 0) {
     spdlog::info(
@@ -161,7 +178,7 @@ void PlanningStage::plan() {
   // the map is what that flight left, as the sequential mission measures it.
   close_record();
   open_.iteration = ++iteration_;
-  const PathEnd end = flight_.path_end();
+  const PathEnd end = vehicle_.path_end();
   const std::int64_t t0 = steady_now_ns();
   if (options_.before_plan) options_.before_plan(iteration_);
   const PlanStep step =
@@ -171,7 +188,7 @@ void PlanningStage::plan() {
     case StepKind::kLocal:
     case StepKind::kGlobal:
       stuck_in_a_row_ = 0;
-      flight_.extend({step.next}, true);
+      fly({step.next}, true);
       break;
     case StepKind::kComplete:
       end_mission(Termination::kComplete);
@@ -186,21 +203,20 @@ void PlanningStage::plan() {
         break;
       }
       const double d = config_.planner.backoff_distance;
-      const std::vector<Waypoint> flown = flight_.flown();
-      const std::vector<Waypoint> path = backoff_path(flown, d);
+      const std::vector<Waypoint> path = backoff_path(flown_, d);
       spdlog::warn("iteration {}: no collision-free extension; {}", open_.iteration,
                    path.empty() ? "turning on the spot" : "backing off along the flown path");
       planner_.after_backoff();
       open_.action = "backoff";
       if (path.empty()) {
-        flight_.extend(semex::turn_on_spot(end.pose, 90.0), true);
+        fly(semex::turn_on_spot(end.pose, 90.0), true);
       } else {
-        // The kinematic vehicle flies all of it, so the flown path is cut back now; the
-        // retraced waypoints do not join it.
-        std::vector<Waypoint> after = flown_after_backoff(flown, d);
+        // The vehicle flies all of it, so the flown path is cut back now; the retraced
+        // waypoints do not join it.
+        std::vector<Waypoint> after = flown_after_backoff(flown_, d);
         after.back() = path.back();
-        flight_.extend(path, false);
-        flight_.set_flown(std::move(after));
+        fly(path, false);
+        flown_ = std::move(after);
       }
       break;
     }
@@ -241,8 +257,9 @@ void PlanningStage::run() {
     if (ending_) {
       // The mission is over once the vehicle has flown what it was given (the sequential
       // mission flies each plan's edge too); then the camera stops and the pipeline drains.
-      if (flight_.path_end().hovering) {
-        flight_.end();
+      if (vehicle_.path_end().hovering) {
+        vehicle_.end();
+        if (options_.on_end) options_.on_end();
         ending_ = false;
       }
     } else if (plan_due()) {

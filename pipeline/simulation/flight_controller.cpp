@@ -1,4 +1,4 @@
-#include "pipeline/closed_loop/flight_controller.hpp"
+#include "pipeline/simulation/flight_controller.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -20,9 +20,7 @@ double checked_period(double rate_hz) {
 }  // namespace
 
 FlightController::FlightController(VehicleConfig config, Waypoint start, double rate_hz)
-    : config_(config), period_s_(checked_period(rate_hz)), vehicle_(std::move(config), start) {
-  flown_.push_back(start);
-}
+    : config_(config), period_s_(checked_period(rate_hz)), vehicle_(std::move(config), start) {}
 
 double FlightController::flight_time(const VehicleConfig& config, const Waypoint& from,
                                      const std::vector<Waypoint>& path) {
@@ -88,25 +86,14 @@ PathEnd FlightController::path_end() const {
   return end;
 }
 
-void FlightController::extend(const std::vector<Waypoint>& path, bool record_flown) {
+void FlightController::extend(const std::vector<Waypoint>& path) {
   {
     const std::lock_guard lock(mutex_);
     std::vector<Waypoint> next = remaining_path();
     next.insert(next.end(), path.begin(), path.end());
     vehicle_.set_path(std::move(next));  // throws before changing anything
-    if (record_flown) flown_.insert(flown_.end(), path.begin(), path.end());
   }
   path_cv_.notify_all();
-}
-
-std::vector<Waypoint> FlightController::flown() const {
-  const std::lock_guard lock(mutex_);
-  return flown_;
-}
-
-void FlightController::set_flown(std::vector<Waypoint> flown) {
-  const std::lock_guard lock(mutex_);
-  flown_ = std::move(flown);
 }
 
 void FlightController::end() {
