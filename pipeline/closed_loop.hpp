@@ -1,10 +1,10 @@
 #pragma once
-// The onboard closed loop: five stage threads. Capture (any FrameSource: a camera, the
-// simulator's), segmentation, projection and fusion (the StagedPipeline), and planning
+// The onboard closed loop: five stage threads. Capture (any FrameSource: a camera, a
+// renderer), segmentation, projection and fusion (the StagedPipeline), and planning
 // (PlanningStage, fed by the fusion stage's MapUpdate notices on the fusion_to_planning edge,
-// reading the map under the reader lock, flying any VehicleLink). Nothing here names the
-// simulator: the simulated mission (simulation/threaded_mission.hpp) is one composition of
-// it, with the simulated camera and vehicle and a ground-truth measure.
+// reading the map under the reader lock, flying any VehicleLink). Nothing here knows of a
+// simulator: a simulated mission is one composition of the loop (a rendered camera, a
+// simulated vehicle, and a measure of coverage against its ground truth), a drone another.
 //
 // The mission ends when the planner is done or stuck, after the iteration limit or the time
 // limit (the vehicle is ended, the source stops and the pipeline drains: nothing is in

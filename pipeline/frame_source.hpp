@@ -4,7 +4,11 @@
 // simulator rendering along a flight, a test's synthetic frames).
 //
 // A source is driven by one thread (the capture stage, or the sequential loop); only
-// request_stop() may be called from another. A frame the source cannot produce (a corrupt
+// request_stop() may be called from another. The caller owns the source; a pipeline or a
+// ClosedLoop borrows it for its run and owns each frame from the moment next() returns it.
+// A drone's camera driver is one more implementation: each frame carries its camera pose
+// (T_W_C, from the vehicle's state estimate at the frame's stamp), colour and depth in metres,
+// and camera() describes every frame's intrinsics. A frame the source cannot produce (a corrupt
 // image on disk) is skipped, named in a warning and counted in unreadable(), never dropped
 // silently: the pipeline books it in its frame accounting as rejected by capture.
 
