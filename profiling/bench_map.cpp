@@ -26,6 +26,7 @@
 #include "bench_support.hpp"
 #include "pipeline/app_config.hpp"
 #include "semex/core/errors.hpp"
+#include "semex/core/sample_statistics.hpp"
 #include "semex/mapping/map_fuser.hpp"
 #include "semex/projection/cloud_projector.hpp"
 #include "semex/segmentation/label_probabilities.hpp"
@@ -44,13 +45,8 @@ struct Series {
 
 nlohmann::json summary(std::vector<double> ms) {
   std::sort(ms.begin(), ms.end());
-  return {{"median_ms", semex::bench::percentile(ms, 0.5)},
-          {"p95_ms", semex::bench::percentile(ms, 0.95)}};
-}
-
-double median_of(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return semex::bench::percentile(v, 0.5);
+  return {{"median_ms", semex::percentile_of_sorted(ms, 0.5)},
+          {"p95_ms", semex::percentile_of_sorted(ms, 0.95)}};
 }
 
 // Median milliseconds of each phase of our fusion (FusionStats).
@@ -63,11 +59,11 @@ nlohmann::json phase_medians(const std::vector<semex::FusionStats>& stats) {
     collect.push_back(static_cast<double>(st.collect_ns) * 1e-6);
     apply.push_back(static_cast<double>(st.apply_ns) * 1e-6);
   }
-  return {{"keys", median_of(keys)},
-          {"endpoints", median_of(endpoints)},
-          {"rays", median_of(rays)},
-          {"collect", median_of(collect)},
-          {"apply", median_of(apply)}};
+  return {{"keys", semex::median_of(keys)},
+          {"endpoints", semex::median_of(endpoints)},
+          {"rays", semex::median_of(rays)},
+          {"collect", semex::median_of(collect)},
+          {"apply", semex::median_of(apply)}};
 }
 
 Series run_octomap(const std::vector<semex::SemanticCloud>& clouds,
@@ -194,8 +190,8 @@ int main(int argc, char** argv) {
           occupied.push_back(static_cast<double>(st.occupied_updates));
           free.push_back(static_cast<double>(st.free_updates));
         }
-        m["occupied_updates_median"] = median_of(occupied);
-        m["free_updates_median"] = median_of(free);
+        m["occupied_updates_median"] = semex::median_of(occupied);
+        m["free_updates_median"] = semex::median_of(free);
       }
       medians.emplace_back(mode.name, m["median_ms"].get<double>());
       out[mode.name] = m;
@@ -209,8 +205,8 @@ int main(int argc, char** argv) {
     out["max_range"] = max_range;
     out["width"] = config.camera.width;
     out["height"] = config.camera.height;
-    out["points_per_frame_median"] = median_of(points);
-    out["free_rays_per_frame_median"] = median_of(free_rays);
+    out["points_per_frame_median"] = semex::median_of(points);
+    out["free_rays_per_frame_median"] = semex::median_of(free_rays);
     std::cout << out.dump() << std::endl;
   } catch (const std::exception& e) {
     std::cerr << "semex_bench_map: " << e.what() << "\n";

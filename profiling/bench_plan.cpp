@@ -27,6 +27,7 @@
 #include "pipeline/app_config.hpp"
 #include "pipeline/exploration_mission.hpp"
 #include "semex/core/errors.hpp"
+#include "semex/core/sample_statistics.hpp"
 #include "semex/planning/global_planner.hpp"
 
 namespace {
@@ -37,12 +38,6 @@ struct MapState {
   double yaw = 0.0;
   std::size_t poses = 0;  // trajectory poses flown up to this state
 };
-
-double median_of(std::vector<double> v) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  return semex::bench::percentile(v, 0.5);
-}
 
 }  // namespace
 
@@ -116,11 +111,12 @@ int main(int argc, char** argv) {
         }
       }
       std::sort(ms.begin(), ms.end());
-      out[std::string(semex::to_string(kind))] = {{"median_ms", semex::bench::percentile(ms, 0.5)},
-                                                  {"p95_ms", semex::bench::percentile(ms, 0.95)},
-                                                  {"gain_ms_median", median_of(gain_ms)},
-                                                  {"nodes_median", median_of(nodes)},
-                                                  {"samples_median", median_of(samples)}};
+      out[std::string(semex::to_string(kind))] = {
+          {"median_ms", semex::percentile_of_sorted(ms, 0.5)},
+          {"p95_ms", semex::percentile_of_sorted(ms, 0.95)},
+          {"gain_ms_median", semex::median_of(gain_ms)},
+          {"nodes_median", semex::median_of(nodes)},
+          {"samples_median", semex::median_of(samples)}};
     }
     {
       const semex::PlannerConfig& pc = config.planner;
@@ -141,11 +137,11 @@ int main(int argc, char** argv) {
       std::sort(ms.begin(), ms.end());
       out["global"] = {
           {"gain", std::string(semex::to_string(pc.gain))},
-          {"median_ms", semex::bench::percentile(ms, 0.5)},
-          {"p95_ms", semex::bench::percentile(ms, 0.95)},
+          {"median_ms", semex::percentile_of_sorted(ms, 0.5)},
+          {"p95_ms", semex::percentile_of_sorted(ms, 0.95)},
           {"found", static_cast<double>(found) / std::max<std::size_t>(1, snapshots.size())},
-          {"settled_median", median_of(settled)},
-          {"evaluated_median", median_of(evaluated)}};
+          {"settled_median", semex::median_of(settled)},
+          {"evaluated_median", semex::median_of(evaluated)}};
     }
     out["ratio_semantic_to_bircher"] =
         out["semantic"]["median_ms"].get<double>() / out["bircher"]["median_ms"].get<double>();

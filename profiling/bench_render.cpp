@@ -16,6 +16,7 @@
 
 #include "bench_support.hpp"
 #include "pipeline/app_config.hpp"
+#include "semex/core/sample_statistics.hpp"
 #include "semex/sim/renderer.hpp"
 
 int main(int argc, char** argv) {
@@ -56,8 +57,8 @@ int main(int argc, char** argv) {
   out["threads"] = threads;
   out["frames"] = frames;
   out["triangles"] = config.scene.geometry().triangles.size();
-  out["median_ms"] = semex::bench::percentile(ms, 0.5);
-  out["p95_ms"] = semex::bench::percentile(ms, 0.95);
+  out["median_ms"] = semex::percentile_of_sorted(ms, 0.5);
+  out["p95_ms"] = semex::percentile_of_sorted(ms, 0.95);
   out["min_ms"] = ms.front();
   out["max_ms"] = ms.back();
   out["valid_depth_fraction"] =

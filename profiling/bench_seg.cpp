@@ -30,6 +30,7 @@
 #include "bench_support.hpp"
 #include "pipeline/app_config.hpp"
 #include "semex/core/errors.hpp"
+#include "semex/core/sample_statistics.hpp"
 #include "semex/segmentation/confusion_matrix.hpp"
 #include "semex/segmentation/onnx_segmenter.hpp"
 #include "semex/sim/renderer.hpp"
@@ -108,10 +109,10 @@ struct Timed {
     std::sort(net.begin(), net.end());
     std::sort(seg.begin(), seg.end());
     nlohmann::json out;
-    out["median_ms"] = semex::bench::percentile(net, 0.5);
-    out["p95_ms"] = semex::bench::percentile(net, 0.95);
-    out["segment_median_ms"] = semex::bench::percentile(seg, 0.5);
-    out["segment_p95_ms"] = semex::bench::percentile(seg, 0.95);
+    out["median_ms"] = semex::percentile_of_sorted(net, 0.5);
+    out["p95_ms"] = semex::percentile_of_sorted(net, 0.95);
+    out["segment_median_ms"] = semex::percentile_of_sorted(seg, 0.5);
+    out["segment_p95_ms"] = semex::percentile_of_sorted(seg, 0.95);
     out["pixel_accuracy"] = confusion.overall_accuracy();
     out["miou"] = confusion.mean_iou();
     return out;
@@ -199,9 +200,9 @@ int main(int argc, char** argv) {
       b["model"] = baseline;
       out["ratio_of_medians"] = out["median_ms"].get<double>() / b["median_ms"].get<double>();
       std::sort(paired.begin(), paired.end());
-      out["paired_ratio_median"] = semex::bench::percentile(paired, 0.5);
-      out["paired_ratio_p25"] = semex::bench::percentile(paired, 0.25);
-      out["paired_ratio_p75"] = semex::bench::percentile(paired, 0.75);
+      out["paired_ratio_median"] = semex::percentile_of_sorted(paired, 0.5);
+      out["paired_ratio_p25"] = semex::percentile_of_sorted(paired, 0.25);
+      out["paired_ratio_p75"] = semex::percentile_of_sorted(paired, 0.75);
       out["max_probability_difference"] = max_diff;
       out["baseline"] = b;
     }

@@ -1,7 +1,7 @@
 #pragma once
-// Shared by the benchmark programs: percentiles of sorted samples, the fixed flight through
-// the default shipyard that every benchmark renders its frames along, and the machine's load
-// while they ran.
+// Shared by the benchmark programs: the fixed flight through the default shipyard that every
+// benchmark renders its frames along, and the machine's load while they ran. Their medians and
+// percentiles are semex/core/sample_statistics.hpp's.
 
 #include <Eigen/Geometry>
 #include <algorithm>
@@ -14,15 +14,6 @@
 #include "semex/sim/scene.hpp"
 
 namespace semex::bench {
-
-// Percentile of sorted samples by linear interpolation between closest ranks.
-[[nodiscard]] inline double percentile(const std::vector<double>& sorted, double q) {
-  if (sorted.empty()) return 0.0;
-  const double pos = q * static_cast<double>(sorted.size() - 1);
-  const auto lo = static_cast<std::size_t>(std::floor(pos));
-  const auto hi = std::min(lo + 1, sorted.size() - 1);
-  return sorted[lo] + (pos - static_cast<double>(lo)) * (sorted[hi] - sorted[lo]);
-}
 
 // Body pose i of n on a loop around the vessel at 3 m, looking for ten frames along the path
 // and ten at the hull in turn, so views range from hull close-ups to long views down the dock.

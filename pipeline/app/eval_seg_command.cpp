@@ -16,6 +16,7 @@
 #include "pipeline/app/output_set.hpp"
 #include "pipeline/app_config.hpp"
 #include "semex/core/atomic_file.hpp"
+#include "semex/core/sample_statistics.hpp"
 #include "semex/io/image_file.hpp"
 #include "semex/segmentation/calibration.hpp"
 #include "semex/segmentation/confusion_matrix.hpp"
@@ -171,8 +172,6 @@ void run_eval(const GlobalOptions& global, const EvalOptions& opt) {
                    confusion.overall_accuracy());
     }
   }
-  std::sort(ms.begin(), ms.end());
-
   nlohmann::json j;
   const std::string split_name = dataset ? dataset->info().split : opt.split;
   j["split"] = split_name;
@@ -202,7 +201,7 @@ void run_eval(const GlobalOptions& global, const EvalOptions& opt) {
   j["per_class_iou"] = per_class;
   j["calibration"] = calibration_json(calibration);
   j["confusion"] = matrix;
-  j["segment_median_ms"] = ms.empty() ? 0.0 : ms[ms.size() / 2];
+  j["segment_median_ms"] = number_or_null(median_of(ms));
   j["paper_table_ii"] = paper_table();
   write_file_atomically(out / "seg_eval.json", j.dump(2) + "\n");
   write_file_atomically(out / "confusion.csv", csv.str());

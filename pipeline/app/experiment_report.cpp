@@ -440,27 +440,6 @@ Stat mean_and_std(const std::vector<double>& values) {
   return s;
 }
 
-double median_of(std::vector<double> values) {
-  values.erase(std::remove_if(values.begin(), values.end(), [](double v) { return !is_finite(v); }),
-               values.end());
-  if (values.empty()) return kNan;
-  std::sort(values.begin(), values.end());
-  const std::size_t mid = values.size() / 2;
-  return values.size() % 2 == 1 ? values[mid] : 0.5 * (values[mid - 1] + values[mid]);
-}
-
-double percentile_of(std::vector<double> values, double fraction) {
-  values.erase(std::remove_if(values.begin(), values.end(), [](double v) { return !is_finite(v); }),
-               values.end());
-  if (values.empty()) return kNan;
-  std::sort(values.begin(), values.end());
-  const double rank = std::clamp(fraction, 0.0, 1.0) * static_cast<double>(values.size() - 1);
-  const auto below = static_cast<std::size_t>(std::floor(rank));
-  const std::size_t above = std::min(below + 1, values.size() - 1);
-  const double weight = rank - static_cast<double>(below);
-  return values[below] + weight * (values[above] - values[below]);
-}
-
 // --- aggregation ------------------------------------------------------------------------------
 
 namespace {

@@ -19,6 +19,8 @@
 #include <string_view>
 #include <vector>
 
+#include "semex/core/sample_statistics.hpp"
+
 namespace semex::app {
 
 // metrics.csv of one run, by column. Every value is a double ("nan" allowed). Columns beyond
@@ -91,12 +93,10 @@ struct Stat {
 };
 // Over the finite values; NaNs (missing data) are left out.
 [[nodiscard]] Stat mean_and_std(const std::vector<double>& values);
-// Median of the finite values (the mean of the middle two for an even count); NaN if none.
-[[nodiscard]] double median_of(std::vector<double> values);
-
-// Percentile of the finite values, interpolated linearly between the closest ranks (rank
-// fraction * (n - 1), as numpy's default): 0.5 is the median, 0.99 the p99. NaN if none.
-[[nodiscard]] double percentile_of(std::vector<double> values, double fraction);
+// Median and percentiles of the finite values, NaN if none: the core's rule (linear
+// interpolation between the closest ranks), named here for the report's readers.
+using semex::median_of;
+using semex::percentile_of;
 
 struct ReportOptions {
   // The targets are on the observable coverage (of the voxels some allowed pose sees), where

@@ -371,7 +371,7 @@ void run_map(const GlobalOptions& global, const MapOptions& opt) {
   // The fusion stage's service time (prepare + apply, every frame that reached it).
   const profiling::RecorderReport latency = pipeline.recorder().report();
   const profiling::LatencySummary& fuse = latency.stages[static_cast<int>(Stage::kFusion)].service;
-  report["fuse_median_ms"] = fuse.count > 0 ? fuse.p50_ns * 1e-6 : 0.0;
+  report["fuse_median_ms"] = number_or_null(fuse.p50_ns * 1e-6);
   const ConfusionMatrix& pixels_all = scores->all_pixels();
   const ConfusionMatrix& pixels_returned = scores->pixels_with_return();
   report["segmentation"] = {

@@ -14,6 +14,7 @@
 #include "semex/core/class_colours.hpp"
 #include "semex/core/errors.hpp"
 #include "semex/core/number_text.hpp"
+#include "semex/core/sample_statistics.hpp"
 #include "semex/io/image_file.hpp"
 #include "semex/io/line_plot.hpp"
 #include "semex/io/tum_index_file.hpp"
@@ -25,16 +26,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// NaN (null in the summary) for no samples: a run stopped before its first plan has no
-// planning time, not one of 0 ms.
-double median(std::vector<double> v) {
-  if (v.empty()) return std::numeric_limits<double>::quiet_NaN();
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  return n % 2 == 1 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
-
-// JSON has no NaN: a ratio with nothing to measure is null.
 // The overview and the top view of the map, the flown trajectory drawn on the top view.
 cv::Mat map_picture(const MissionOutcome& mission) {
   const MissionConfig& c = mission.config;
@@ -217,9 +208,9 @@ void write_summary(const MissionOutcome& mission, const std::vector<IterationRec
       mapping_per_frame.push_back(r.mapping_ms / static_cast<double>(r.frames));
     }
   }
-  s["planning_ms_median"] = number_or_null(median(planning));
-  s["mapping_ms_median"] = number_or_null(median(mapping));
-  s["mapping_ms_per_frame_median"] = number_or_null(median(mapping_per_frame));
+  s["planning_ms_median"] = number_or_null(median_of(planning));
+  s["mapping_ms_median"] = number_or_null(median_of(mapping));
+  s["mapping_ms_per_frame_median"] = number_or_null(median_of(mapping_per_frame));
   s["frames_fused"] = mission.frames_fused;
   s["rejected"] = mission.rejected;
   s["stuck_events"] = mission.stuck_events;

@@ -6,30 +6,21 @@
 #include <string>
 
 #include "semex/core/errors.hpp"
+#include "semex/core/sample_statistics.hpp"
 
 namespace semex::profiling {
 namespace {
 
-void check_p(double p) {
-  if (!(p >= 0.0 && p <= 1.0)) {
-    throw Error("percentile: p must be in [0, 1], got " + std::to_string(p));
-  }
-}
-
 double ms(double ns) { return ns * 1e-6; }
 
-}  // namespace
-
-double percentile_of_sorted(std::span<const std::int64_t> sorted, double p) {
-  check_p(p);
-  if (sorted.empty()) throw Error("percentile: no samples");
-  const double h = static_cast<double>(sorted.size() - 1) * p;
-  const auto lo = static_cast<std::size_t>(std::floor(h));
-  if (lo + 1 >= sorted.size()) return static_cast<double>(sorted[lo]);
-  const double lo_value = static_cast<double>(sorted[lo]);
-  return lo_value +
-         (h - static_cast<double>(lo)) * (static_cast<double>(sorted[lo + 1]) - lo_value);
+// The kept samples ascending, as doubles: exact for any latency below 2^53 ns (104 days).
+std::vector<double> sorted_copy(const std::vector<std::int64_t>& samples) {
+  std::vector<double> sorted(samples.begin(), samples.end());
+  std::sort(sorted.begin(), sorted.end());
+  return sorted;
 }
+
+}  // namespace
 
 LatencyHistogram::LatencyHistogram(std::size_t max_samples) : max_samples_(max_samples) {
   if (max_samples_ < 1) throw Error("LatencyHistogram: max_samples must be >= 1");
@@ -61,11 +52,7 @@ void LatencyHistogram::add(std::int64_t ns) {
 }
 
 double LatencyHistogram::percentile(double p) const {
-  check_p(p);
-  if (samples_.empty()) return 0.0;
-  std::vector<std::int64_t> sorted = samples_;
-  std::sort(sorted.begin(), sorted.end());
-  return percentile_of_sorted(sorted, p);
+  return percentile_of_sorted(sorted_copy(samples_), p);
 }
 
 LatencySummary LatencyHistogram::summary() const {
@@ -77,8 +64,7 @@ LatencySummary LatencyHistogram::summary() const {
   s.min_ns = min_;
   s.max_ns = max_;
   s.mean_ns = static_cast<double>(sum_ / static_cast<long double>(count_));
-  std::vector<std::int64_t> sorted = samples_;
-  std::sort(sorted.begin(), sorted.end());
+  const std::vector<double> sorted = sorted_copy(samples_);
   s.p50_ns = percentile_of_sorted(sorted, 0.50);
   s.p95_ns = percentile_of_sorted(sorted, 0.95);
   s.p99_ns = percentile_of_sorted(sorted, 0.99);

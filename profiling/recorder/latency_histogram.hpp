@@ -2,11 +2,8 @@
 // Latency samples with exact percentiles (DESIGN §6): the samples are kept and sorted when a
 // summary is asked for, never estimated from an unsorted window.
 //
-// Percentile rule: linear interpolation between closest ranks (Hyndman & Fan type 7, the
-// default of NumPy and R). For n sorted samples x[0..n-1] and p in [0, 1]:
-//   h = (n - 1) * p,  lo = floor(h),  p-th percentile = x[lo] + (h - lo) * (x[lo + 1] - x[lo])
-// so p = 0 is the minimum, p = 1 the maximum, and the median of an even count is the mean
-// of the middle two.
+// Percentiles follow the rule of semex/core/sample_statistics.hpp (linear interpolation
+// between the closest ranks; NaN for no samples).
 //
 // Bounded memory: at most `max_samples` samples are kept. Past that the histogram keeps a
 // uniform random sample of everything added (reservoir sampling, Vitter's algorithm R, with
@@ -16,9 +13,9 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <nlohmann/json_fwd.hpp>
 #include <random>
-#include <span>
 #include <vector>
 
 namespace semex::profiling {
@@ -27,20 +24,17 @@ struct LatencySummary {
   std::uint64_t count = 0;  // samples added
   std::size_t kept = 0;     // samples the percentiles were computed on
   bool sampled = false;     // count > kept: percentiles estimated from a uniform sample
-  std::int64_t min_ns = 0;  // exact; 0 when count == 0 (as every field)
-  std::int64_t max_ns = 0;  // exact
-  double mean_ns = 0.0;     // exact
-  double p50_ns = 0.0;
-  double p95_ns = 0.0;
-  double p99_ns = 0.0;
+  std::int64_t min_ns = 0;  // exact; 0 when count == 0
+  std::int64_t max_ns = 0;  // exact; 0 when count == 0
+  double mean_ns = 0.0;     // exact; 0 when count == 0
+  // NaN when count == 0: no samples, no percentile.
+  double p50_ns = std::numeric_limits<double>::quiet_NaN();
+  double p95_ns = std::numeric_limits<double>::quiet_NaN();
+  double p99_ns = std::numeric_limits<double>::quiet_NaN();
 };
 
 // {"count", "kept", "sampled", "min_ms", "mean_ms", "p50_ms", "p95_ms", "p99_ms", "max_ms"}
 void to_json(nlohmann::json& j, const LatencySummary& s);
-
-// The p-th percentile (p in [0, 1]) of ascending `sorted` by the rule above. Throws
-// semex::Error for an empty span or p outside [0, 1].
-[[nodiscard]] double percentile_of_sorted(std::span<const std::int64_t> sorted, double p);
 
 class LatencyHistogram {
  public:
@@ -57,7 +51,7 @@ class LatencyHistogram {
   [[nodiscard]] std::size_t max_samples() const { return max_samples_; }
   // Sorts a copy of the kept samples: O(n log n), meant for reports, not per frame.
   [[nodiscard]] LatencySummary summary() const;
-  // The p-th percentile of the kept samples; 0 when empty. Throws for p outside [0, 1].
+  // The p-th percentile of the kept samples; NaN when empty. Throws for p outside [0, 1].
   [[nodiscard]] double percentile(double p) const;
 
  private:

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <nlohmann/json.hpp>
 #include <vector>
 
@@ -46,30 +47,36 @@ TEST(LatencyHistogramTest, HundredSamples) {
 }
 
 TEST(LatencyHistogramTest, MedianOfAnEvenCountIsTheMeanOfTheMiddleTwo) {
-  const std::vector<std::int64_t> sorted = {1, 2, 3, 4};
-  EXPECT_DOUBLE_EQ(percentile_of_sorted(sorted, 0.5), 2.5);
-  const std::vector<std::int64_t> one = {7};
-  EXPECT_DOUBLE_EQ(percentile_of_sorted(one, 0.0), 7.0);
-  EXPECT_DOUBLE_EQ(percentile_of_sorted(one, 0.99), 7.0);
-  EXPECT_DOUBLE_EQ(percentile_of_sorted(one, 1.0), 7.0);
+  LatencyHistogram h;
+  for (std::int64_t v : {4, 1, 3, 2}) h.add(v);
+  EXPECT_DOUBLE_EQ(h.percentile(0.5), 2.5);
+  LatencyHistogram one;
+  one.add(7);
+  EXPECT_DOUBLE_EQ(one.percentile(0.0), 7.0);
+  EXPECT_DOUBLE_EQ(one.percentile(0.99), 7.0);
+  EXPECT_DOUBLE_EQ(one.percentile(1.0), 7.0);
 }
 
-TEST(LatencyHistogramTest, RejectsEmptySpansAndPercentilesOutsideZeroOne) {
-  const std::vector<std::int64_t> none;
-  EXPECT_THROW((void)percentile_of_sorted(none, 0.5), Error);
-  const std::vector<std::int64_t> some = {1, 2};
-  EXPECT_THROW((void)percentile_of_sorted(some, -0.1), Error);
-  EXPECT_THROW((void)percentile_of_sorted(some, 1.5), Error);
+TEST(LatencyHistogramTest, RejectsPercentilesOutsideZeroOneAndNoSampleSlots) {
+  LatencyHistogram h;
+  h.add(1);
+  h.add(2);
+  EXPECT_THROW((void)h.percentile(-0.1), Error);
+  EXPECT_THROW((void)h.percentile(1.5), Error);
+  EXPECT_THROW((void)LatencyHistogram().percentile(1.5), Error);
   EXPECT_THROW((void)LatencyHistogram(0), Error);
 }
 
-TEST(LatencyHistogramTest, EmptySummaryIsZero) {
+TEST(LatencyHistogramTest, EmptySummaryHasNoPercentiles) {
+  // No samples, no percentile: NaN, not a latency of 0.
   const LatencyHistogram h;
   const LatencySummary s = h.summary();
   EXPECT_EQ(s.count, 0u);
   EXPECT_EQ(s.max_ns, 0);
-  EXPECT_DOUBLE_EQ(s.p99_ns, 0.0);
-  EXPECT_DOUBLE_EQ(h.percentile(0.5), 0.0);
+  EXPECT_TRUE(std::isnan(s.p50_ns));
+  EXPECT_TRUE(std::isnan(s.p95_ns));
+  EXPECT_TRUE(std::isnan(s.p99_ns));
+  EXPECT_TRUE(std::isnan(h.percentile(0.5)));
 }
 
 TEST(LatencyHistogramTest, EmptySummaryIsNullInJson) {
