@@ -6,6 +6,7 @@
 #include <utility>
 
 #include "semex/core/errors.hpp"
+#include "semex/core/size_text.hpp"
 
 namespace semex::pipeline {
 namespace {
@@ -20,7 +21,7 @@ FrameVerdict reject(const Frame& frame, std::string_view reason, const std::stri
 
 std::string describe(const cv::Mat& m) {
   if (m.empty()) return "empty";
-  return std::to_string(m.cols) + "x" + std::to_string(m.rows) + " " + cv::typeToString(m.type());
+  return size_text(m.size()) + " " + cv::typeToString(m.type());
 }
 
 }  // namespace
@@ -42,7 +43,7 @@ FrameValidator::FrameValidator(FrameValidatorConfig config, PinholeCamera camera
   config_.validate();
   if (camera_.width < 1 || camera_.height < 1) {
     throw Error("FrameValidator: the camera needs a positive size, got " +
-                std::to_string(camera_.width) + "x" + std::to_string(camera_.height));
+                size_text(cv::Size(camera_.width, camera_.height)));
   }
 }
 

@@ -12,10 +12,10 @@
 
 #include "pipeline/app/dataset_command.hpp"
 #include "pipeline/app/global_options.hpp"
-#include "pipeline/app/json_number.hpp"
 #include "pipeline/app/output_set.hpp"
 #include "pipeline/app_config.hpp"
 #include "semex/core/atomic_file.hpp"
+#include "semex/core/json_number.hpp"
 #include "semex/core/sample_statistics.hpp"
 #include "semex/io/image_file.hpp"
 #include "semex/segmentation/calibration.hpp"
@@ -79,13 +79,13 @@ nlohmann::json calibration_json(const CalibrationStats& c) {
     bins.push_back({{"lower", b.lower},
                     {"upper", b.upper},
                     {"pixels", b.pixels},
-                    {"mean_confidence", number_or_null(b.mean_confidence)},
-                    {"accuracy", number_or_null(b.accuracy)}});
+                    {"mean_confidence", number_or_null<nlohmann::json>(b.mean_confidence)},
+                    {"accuracy", number_or_null<nlohmann::json>(b.accuracy)}});
   }
   return {{"pixels", c.pixels()},
-          {"ece", number_or_null(c.expected_calibration_error())},
-          {"nll", number_or_null(c.mean_nll())},
-          {"brier", number_or_null(c.brier_score())},
+          {"ece", number_or_null<nlohmann::json>(c.expected_calibration_error())},
+          {"nll", number_or_null<nlohmann::json>(c.mean_nll())},
+          {"brier", number_or_null<nlohmann::json>(c.brier_score())},
           {"bins", bins}};
 }
 
@@ -180,9 +180,9 @@ void run_eval(const GlobalOptions& global, const EvalOptions& opt) {
   j["rejected"] = rejected;
   j["backend"] = config.segmentation.backend;
   if (config.segmentation.backend == "onnx") j["model"] = config.segmentation.onnx.model;
-  j["overall_acc"] = number_or_null(confusion.overall_accuracy());
-  j["mean_acc"] = number_or_null(confusion.mean_accuracy());
-  j["miou"] = number_or_null(confusion.mean_iou());
+  j["overall_acc"] = number_or_null<nlohmann::json>(confusion.overall_accuracy());
+  j["mean_acc"] = number_or_null<nlohmann::json>(confusion.mean_accuracy());
+  j["miou"] = number_or_null<nlohmann::json>(confusion.mean_iou());
   nlohmann::json per_class = nlohmann::json::object();
   std::vector<std::vector<std::uint64_t>> matrix(K, std::vector<std::uint64_t>(K));
   std::ostringstream csv;
@@ -190,7 +190,7 @@ void run_eval(const GlobalOptions& global, const EvalOptions& opt) {
   for (int k = 0; k < K; ++k) csv << "," << config.classes.at(k).name;
   csv << "\n";
   for (int t = 0; t < K; ++t) {
-    per_class[config.classes.at(t).name] = number_or_null(confusion.iou(t));
+    per_class[config.classes.at(t).name] = number_or_null<nlohmann::json>(confusion.iou(t));
     csv << config.classes.at(t).name;
     for (int p = 0; p < K; ++p) {
       matrix[t][p] = confusion.at(t, p);
@@ -201,7 +201,7 @@ void run_eval(const GlobalOptions& global, const EvalOptions& opt) {
   j["per_class_iou"] = per_class;
   j["calibration"] = calibration_json(calibration);
   j["confusion"] = matrix;
-  j["segment_median_ms"] = number_or_null(median_of(ms));
+  j["segment_median_ms"] = number_or_null<nlohmann::json>(median_of(ms));
   j["paper_table_ii"] = paper_table();
   write_file_atomically(out / "seg_eval.json", j.dump(2) + "\n");
   write_file_atomically(out / "confusion.csv", csv.str());

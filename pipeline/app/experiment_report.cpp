@@ -30,7 +30,9 @@ using nlohmann::json;
 constexpr double kNan = std::numeric_limits<double>::quiet_NaN();
 constexpr std::string_view kSeedPrefix = "seed_";
 
-std::vector<std::string_view> split_fields(std::string_view line) {
+// A CSV row's fields, split at every comma and trimmed; an empty field is kept (a missing
+// value), unlike the TUM index files' fields (runs of separators, semex/io).
+std::vector<std::string_view> split_csv_fields(std::string_view line) {
   std::vector<std::string_view> fields;
   std::size_t start = 0;
   while (true) {
@@ -89,13 +91,8 @@ double number_at(const json& doc, const fs::path& file, const std::string& key) 
 
 // --- formatting --------------------------------------------------------------------------------
 
-std::string fixed(double v, int decimals) {
-  if (!std::isfinite(v)) return "n/a";
-  std::array<char, 64> buf{};
-  const auto r = std::to_chars(buf.data(), buf.data() + buf.size(), v, std::chars_format::fixed,
-                               std::clamp(decimals, 0, 9));
-  return r.ec == std::errc() ? std::string(buf.data(), r.ptr) : std::string("n/a");
-}
+// "n/a" for a figure that is undefined (a mean of no runs, say).
+std::string fixed(double v, int decimals) { return format_fixed(v, decimals, "n/a"); }
 
 // About four significant digits, never scientific (the tables are read by people).
 int decimals_for(double v) {
@@ -265,7 +262,7 @@ MetricsTable read_metrics_csv(const fs::path& file) {
     ++line_no;
     const std::string_view content = trim_whitespace(line);
     if (line_no == 1) {
-      for (std::string_view field : split_fields(content)) {
+      for (std::string_view field : split_csv_fields(content)) {
         const std::string name(field);
         if (name.empty()) throw IoError(file, 1, "empty column name in the header");
         if (std::find(table.names.begin(), table.names.end(), name) != table.names.end()) {
@@ -285,7 +282,7 @@ MetricsTable read_metrics_csv(const fs::path& file) {
       continue;
     }
     if (content.empty()) continue;
-    const std::vector<std::string_view> fields = split_fields(content);
+    const std::vector<std::string_view> fields = split_csv_fields(content);
     if (fields.size() != table.names.size()) {
       throw IoError(file, line_no,
                     "has " + std::to_string(fields.size()) + " fields, the header has " +

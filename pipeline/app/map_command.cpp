@@ -20,7 +20,6 @@
 #include <vector>
 
 #include "pipeline/app/global_options.hpp"
-#include "pipeline/app/json_number.hpp"
 #include "pipeline/app/mission_watcher.hpp"
 #include "pipeline/app/output_set.hpp"
 #include "pipeline/app/scoring_segmenter.hpp"
@@ -33,6 +32,7 @@
 #include "semex/core/atomic_file.hpp"
 #include "semex/core/class_colours.hpp"
 #include "semex/core/errors.hpp"
+#include "semex/core/json_number.hpp"
 #include "semex/core/number_text.hpp"
 #include "semex/io/tum_sequence_reader.hpp"
 #include "semex/mapping/map_export.hpp"
@@ -371,14 +371,15 @@ void run_map(const GlobalOptions& global, const MapOptions& opt) {
   // The fusion stage's service time (prepare + apply, every frame that reached it).
   const profiling::RecorderReport latency = pipeline.recorder().report();
   const profiling::LatencySummary& fuse = latency.stages[static_cast<int>(Stage::kFusion)].service;
-  report["fuse_median_ms"] = number_or_null(fuse.p50_ns * 1e-6);
+  report["fuse_median_ms"] = number_or_null<nlohmann::json>(fuse.p50_ns * 1e-6);
   const ConfusionMatrix& pixels_all = scores->all_pixels();
   const ConfusionMatrix& pixels_returned = scores->pixels_with_return();
   report["segmentation"] = {
       {"backend", seg_config.backend},
-      {"pixel_accuracy", number_or_null(pixels_all.overall_accuracy())},
-      {"pixel_accuracy_with_return", number_or_null(pixels_returned.overall_accuracy())},
-      {"pixel_miou", number_or_null(pixels_all.mean_iou())}};
+      {"pixel_accuracy", number_or_null<nlohmann::json>(pixels_all.overall_accuracy())},
+      {"pixel_accuracy_with_return",
+       number_or_null<nlohmann::json>(pixels_returned.overall_accuracy())},
+      {"pixel_miou", number_or_null<nlohmann::json>(pixels_all.mean_iou())}};
   report["pipeline"] = result.to_json();
 
   // Everything below writes atomically (temp file + rename), so an interrupted run never

@@ -6,11 +6,11 @@
 #include <nlohmann/json.hpp>
 
 #include "pipeline/app/global_options.hpp"
-#include "pipeline/app/json_number.hpp"
 #include "pipeline/app/output_set.hpp"
 #include "pipeline/app_config.hpp"
 #include "semex/core/atomic_file.hpp"
 #include "semex/core/config/config_reader.hpp"
+#include "semex/core/json_number.hpp"
 #include "semex/metrics/observability_config.hpp"
 #include "semex/sim/observable_surface.hpp"
 #include "semex/sim/scene_loader.hpp"
@@ -56,12 +56,12 @@ void run_observable(const GlobalOptions& global, const ObservableOptions& opt) {
   nlohmann::json classes = nlohmann::json::object();
   for (const SemanticClass& c : config.classes.all()) {
     const auto i = static_cast<std::size_t>(c.id);
-    classes[c.name] = {
-        {"surface_voxels", all[i]},
-        {"observable_voxels", seen[i]},
-        {"observable_fraction",
-         number_or_null(all[i] > 0 ? static_cast<double>(seen[i]) / static_cast<double>(all[i])
-                                   : std::nan(""))}};
+    classes[c.name] = {{"surface_voxels", all[i]},
+                       {"observable_voxels", seen[i]},
+                       {"observable_fraction",
+                        number_or_null<nlohmann::json>(all[i] > 0 ? static_cast<double>(seen[i]) /
+                                                                        static_cast<double>(all[i])
+                                                                  : std::nan(""))}};
   }
   const std::size_t total = load.result.surface.voxels.size();
   const std::size_t total_seen = load.result.observable_count();
@@ -80,8 +80,9 @@ void run_observable(const GlobalOptions& global, const ObservableOptions& opt) {
       {"surface_voxels", total},
       {"observable_voxels", total_seen},
       {"observable_fraction",
-       number_or_null(total > 0 ? static_cast<double>(total_seen) / static_cast<double>(total)
-                                : std::nan(""))},
+       number_or_null<nlohmann::json>(total > 0 ? static_cast<double>(total_seen) /
+                                                      static_cast<double>(total)
+                                                : std::nan(""))},
       {"classes", classes}};
   const std::filesystem::path out(opt.out_dir);
   create_output_directory(out);

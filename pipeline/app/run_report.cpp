@@ -7,12 +7,12 @@
 #include <opencv2/imgproc.hpp>
 #include <sstream>
 
-#include "pipeline/app/json_number.hpp"
 #include "pipeline/app/output_set.hpp"
 #include "pipeline/app/stop_signal.hpp"
 #include "semex/core/atomic_file.hpp"
 #include "semex/core/class_colours.hpp"
 #include "semex/core/errors.hpp"
+#include "semex/core/json_number.hpp"
 #include "semex/core/number_text.hpp"
 #include "semex/core/sample_statistics.hpp"
 #include "semex/io/image_file.hpp"
@@ -177,21 +177,22 @@ void write_summary(const MissionOutcome& mission, const std::vector<IterationRec
   nlohmann::json cov = nlohmann::json::object();
   nlohmann::json occ = nlohmann::json::object();
   for (const SemanticClass& k : classes.all()) {
-    cov[k.name] = number_or_null(last.coverage_per_class.at(static_cast<std::size_t>(k.id)));
+    cov[k.name] =
+        number_or_null<nlohmann::json>(last.coverage_per_class.at(static_cast<std::size_t>(k.id)));
     occ[k.name] = last.occupied_per_class.at(static_cast<std::size_t>(k.id));
   }
   s["coverage"] = cov;
-  s["coverage_total"] = number_or_null(last.coverage_total);
+  s["coverage_total"] = number_or_null<nlohmann::json>(last.coverage_total);
   // Against the voxels some allowed pose sees: null for a class with no observable voxel.
   nlohmann::json cov_observable = nlohmann::json::object();
   for (const SemanticClass& k : classes.all()) {
     const auto i = static_cast<std::size_t>(k.id);
-    cov_observable[k.name] = number_or_null(i < last.coverage_observable_per_class.size()
-                                                ? last.coverage_observable_per_class[i]
-                                                : std::nan(""));
+    cov_observable[k.name] = number_or_null<nlohmann::json>(
+        i < last.coverage_observable_per_class.size() ? last.coverage_observable_per_class[i]
+                                                      : std::nan(""));
   }
   s["coverage_observable"] = cov_observable;
-  s["coverage_observable_total"] = number_or_null(last.coverage_observable_total);
+  s["coverage_observable_total"] = number_or_null<nlohmann::json>(last.coverage_observable_total);
   s["occupied"] = occ;
   s["occupied_total"] = last.occupied_total;
   s["entropy_final"] = last.entropy_total();
@@ -208,9 +209,9 @@ void write_summary(const MissionOutcome& mission, const std::vector<IterationRec
       mapping_per_frame.push_back(r.mapping_ms / static_cast<double>(r.frames));
     }
   }
-  s["planning_ms_median"] = number_or_null(median_of(planning));
-  s["mapping_ms_median"] = number_or_null(median_of(mapping));
-  s["mapping_ms_per_frame_median"] = number_or_null(median_of(mapping_per_frame));
+  s["planning_ms_median"] = number_or_null<nlohmann::json>(median_of(planning));
+  s["mapping_ms_median"] = number_or_null<nlohmann::json>(median_of(mapping));
+  s["mapping_ms_per_frame_median"] = number_or_null<nlohmann::json>(median_of(mapping_per_frame));
   s["frames_fused"] = mission.frames_fused;
   s["rejected"] = mission.rejected;
   s["stuck_events"] = mission.stuck_events;

@@ -7,6 +7,8 @@
 #include <opencv2/imgproc.hpp>
 #include <sstream>
 
+#include "semex/core/size_text.hpp"
+
 namespace semex::pipeline {
 namespace {
 
@@ -54,8 +56,7 @@ std::string resize_images(Frame& frame, std::mt19937_64& rng) {
   resized(frame.bgr);
   resized(frame.depth);
   resized(frame.labels);
-  return "images resized to " + std::to_string(frame.depth.cols) + "x" +
-         std::to_string(frame.depth.rows);
+  return "images resized to " + size_text(frame.depth.size());
 }
 
 std::string spoil_pose(Frame& frame, std::mt19937_64& rng) {

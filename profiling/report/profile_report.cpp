@@ -4,11 +4,14 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 
 #include "profiling/recorder/stage_names.hpp"
 #include "semex/core/atomic_file.hpp"
+#include "semex/core/json_number.hpp"
+#include "semex/core/number_text.hpp"
 #include "semex/io/bar_plot.hpp"
 #include "semex/io/line_plot.hpp"
 
@@ -18,11 +21,6 @@ namespace {
 using nlohmann::json;
 
 constexpr double kMsPerNs = 1e-6;
-
-// JSON has no NaN or infinity: an undefined figure is null.
-json number_or_null(std::optional<double> v) {
-  return v && std::isfinite(*v) ? json(*v) : json(nullptr);
-}
 
 // A summary's figures in ms; nothing when it has no samples.
 std::optional<double> p50_ms(const LatencySummary& s) {
@@ -54,10 +52,10 @@ std::optional<double> sum(std::initializer_list<std::optional<double>> parts) {
 
 json summary_json(const LatencySummary& s) {
   return {{"count", s.count},
-          {"p50_ms", number_or_null(p50_ms(s))},
-          {"p95_ms", number_or_null(p95_ms(s))},
-          {"p99_ms", number_or_null(p99_ms(s))},
-          {"max_ms", number_or_null(max_ms(s))}};
+          {"p50_ms", number_or_null<json>(p50_ms(s))},
+          {"p95_ms", number_or_null<json>(p95_ms(s))},
+          {"p99_ms", number_or_null<json>(p99_ms(s))},
+          {"max_ms", number_or_null<json>(max_ms(s))}};
 }
 
 const StageReport& stage_of(const ProfileInputs& in, Stage stage) {
@@ -93,10 +91,7 @@ bool accounting_holds(const ProfileInputs& in) {
 
 // "12.34" with `decimals` decimals; "-" when there is no value.
 std::string fixed(std::optional<double> v, int decimals = 2) {
-  if (!v || !std::isfinite(*v)) return "-";
-  std::array<char, 64> buf{};
-  std::snprintf(buf.data(), buf.size(), "%.*f", decimals, *v);
-  return buf.data();
+  return format_fixed(v.value_or(std::numeric_limits<double>::quiet_NaN()), decimals, "-");
 }
 
 std::string ms_text(std::optional<double> v) { return v ? fixed(v) + " ms" : "no samples"; }
@@ -131,20 +126,22 @@ json paper_json(const ProfileInputs& in) {
   return {
       {"mapping",
        {{"paper_ms", kPaperMappingMs},
-        {"capture_to_map_p50_ms", number_or_null(f.map_p50)},
-        {"capture_to_map_p99_ms", number_or_null(f.map_p99)},
-        {"service_p50_ms", number_or_null(f.mapping_service_p50)},
-        {"service_p99_ms", number_or_null(f.mapping_service_p99)},
-        {"capture_to_map_p50_over_paper", number_or_null(ratio(f.map_p50, kPaperMappingMs))},
-        {"capture_to_map_p99_over_paper", number_or_null(ratio(f.map_p99, kPaperMappingMs))},
-        {"service_p50_over_paper", number_or_null(ratio(f.mapping_service_p50, kPaperMappingMs))},
-        {"service_p99_over_paper", number_or_null(ratio(f.mapping_service_p99, kPaperMappingMs))}}},
+        {"capture_to_map_p50_ms", number_or_null<json>(f.map_p50)},
+        {"capture_to_map_p99_ms", number_or_null<json>(f.map_p99)},
+        {"service_p50_ms", number_or_null<json>(f.mapping_service_p50)},
+        {"service_p99_ms", number_or_null<json>(f.mapping_service_p99)},
+        {"capture_to_map_p50_over_paper", number_or_null<json>(ratio(f.map_p50, kPaperMappingMs))},
+        {"capture_to_map_p99_over_paper", number_or_null<json>(ratio(f.map_p99, kPaperMappingMs))},
+        {"service_p50_over_paper",
+         number_or_null<json>(ratio(f.mapping_service_p50, kPaperMappingMs))},
+        {"service_p99_over_paper",
+         number_or_null<json>(ratio(f.mapping_service_p99, kPaperMappingMs))}}},
       {"planning",
        {{"paper_ms", kPaperPlanningMs},
-        {"service_p50_ms", number_or_null(f.planning_p50)},
-        {"service_p99_ms", number_or_null(f.planning_p99)},
-        {"service_p50_over_paper", number_or_null(ratio(f.planning_p50, kPaperPlanningMs))},
-        {"service_p99_over_paper", number_or_null(ratio(f.planning_p99, kPaperPlanningMs))}}},
+        {"service_p50_ms", number_or_null<json>(f.planning_p50)},
+        {"service_p99_ms", number_or_null<json>(f.planning_p99)},
+        {"service_p50_over_paper", number_or_null<json>(ratio(f.planning_p50, kPaperPlanningMs))},
+        {"service_p99_over_paper", number_or_null<json>(ratio(f.planning_p99, kPaperPlanningMs))}}},
       {"note",
        "mapping service = segmentation + projection + fusion service times, the sum of the "
        "stages' percentiles (not the percentile of the sum); *_over_paper < 1 is faster than "
@@ -272,16 +269,16 @@ json profile_json(const ProfileInputs& in) {
     const std::string name(kStageNames[i]);
     const std::optional<double> cpu = cpu_of(in, name);
     stages[name] = {{"count", s.service.count},
-                    {"p50_ms", number_or_null(p50_ms(s.service))},
-                    {"p95_ms", number_or_null(p95_ms(s.service))},
-                    {"p99_ms", number_or_null(p99_ms(s.service))},
-                    {"max_ms", number_or_null(max_ms(s.service))},
-                    {"queue_wait_p99_ms", number_or_null(p99_ms(s.queue_wait))},
+                    {"p50_ms", number_or_null<json>(p50_ms(s.service))},
+                    {"p95_ms", number_or_null<json>(p95_ms(s.service))},
+                    {"p99_ms", number_or_null<json>(p99_ms(s.service))},
+                    {"max_ms", number_or_null<json>(max_ms(s.service))},
+                    {"queue_wait_p99_ms", number_or_null<json>(p99_ms(s.queue_wait))},
                     {"dropped", dropped_of(in, name)},
                     {"deadline_misses", s.deadline_misses},
                     {"budget_ms", static_cast<double>(s.budget_ns) * kMsPerNs},
-                    {"cpu_s", number_or_null(cpu)},
-                    {"cpu_share", number_or_null(ratio(cpu, in.duration_s))}};
+                    {"cpu_s", number_or_null<json>(cpu)},
+                    {"cpu_share", number_or_null<json>(ratio(cpu, in.duration_s))}};
   }
   json latencies = json::object();
   for (const auto& [name, summary] : in.recorder.latencies) latencies[name] = summary_json(summary);
@@ -289,7 +286,7 @@ json profile_json(const ProfileInputs& in) {
   for (const QueueDepthReport& q : in.recorder.queues) {
     queues[q.name] = {{"recorded", q.recorded},
                       {"max_depth", q.max_depth},
-                      {"mean_depth", number_or_null(q.mean_depth)}};
+                      {"mean_depth", number_or_null<json>(q.mean_depth)}};
   }
   json targets = json::array();
   for (const TargetCheck& t : profile_targets(in)) {
@@ -299,7 +296,7 @@ json profile_json(const ProfileInputs& in) {
                        {"met", t.met}});
   }
   json thread_cpu = json::object();
-  for (const auto& [name, s] : in.thread_cpu_s) thread_cpu[name] = number_or_null(s);
+  for (const auto& [name, s] : in.thread_cpu_s) thread_cpu[name] = number_or_null<json>(s);
 
   json out = {{"stages", std::move(stages)},
               {"end_to_end",
@@ -311,16 +308,16 @@ json profile_json(const ProfileInputs& in) {
                 {"dropped", in.dropped},
                 {"rejected", in.rejected},
                 {"in_flight", in.in_flight},
-                {"rate_hz_requested", number_or_null(in.rate_hz_requested)},
-                {"rate_hz_achieved", number_or_null(in.rate_hz_achieved)},
+                {"rate_hz_requested", number_or_null<json>(in.rate_hz_requested)},
+                {"rate_hz_achieved", number_or_null<json>(in.rate_hz_achieved)},
                 {"accounting_holds", accounting_holds(in)}}},
-              {"duration_s", number_or_null(in.duration_s)},
+              {"duration_s", number_or_null<json>(in.duration_s)},
               {"segmentation_backend", in.segmentation_backend},
               {"paper", paper_json(in)},
               {"latencies", std::move(latencies)},
               {"queues", std::move(queues)},
               {"thread_cpu_s", std::move(thread_cpu)},
-              {"process_cpu_s", number_or_null(in.process_cpu_s)},
+              {"process_cpu_s", number_or_null<json>(in.process_cpu_s)},
               {"machine_load", in.machine_load ? to_json(*in.machine_load) : json(nullptr)},
               {"targets", std::move(targets)}};
   if (in.extra.is_object()) {

@@ -5,13 +5,10 @@
 
 #include "semex/core/atomic_file.hpp"
 #include "semex/core/errors.hpp"
+#include "semex/core/size_text.hpp"
 
 namespace semex {
 namespace {
-
-std::string size_text(cv::Size s) {
-  return std::to_string(s.width) + "x" + std::to_string(s.height);
-}
 
 std::string listed_at(const ImageRef& ref) {
   return " (listed at " + ref.index_file.filename().string() + ":" +

@@ -8,6 +8,7 @@
 #include <system_error>
 
 #include "semex/core/errors.hpp"
+#include "semex/core/size_text.hpp"
 #include "semex/io/camera_calibration.hpp"
 #include "semex/io/depth_encoding.hpp"
 #include "semex/io/image_file.hpp"
@@ -26,10 +27,6 @@ constexpr std::array<const char*, 5> kSequenceFiles = {tum::kCalibrationFile, tu
                                                        tum::kGroundtruthFile};
 constexpr std::array<const char*, 3> kImageDirs = {tum::kRgbDir, tum::kDepthDir, tum::kLabelsDir};
 
-std::string size_text(const cv::Mat& m) {
-  return std::to_string(m.cols) + "x" + std::to_string(m.rows);
-}
-
 // Empty when `image` is fine, else the problem.
 std::string check_image(const cv::Mat& image, const char* name, int type, const PinholeCamera& c) {
   if (image.empty()) return std::string(name) + " image is empty";
@@ -38,8 +35,8 @@ std::string check_image(const cv::Mat& image, const char* name, int type, const 
            describe_image_type(type);
   }
   if (image.cols != c.width || image.rows != c.height) {
-    return std::string(name) + " image is " + size_text(image) + ", the calibration " +
-           std::to_string(c.width) + "x" + std::to_string(c.height);
+    return std::string(name) + " image is " + size_text(image.size()) + ", the calibration " +
+           size_text(cv::Size(c.width, c.height));
   }
   return {};
 }

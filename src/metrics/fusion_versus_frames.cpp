@@ -7,6 +7,7 @@
 #include <string>
 
 #include "semex/core/errors.hpp"
+#include "semex/core/json_number.hpp"
 #include "semex/mapping/voxel_key.hpp"
 #include "surface_metrics_detail.hpp"
 
@@ -87,12 +88,13 @@ FusionVersusFrames compare_fusion_with_frames(const FrameVoteTally& tally,
 }
 
 nlohmann::json FusionVersusFrames::to_json() const {
-  return nlohmann::json{{"voxels", voxels},
-                        {"frame_votes", frame_votes},
-                        {"single_frame_accuracy", detail::number_or_null(single_frame_accuracy)},
-                        {"vote_accuracy", detail::number_or_null(vote_accuracy)},
-                        {"majority_vote_accuracy", detail::number_or_null(majority_vote_accuracy)},
-                        {"fused_accuracy", detail::number_or_null(fused_accuracy)}};
+  return nlohmann::json{
+      {"voxels", voxels},
+      {"frame_votes", frame_votes},
+      {"single_frame_accuracy", number_or_null<nlohmann::json>(single_frame_accuracy)},
+      {"vote_accuracy", number_or_null<nlohmann::json>(vote_accuracy)},
+      {"majority_vote_accuracy", number_or_null<nlohmann::json>(majority_vote_accuracy)},
+      {"fused_accuracy", number_or_null<nlohmann::json>(fused_accuracy)}};
 }
 
 }  // namespace semex

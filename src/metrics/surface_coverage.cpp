@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "semex/core/errors.hpp"
+#include "semex/core/json_number.hpp"
 #include "semex/metrics/voxel_box.hpp"
 #include "surface_metrics_detail.hpp"
 
@@ -18,7 +19,7 @@ constexpr double kResolutionTolerance = 1e-9;
 
 nlohmann::json numbers_or_null(const std::vector<double>& v) {
   nlohmann::json a = nlohmann::json::array();
-  for (double x : v) a.push_back(detail::number_or_null(x));
+  for (double x : v) a.push_back(number_or_null<nlohmann::json>(x));
   return a;
 }
 
@@ -29,11 +30,6 @@ namespace detail {
 double ratio(std::uint64_t num, std::uint64_t den) {
   if (den == 0) return std::numeric_limits<double>::quiet_NaN();
   return static_cast<double>(num) / static_cast<double>(den);
-}
-
-nlohmann::json number_or_null(double v) {
-  if (std::isnan(v)) return nullptr;
-  return v;
 }
 
 bool surface_voxel_key(const Eigen::Vector3i& index, octomap::OcTreeKey& key) {
@@ -124,9 +120,9 @@ nlohmann::json SurfaceCoverage::to_json() const {
                         {"covered_per_class", covered_per_class},
                         {"correct", correct},
                         {"correct_per_class", correct_per_class},
-                        {"coverage", detail::number_or_null(coverage)},
+                        {"coverage", number_or_null<nlohmann::json>(coverage)},
                         {"coverage_per_class", numbers_or_null(coverage_per_class)},
-                        {"class_accuracy", detail::number_or_null(class_accuracy)},
+                        {"class_accuracy", number_or_null<nlohmann::json>(class_accuracy)},
                         {"class_accuracy_per_class", numbers_or_null(class_accuracy_per_class)},
                         {"confusion", confusion}};
 }

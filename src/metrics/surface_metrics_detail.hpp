@@ -3,7 +3,6 @@
 // the checks of their inputs, the map key of a ground-truth voxel index, and their ratios.
 
 #include <cstdint>
-#include <nlohmann/json_fwd.hpp>
 
 #include "semex/mapping/semantic_octree.hpp"
 #include "semex/sim/ground_truth.hpp"
@@ -21,9 +20,5 @@ void check_surface_inputs(const SemanticOcTree& tree, const GroundTruthSurface& 
 
 // num / den, NaN when den is 0: "nothing to measure" must not read as "measured and failed".
 [[nodiscard]] double ratio(std::uint64_t num, std::uint64_t den);
-
-// NaN as a JSON null (nlohmann would dump NaN as null anyway, but as a float value that
-// is_null() does not see).
-[[nodiscard]] nlohmann::json number_or_null(double v);
 
 }  // namespace semex::detail

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "semex/core/errors.hpp"
+#include "semex/core/size_text.hpp"
 #include "semex/projection/voxel_downsample.hpp"
 
 namespace semex {
@@ -68,10 +69,6 @@ std::string describe(const ProbabilityIssue& issue, double tolerance) {
   return s.str();
 }
 
-std::string size_text(const cv::Mat& m) {
-  return std::to_string(m.cols) + "x" + std::to_string(m.rows);
-}
-
 }  // namespace
 
 std::string_view to_string(RejectReason reason) {
@@ -123,8 +120,7 @@ CloudProjector::CloudProjector(ProjectionConfig config, PinholeCamera camera, in
 
 ProjectionResult CloudProjector::check_inputs(const Frame& frame) const {
   const cv::Size expected(camera_.width, camera_.height);
-  const std::string camera_size =
-      std::to_string(camera_.width) + "x" + std::to_string(camera_.height);
+  const std::string camera_size = size_text(expected);
   if (frame.depth.empty() || frame.depth.type() != CV_32FC1) {
     return reject(frame, RejectReason::kWrongDepthType,
                   frame.depth.empty() ? "depth image is empty"
@@ -133,7 +129,7 @@ ProjectionResult CloudProjector::check_inputs(const Frame& frame) const {
   }
   if (frame.depth.size() != expected) {
     return reject(frame, RejectReason::kWrongImageSize,
-                  "depth image is " + size_text(frame.depth) + ", camera is " + camera_size);
+                  "depth image is " + size_text(frame.depth.size()) + ", camera is " + camera_size);
   }
   if (static_cast<int>(frame.class_probs.size()) != num_classes_) {
     return reject(frame, RejectReason::kWrongClassCount,
@@ -148,7 +144,7 @@ ProjectionResult CloudProjector::check_inputs(const Frame& frame) const {
     }
     if (plane.size() != expected) {
       return reject(frame, RejectReason::kWrongImageSize,
-                    "probability plane " + std::to_string(c) + " is " + size_text(plane) +
+                    "probability plane " + std::to_string(c) + " is " + size_text(plane.size()) +
                         ", camera is " + camera_size);
     }
   }

@@ -1,11 +1,13 @@
 #pragma once
-// Numbers in text files (mesh files, sequence index files, calibration and waypoint files),
-// locale-independent (std::from_chars / std::to_chars), unlike printf and iostreams.
-// Parsing: the whole token must be the number; a leading '+' (which some exporters write,
-// and from_chars refuses) is accepted.
+// Numbers in text files (mesh files, sequence index files, calibration and waypoint files,
+// report tables), locale-independent (std::from_chars / std::to_chars), unlike printf and
+// iostreams. Parsing: the whole token must be the number; a leading '+' (which some exporters
+// write, and from_chars refuses) is accepted.
 
+#include <algorithm>
 #include <array>
 #include <charconv>
+#include <cmath>
 #include <cstdlib>
 #include <optional>
 #include <string>
@@ -47,6 +49,17 @@ namespace semex {
   std::array<char, 64> buf{};  // any double's shortest form fits in 24 characters
   const auto [ptr, ec] = std::to_chars(buf.data(), buf.data() + buf.size(), value);
   return ec == std::errc() ? std::string(buf.data(), ptr) : std::string("nan");
+}
+
+// `value` with `decimals` decimals ("12.34" for 2; decimals is clamped to [0, 9]), the same
+// in every locale; `undefined` (a table's "n/a" or "-") when value is NaN or infinite.
+[[nodiscard]] inline std::string format_fixed(double value, int decimals,
+                                              std::string_view undefined) {
+  if (!std::isfinite(value)) return std::string(undefined);
+  std::array<char, 64> buf{};
+  const auto [ptr, ec] = std::to_chars(buf.data(), buf.data() + buf.size(), value,
+                                       std::chars_format::fixed, std::clamp(decimals, 0, 9));
+  return ec == std::errc() ? std::string(buf.data(), ptr) : std::string(undefined);
 }
 
 }  // namespace semex
