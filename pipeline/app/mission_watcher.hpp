@@ -1,17 +1,14 @@
 #pragma once
-// The companion thread of a threaded mission in the CLI (`semex run`, `semex profile`): turns
-// a stop signal into ThreadedMission::request_finish (the camera stops and the frames it
-// captured are still fused), and into request_stop when that takes longer than the pipeline's
-// stop_timeout (the signal handler itself may only set a flag, so this thread polls it);
-// logs progress every 10 s; and every checkpoint_s saves the map atomically, so a second
-// signal (which exits as soon as no map is being written) still leaves the last good map on
-// disk.
+// The companion thread of a threaded mission in the CLI (`semex run`, `semex profile`): a
+// RunWatcher that turns a stop signal into ThreadedMission::request_finish (the camera stops
+// and the frames it captured are still fused), and into request_stop when that takes longer
+// than the pipeline's stop_timeout; logs progress every 10 s; and every checkpoint_s saves the
+// map atomically, so a second signal (which exits as soon as no map is being written) still
+// leaves the last good map on disk.
 
-#include <condition_variable>
 #include <filesystem>
-#include <mutex>
-#include <thread>
 
+#include "pipeline/app/run_watcher.hpp"
 #include "pipeline/app/stop_signal.hpp"
 #include "pipeline/closed_loop/threaded_mission.hpp"
 
@@ -26,24 +23,12 @@ class MissionWatcher {
   // checkpoint_s <= 0: no checkpoints. Starts its thread; `mission` and `stop` must outlive it.
   MissionWatcher(pipeline::ThreadedMission& mission, const StopSignal& stop,
                  std::filesystem::path map_file, double checkpoint_s);
-  ~MissionWatcher();
-  MissionWatcher(const MissionWatcher&) = delete;
-  MissionWatcher& operator=(const MissionWatcher&) = delete;
 
   // Ends the thread (idempotent).
-  void finish();
+  void finish() { watcher_.finish(); }
 
  private:
-  void watch();
-
-  pipeline::ThreadedMission& mission_;
-  const StopSignal& stop_;
-  std::filesystem::path map_file_;
-  double checkpoint_s_;
-  std::mutex mutex_;
-  std::condition_variable cv_;
-  bool done_ = false;
-  std::thread thread_;  // last: starts once the rest is set
+  RunWatcher watcher_;
 };
 
 }  // namespace semex::app
