@@ -9,6 +9,7 @@
 
 #include "semex/core/errors.hpp"
 #include "semex/core/number_text.hpp"
+#include "semex/core/text_trim.hpp"
 
 namespace semex {
 namespace {
@@ -19,15 +20,7 @@ constexpr std::size_t kGroundtruthFields = 8;  // timestamp tx ty tz qx qy qz qw
 bool is_separator(char c) { return c == ' ' || c == '\t' || c == ',' || c == '\r'; }
 
 std::vector<std::string_view> split_fields(std::string_view line) {
-  std::vector<std::string_view> fields;
-  std::size_t i = 0;
-  while (i < line.size()) {
-    while (i < line.size() && is_separator(line[i])) ++i;
-    const std::size_t start = i;
-    while (i < line.size() && !is_separator(line[i])) ++i;
-    if (i > start) fields.push_back(line.substr(start, i - start));
-  }
-  return fields;
+  return split_at_runs(line, is_separator);
 }
 
 // Field `index` (1-based, for the message) as a finite double.

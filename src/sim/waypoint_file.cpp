@@ -23,25 +23,8 @@ constexpr std::array<const char*, 4> kFieldNames = {"x", "y", "z", "yaw_deg"};
 // Splits on commas when there is one (so an empty field between two commas is caught as
 // an error rather than silently skipped), else on runs of whitespace.
 std::vector<std::string_view> split_waypoint_fields(std::string_view text) {
-  std::vector<std::string_view> fields;
-  if (text.find(',') != std::string_view::npos) {
-    std::size_t start = 0;
-    while (true) {
-      const std::size_t comma = text.find(',', start);
-      fields.push_back(trim_whitespace(text.substr(start, comma - start)));
-      if (comma == std::string_view::npos) break;
-      start = comma + 1;
-    }
-  } else {
-    std::size_t i = 0;
-    while (i < text.size()) {
-      while (i < text.size() && is_ascii_space(text[i])) ++i;
-      const std::size_t start = i;
-      while (i < text.size() && !is_ascii_space(text[i])) ++i;
-      if (i > start) fields.push_back(text.substr(start, i - start));
-    }
-  }
-  return fields;
+  if (text.find(',') != std::string_view::npos) return split_at_commas(text);
+  return split_at_runs(text, is_ascii_space);
 }
 
 // Locale-independent (std::from_chars), the whole field must be the number.
