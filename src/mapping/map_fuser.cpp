@@ -319,6 +319,15 @@ MapFuser::MapFuser(MappingConfig config, int num_classes)
 
 MapFuser::~MapFuser() = default;
 
+namespace {
+
+// The prefix of a rejected frame's detail: "frame 12: ".
+std::string frame_prefix(const SemanticCloud& cloud) {
+  return "frame " + std::to_string(cloud.frame_id) + ": ";
+}
+
+}  // namespace
+
 FusionResult MapFuser::prepare(const SemanticCloud& cloud) {
   Scratch& s = *scratch_;
   s.prepared = false;
@@ -327,12 +336,32 @@ FusionResult MapFuser::prepare(const SemanticCloud& cloud) {
   s.class_rows.clear();
   FusionResult result;
   FusionStats& stats = result.stats;
-  const std::string frame = "frame " + std::to_string(cloud.frame_id) + ": ";
+  stats.points = cloud.points.size();
+  if (!check_cloud(cloud, result)) return result;
+  const VoxelGrid grid(config_.resolution);
+  octomap::OcTreeKey origin_key;
+  const float origin[3] = {cloud.origin_W.x(), cloud.origin_W.y(), cloud.origin_W.z()};
+  if (!grid.point_to_key(origin[0], origin[1], origin[2], origin_key)) {
+    result.reason = FusionReject::kBadOrigin;
+    result.detail = frame_prefix(cloud) + "the camera centre is not finite or outside the map";
+    return result;
+  }
+  if (!collect_keys(cloud, grid, origin_key, result)) return result;
+  merge_endpoints((cloud.points.size() + kPointChunk - 1) / kPointChunk, stats);
+  mark_rays(grid, origin, stats);
+  list_updates(stats);
+  s.stats = stats;
+  s.prepared = true;
+  return result;
+}
+
+// One range per point, return counts one per point (none 0) or none, and (semantic mode) K
+// probabilities per point for the map's K.
+bool MapFuser::check_cloud(const SemanticCloud& cloud, FusionResult& result) const {
+  const std::string frame = frame_prefix(cloud);
   const bool semantic = config_.mode == FusionMode::kSemantic;
   const std::size_t num_points = cloud.points.size();
-  stats.points = num_points;
   const auto K = static_cast<std::size_t>(num_classes_);
-
   const bool returns_ok =
       cloud.returns.empty() ||
       (cloud.returns.size() == num_points &&
@@ -343,24 +372,24 @@ FusionResult MapFuser::prepare(const SemanticCloud& cloud) {
                     std::to_string(cloud.ranges.size()) + " ranges and " +
                     std::to_string(cloud.returns.size()) +
                     " return counts (one per point, none 0; or none at all)";
-    return result;
+    return false;
   }
   if (semantic && (cloud.num_classes != num_classes_ || cloud.probs.size() != num_points * K)) {
     result.reason = FusionReject::kWrongClassCount;
     result.detail = frame + "the cloud carries " + std::to_string(cloud.num_classes) +
                     " classes (" + std::to_string(cloud.probs.size()) +
                     " probabilities), the map has " + std::to_string(num_classes_);
-    return result;
+    return false;
   }
-  const VoxelGrid grid(config_.resolution);
-  octomap::OcTreeKey origin_key;
-  const float origin[3] = {cloud.origin_W.x(), cloud.origin_W.y(), cloud.origin_W.z()};
-  if (!grid.point_to_key(origin[0], origin[1], origin[2], origin_key)) {
-    result.reason = FusionReject::kBadOrigin;
-    result.detail = frame + "the camera centre is not finite or outside the map";
-    return result;
-  }
+  return true;
+}
 
+bool MapFuser::collect_keys(const SemanticCloud& cloud, const VoxelGrid& grid,
+                            const octomap::OcTreeKey& origin_key, FusionResult& result) {
+  Scratch& s = *scratch_;
+  FusionStats& stats = result.stats;
+  const bool semantic = config_.mode == FusionMode::kSemantic;
+  const std::size_t num_points = cloud.points.size();
   // 1. Keys and runs, in parallel over fixed chunks of points. Consecutive points
   // (neighbouring pixels of a row) mostly share a voxel: a chunk merges each run of equal
   // keys into one record, so the serial merge below sees runs, not points. In a run the
@@ -399,12 +428,13 @@ FusionResult MapFuser::prepare(const SemanticCloud& cloud) {
   box.pad();
   if (box.voxels() > static_cast<double>(kMaxWindowVoxels)) {
     result.reason = FusionReject::kExtentTooLarge;
-    result.detail = frame + "the returns span " + std::to_string(box.hi[0] - box.lo[0] + 1) +
-                    " x " + std::to_string(box.hi[1] - box.lo[1] + 1) + " x " +
+    result.detail = frame_prefix(cloud) + "the returns span " +
+                    std::to_string(box.hi[0] - box.lo[0] + 1) + " x " +
+                    std::to_string(box.hi[1] - box.lo[1] + 1) + " x " +
                     std::to_string(box.hi[2] - box.lo[2] + 1) +
                     " voxels, more than the fusion window allows; use a coarser resolution "
                     "or a shorter max_range";
-    return result;
+    return false;
   }
   s.window.reset(box.lo, box.hi);
   stats.window_voxels = s.window.num_voxels();
@@ -420,9 +450,15 @@ FusionResult MapFuser::prepare(const SemanticCloud& cloud) {
   }
   s.free_end_set.clear();
   stats.keys_ns = ns_since(t);
+  return true;
+}
 
+void MapFuser::merge_endpoints(std::size_t num_chunks, FusionStats& stats) {
+  Scratch& s = *scratch_;
+  const bool semantic = config_.mode == FusionMode::kSemantic;
+  const auto K = static_cast<std::size_t>(num_classes_);
   // 2. Endpoint voxels: the runs of all chunks, in chunk order, merged by voxel.
-  t = Clock::now();
+  const auto t = Clock::now();
   s.endpoints.clear();
   s.log_sums.clear();
   std::size_t num_runs = 0;
@@ -453,9 +489,12 @@ FusionResult MapFuser::prepare(const SemanticCloud& cloud) {
   }
   stats.endpoint_voxels = s.endpoints.size();
   stats.endpoints_ns = ns_since(t);
+}
 
+void MapFuser::mark_rays(const VoxelGrid& grid, const float (&origin)[3], FusionStats& stats) {
+  Scratch& s = *scratch_;
   // 3. Rays, in parallel, into per-thread bit sets on the window.
-  t = Clock::now();
+  const auto t = Clock::now();
   const std::size_t num_free_rays = s.free_ends.size();
   const std::size_t num_rays = s.endpoints.size() + num_free_rays;
   stats.rays = num_rays;
@@ -494,9 +533,15 @@ FusionResult MapFuser::prepare(const SemanticCloud& cloud) {
                       }
                     });
   stats.rays_ns = ns_since(t);
+}
 
+void MapFuser::list_updates(FusionStats& stats) {
+  Scratch& s = *scratch_;
+  const bool semantic = config_.mode == FusionMode::kSemantic;
+  const auto K = static_cast<std::size_t>(num_classes_);
+  const std::size_t window_blocks = s.window.num_blocks();
   // 4. Merge, then list the updates in depth-first order.
-  t = Clock::now();
+  const auto t = Clock::now();
   s.free_set.resize(window_blocks);
   s.endpoint_set.resize(window_blocks);
   for (detail::VoxelBitSet& bits : s.thread_free) {
@@ -558,9 +603,6 @@ FusionResult MapFuser::prepare(const SemanticCloud& cloud) {
   s.free_set.clear();
   s.endpoint_set.clear();
   stats.collect_ns = ns_since(t);
-  s.stats = stats;
-  s.prepared = true;
-  return result;
 }
 
 FusionStats MapFuser::apply(SemanticOcTree& tree) {

@@ -42,6 +42,8 @@
 
 namespace semex {
 
+class VoxelGrid;
+
 enum class FusionReject {
   kNone,
   kWrongClassCount,  // semantic mode and cloud.num_classes != the map's K
@@ -122,6 +124,15 @@ class MapFuser {
 
  private:
   struct Scratch;
+
+  // The steps of prepare(), in order (map_fuser.cpp). Each fills scratch_ and the stats; the
+  // two that can reject a frame return false and set the result's reason and detail.
+  [[nodiscard]] bool check_cloud(const SemanticCloud& cloud, FusionResult& result) const;
+  [[nodiscard]] bool collect_keys(const SemanticCloud& cloud, const VoxelGrid& grid,
+                                  const octomap::OcTreeKey& origin_key, FusionResult& result);
+  void merge_endpoints(std::size_t num_chunks, FusionStats& stats);
+  void mark_rays(const VoxelGrid& grid, const float (&origin)[3], FusionStats& stats);
+  void list_updates(FusionStats& stats);
 
   MappingConfig config_;
   int num_classes_;
