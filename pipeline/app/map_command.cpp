@@ -253,10 +253,8 @@ std::map<std::string, std::uint64_t> rejected_by_reason(const pipeline::FrameCou
   return out;
 }
 
-void run_map(const GlobalOptions& global, const MapOptions& opt) {
-  // First, so a signal during the setup is a clean stop too, not the default kill.
-  const StopSignal stop;
-  const AppConfig config = load_app_config(global.config_file, global.assignments);
+// The options run_map refuses before it reads anything. Throws UsageError.
+void check_map_options(const MapOptions& opt) {
   if (opt.sequence.empty() == opt.waypoints.empty()) {
     throw UsageError("give exactly one of --sequence DIR or --waypoints FILE");
   }
@@ -268,6 +266,10 @@ void run_map(const GlobalOptions& global, const MapOptions& opt) {
         "--pacing and --rate replay a recorded --sequence; a --waypoints flight is rendered as "
         "fast as the pipeline takes it");
   }
+}
+
+// The configured segmentation, with --confidence applied to the oracle.
+SegmentationConfig map_segmentation(const AppConfig& config, const MapOptions& opt) {
   SegmentationConfig seg_config = config.segmentation;
   if (opt.confidence) {
     if (seg_config.backend != "oracle") {
@@ -280,86 +282,46 @@ void run_map(const GlobalOptions& global, const MapOptions& opt) {
     }
     seg_config.oracle.confidence = *opt.confidence;
   }
+  return seg_config;
+}
+
+// The frames a map is fused from: a recorded --sequence or a rendered --waypoints flight.
+struct MapSource {
   std::unique_ptr<pipeline::FrameSource> source;
   nlohmann::json sequence_report;       // --sequence only
   std::optional<WaypointFlight> flown;  // --waypoints only
   std::string pacing = "fast";
+};
+
+MapSource open_map_source(const AppConfig& config, const MapOptions& opt,
+                          const SegmentationConfig& seg_config) {
+  MapSource m;
   if (!opt.sequence.empty()) {
     const pipeline::ReplayOptions options = replay_options(opt, seg_config.backend == "oracle");
     auto replay = std::make_unique<pipeline::ReplaySource>(opt.sequence, options);
-    sequence_report =
+    m.sequence_report =
         account_for_sequence(opt.sequence, replay->reader(), options.read.max_time_difference);
-    source = std::move(replay);
+    m.source = std::move(replay);
     if (options.pacing == pipeline::ReplayPacing::kRealTime) {
-      pacing = fmt::format("stamps x{}", options.rate);
+      m.pacing = fmt::format("stamps x{}", options.rate);
     }
   } else {
-    flown = fly_waypoint_file(config, opt.waypoints);
-    source = flight_source(config, *flown, opt.seed);
+    m.flown = fly_waypoint_file(config, opt.waypoints);
+    m.source = flight_source(config, *m.flown, opt.seed);
   }
-  // The ground truth, before the run when a waypoint flight measures its coverage along the
-  // way (coverage.csv).
-  std::optional<MissionGroundTruth> ground_truth;
-  if (!opt.no_ground_truth) ground_truth = load_mission_ground_truth(mission_config(config));
-  const double p_occ = config.mapping.occupied_threshold;
-  std::optional<CoverageTrack> track;
-  if (flown && ground_truth) track.emplace(config.classes, *ground_truth, p_occ, *flown);
+  return m;
+}
 
-  const pipeline::MappingChainConfig chain{config.classes, seg_config, config.projection,
-                                           config.mapping, opt.seed};
-  pipeline::MappingComponents components =
-      pipeline::MappingComponents::make(chain, source->camera());
-  // Per-pixel scores of the segmentation where labels exist: over all pixels, and over the
-  // pixels with a depth return (the ones that reach the map), to set beside the map's own
-  // class accuracy. The pipeline owns the scorer; this pointer observes it for the report.
-  auto scoring = std::make_unique<ScoringSegmenter>(std::move(components.segmenter));
-  const ScoringSegmenter* scores = scoring.get();
-  components.segmenter = std::move(scoring);
-  pipeline::StagedPipeline pipeline(config.pipeline, std::move(components));
-  // Each frame's own class for each voxel it updated, to set beside the fused map's on the
-  // same voxels (fusion_versus_frames in the report). The listener runs in the fusion
-  // thread; the tally is read after the run has joined it.
-  FrameVoteTally frame_votes(static_cast<int>(config.classes.size()));
-  // The coverage rows are measured here too: the listener runs after the write lock is
-  // released, in the only thread that writes the map, so the map it reads is this frame's.
-  if (!opt.no_ground_truth) {
-    pipeline.set_fusion_listener([&frame_votes, &pipeline, &track](
-                                     const Frame& frame, std::span<const VoxelUpdate> updates) {
-      frame_votes.add_frame(updates, pipeline.fuser().last_applied_class_rows());
-      if (!track) return;
-      if (!track->wants(frame.id)) {
-        track->count_frame();
-        return;
-      }
-      pipeline.map().read([&](const SemanticOcTree& tree) { track->after_frame(frame.id, tree); });
-    });
-  }
-
-  const fs::path out(opt.out_dir);
-  prepare_output_directory(out);
-  const bool threaded = opt.mode == "threaded";
-  spdlog::info("fusing {} frames ({} pipeline, {} pacing, {} mode, {} m voxels, {} segmentation)",
-               source->size() ? std::to_string(*source->size()) : std::string("?"), opt.mode,
-               pacing, to_string(config.mapping.mode), config.mapping.resolution, scores->name());
-  pipeline::PipelineResult result;
-  {
-    StopWatcher watcher(pipeline, stop, source->size());
-    try {
-      result = threaded ? pipeline.run(*source) : pipeline.run_sequential(*source);
-    } catch (...) {
-      // A stage failed: keep what was fused before the failure, then report it.
-      save_map_after_failure(pipeline.map(), out);
-      throw;
-    }
-  }
+// map_report.json's figures of the run itself; write_map_outputs adds the map's.
+nlohmann::json map_run_report(const AppConfig& config, const MapOptions& opt,
+                              const SegmentationConfig& seg_config, const MapSource& m,
+                              pipeline::StagedPipeline& pipeline,
+                              const pipeline::PipelineResult& result,
+                              const ScoringSegmenter& scores) {
   const pipeline::FrameCounts& counts = result.counts;
-  if (result.stopped) {
-    spdlog::warn("stopped: writing the map of the {} frames fused so far", counts.completed);
-  }
-
   nlohmann::json report;
-  report["frames"] = source->size().value_or(counts.captured);
-  if (!sequence_report.is_null()) report["sequence"] = sequence_report;
+  report["frames"] = m.source->size().value_or(counts.captured);
+  if (!m.sequence_report.is_null()) report["sequence"] = m.sequence_report;
   report["mode"] = opt.mode;
   report["fused"] = counts.completed;
   report["unreadable"] = result.unreadable;
@@ -372,8 +334,8 @@ void run_map(const GlobalOptions& global, const MapOptions& opt) {
   const profiling::RecorderReport latency = pipeline.recorder().report();
   const profiling::LatencySummary& fuse = latency.stages[static_cast<int>(Stage::kFusion)].service;
   report["fuse_median_ms"] = number_or_null<nlohmann::json>(fuse.p50_ns * 1e-6);
-  const ConfusionMatrix& pixels_all = scores->all_pixels();
-  const ConfusionMatrix& pixels_returned = scores->pixels_with_return();
+  const ConfusionMatrix& pixels_all = scores.all_pixels();
+  const ConfusionMatrix& pixels_returned = scores.pixels_with_return();
   report["segmentation"] = {
       {"backend", seg_config.backend},
       {"pixel_accuracy", number_or_null<nlohmann::json>(pixels_all.overall_accuracy())},
@@ -381,10 +343,19 @@ void run_map(const GlobalOptions& global, const MapOptions& opt) {
        number_or_null<nlohmann::json>(pixels_returned.overall_accuracy())},
       {"pixel_miou", number_or_null<nlohmann::json>(pixels_all.mean_iou())}};
   report["pipeline"] = result.to_json();
+  return report;
+}
 
-  // Everything below writes atomically (temp file + rename), so an interrupted run never
-  // leaves a half-written map; the map first, and an output that fails costs none of the
-  // others (all are reported at the end). The run has ended: the read lock is uncontended.
+// The maps, pictures, metrics and map_report.json. Everything writes atomically (temp file +
+// rename), so an interrupted run never leaves a half-written map; the map first, and an output
+// that fails costs none of the others (all are reported at the end). The run has ended: the
+// read lock is uncontended.
+void write_map_outputs(const AppConfig& config, const MapOptions& opt, const fs::path& out,
+                       pipeline::StagedPipeline& pipeline,
+                       const std::optional<MissionGroundTruth>& ground_truth,
+                       const FrameVoteTally& frame_votes, std::optional<CoverageTrack>& track,
+                       nlohmann::json& report) {
+  const double p_occ = config.mapping.occupied_threshold;
   OutputSet outputs(out);
   pipeline.map().read([&](const SemanticOcTree& tree) {
     outputs.write("map.ot", [&] {
@@ -424,10 +395,15 @@ void run_map(const GlobalOptions& global, const MapOptions& opt) {
   outputs.write("map_report.json",
                 [&] { write_file_atomically(out / "map_report.json", report.dump(2) + "\n"); });
   outputs.finish();
-  if (!result.check.balanced) {
-    throw Error("frame accounting unbalanced (the outputs in " + out.string() +
-                " were written): " + result.check.description);
-  }
+}
+
+// The run's summary in the log: frames, occupied voxels and, with the ground truth, coverage
+// and class accuracy beside the segmentation's own.
+void log_map_summary(const nlohmann::json& report, const pipeline::PipelineResult& result,
+                     const fs::path& out, const ScoringSegmenter& scores) {
+  const pipeline::FrameCounts& counts = result.counts;
+  const ConfusionMatrix& pixels_all = scores.all_pixels();
+  const ConfusionMatrix& pixels_returned = scores.pixels_with_return();
   const auto& m = report["metrics"];
   spdlog::info(
       "fused {} of {} frames in {:.2f} s ({}); {} occupied voxels; wrote map.ot, map_color.ot, "
@@ -456,6 +432,87 @@ void run_map(const GlobalOptions& global, const MapOptions& opt) {
           f["majority_vote_accuracy"].get<double>(), f["fused_accuracy"].get<double>());
     }
   }
+}
+
+// Runs the pipeline over `source`, a StopWatcher turning a signal into a clean finish. A
+// stage that fails leaves the map fused before the failure in `out`, then rethrows.
+pipeline::PipelineResult fuse_frames(pipeline::StagedPipeline& pipeline,
+                                     pipeline::FrameSource& source, const StopSignal& stop,
+                                     bool threaded, const fs::path& out) {
+  StopWatcher watcher(pipeline, stop, source.size());
+  try {
+    return threaded ? pipeline.run(source) : pipeline.run_sequential(source);
+  } catch (...) {
+    save_map_after_failure(pipeline.map(), out);
+    throw;
+  }
+}
+
+void run_map(const GlobalOptions& global, const MapOptions& opt) {
+  // First, so a signal during the setup is a clean stop too, not the default kill.
+  const StopSignal stop;
+  const AppConfig config = load_app_config(global.config_file, global.assignments);
+  check_map_options(opt);
+  const SegmentationConfig seg_config = map_segmentation(config, opt);
+  MapSource m = open_map_source(config, opt, seg_config);
+  std::unique_ptr<pipeline::FrameSource>& source = m.source;
+  // The ground truth, before the run when a waypoint flight measures its coverage along the
+  // way (coverage.csv).
+  std::optional<MissionGroundTruth> ground_truth;
+  if (!opt.no_ground_truth) ground_truth = load_mission_ground_truth(mission_config(config));
+  const double p_occ = config.mapping.occupied_threshold;
+  std::optional<CoverageTrack> track;
+  if (m.flown && ground_truth) track.emplace(config.classes, *ground_truth, p_occ, *m.flown);
+
+  const pipeline::MappingChainConfig chain{config.classes, seg_config, config.projection,
+                                           config.mapping, opt.seed};
+  pipeline::MappingComponents components =
+      pipeline::MappingComponents::make(chain, source->camera());
+  // Per-pixel scores of the segmentation where labels exist: over all pixels, and over the
+  // pixels with a depth return (the ones that reach the map), to set beside the map's own
+  // class accuracy. The pipeline owns the scorer; this pointer observes it for the report.
+  auto scoring = std::make_unique<ScoringSegmenter>(std::move(components.segmenter));
+  const ScoringSegmenter* scores = scoring.get();
+  components.segmenter = std::move(scoring);
+  pipeline::StagedPipeline pipeline(config.pipeline, std::move(components));
+  // Each frame's own class for each voxel it updated, to set beside the fused map's on the
+  // same voxels (fusion_versus_frames in the report). The listener runs in the fusion
+  // thread; the tally is read after the run has joined it.
+  FrameVoteTally frame_votes(static_cast<int>(config.classes.size()));
+  // The coverage rows are measured here too: the listener runs after the write lock is
+  // released, in the only thread that writes the map, so the map it reads is this frame's.
+  if (!opt.no_ground_truth) {
+    pipeline.set_fusion_listener([&frame_votes, &pipeline, &track](
+                                     const Frame& frame, std::span<const VoxelUpdate> updates) {
+      frame_votes.add_frame(updates, pipeline.fuser().last_applied_class_rows());
+      if (!track) return;
+      if (!track->wants(frame.id)) {
+        track->count_frame();
+        return;
+      }
+      pipeline.map().read([&](const SemanticOcTree& tree) { track->after_frame(frame.id, tree); });
+    });
+  }
+
+  const fs::path out(opt.out_dir);
+  prepare_output_directory(out);
+  const bool threaded = opt.mode == "threaded";
+  spdlog::info("fusing {} frames ({} pipeline, {} pacing, {} mode, {} m voxels, {} segmentation)",
+               source->size() ? std::to_string(*source->size()) : std::string("?"), opt.mode,
+               m.pacing, to_string(config.mapping.mode), config.mapping.resolution, scores->name());
+  const pipeline::PipelineResult result = fuse_frames(pipeline, *source, stop, threaded, out);
+  const pipeline::FrameCounts& counts = result.counts;
+  if (result.stopped) {
+    spdlog::warn("stopped: writing the map of the {} frames fused so far", counts.completed);
+  }
+
+  nlohmann::json report = map_run_report(config, opt, seg_config, m, pipeline, result, *scores);
+  write_map_outputs(config, opt, out, pipeline, ground_truth, frame_votes, track, report);
+  if (!result.check.balanced) {
+    throw Error("frame accounting unbalanced (the outputs in " + out.string() +
+                " were written): " + result.check.description);
+  }
+  log_map_summary(report, result, out, *scores);
 }
 
 }  // namespace
