@@ -212,7 +212,8 @@ void print_summary(const std::vector<pipeline::Invariant>& invariants,
             << std::endl;
 }
 
-void run_stress(const GlobalOptions& global, const StressOptions& opt) {
+// The options run_stress refuses before it reads anything. Throws UsageError.
+void check_stress_options(const StressOptions& opt) {
   if (!(std::isfinite(opt.duration_s) && opt.duration_s > 0.0 && opt.duration_s <= 86400.0)) {
     throw UsageError("--duration must be in (0, 86400] seconds");
   }
@@ -220,19 +221,10 @@ void run_stress(const GlobalOptions& global, const StressOptions& opt) {
         opt.rate_multiplier <= 100.0)) {
     throw UsageError("--rate-multiplier must be in (0, 100]");
   }
-  // From the start, so a signal during the setup is a clean stop too, not the default kill.
-  const StopSignal signal;
-  std::vector<FaultKind> kinds;
-  try {
-    kinds = pipeline::parse_fault_list(opt.faults);
-  } catch (const pipeline::FaultListError& e) {
-    throw UsageError(e.what());
-  }
-  std::vector<std::string> app_sets;
-  std::vector<std::string> stress_sets;
-  split_assignments(global.assignments, app_sets, stress_sets);
-  const AppConfig config = load_app_config(global.config_file, app_sets);
-  pipeline::StressConfig stress = load_stress_config(opt, global, stress_sets);
+}
+
+// --stall-ms over stress.faults.stall_ms. Throws UsageError for a bad value.
+void apply_stall_override(const StressOptions& opt, pipeline::StressConfig& stress) {
   if (opt.stall_ms) {
     stress.faults.stall_ms = *opt.stall_ms;
     try {
@@ -241,15 +233,12 @@ void run_stress(const GlobalOptions& global, const StressOptions& opt) {
       throw UsageError(std::string("--stall-ms: ") + e.what());
     }
   }
-  std::optional<pipeline::FaultPlan> plan_storage;
-  try {
-    plan_storage.emplace(kinds, stress.faults, opt.seed);
-  } catch (const InvalidField& e) {
-    throw UsageError("stress.faults." + e.field() + ": " + e.what() + " (--faults " + opt.faults +
-                     ")");
-  }
-  const pipeline::FaultPlan& plan = *plan_storage;
+}
 
+// The capture rate: the camera's times --rate-multiplier. Throws UsageError below 0.01 Hz;
+// warns when the pose_jump fault would stay within the validator's speed bound.
+double stress_rate_hz(const AppConfig& config, const StressOptions& opt,
+                      const pipeline::StressConfig& stress, const pipeline::FaultPlan& plan) {
   const double rate_hz = config.camera.rate_hz * opt.rate_multiplier;
   if (rate_hz < 0.01) {
     throw UsageError(
@@ -262,13 +251,19 @@ void run_stress(const GlobalOptions& global, const StressOptions& opt) {
     spdlog::warn("pose_jump: {} m at {} Hz is within the validator's speed bound",
                  stress.faults.pose_jump_m, rate_hz);
   }
-  pipeline::FaultCounts injected;
+  return rate_hz;
+}
 
-  // Declared before the mission, whose hooks use them: they outlive it.
-  pipeline::StallInjector stalls(plan, injected);
-  std::unique_ptr<pipeline::StressMonitor> monitor;
-  pipeline::StressMonitor* monitor_ptr = nullptr;
-  const FaultyCamera* camera = nullptr;
+// The mission's hooks: the stall faults before each stage and plan, the monitor after each
+// stage, the faulty camera around the source and the bad-probabilities segmenter. The
+// references are the run's, which outlive the mission; `monitor` and `camera` are set once the
+// mission exists.
+pipeline::ThreadedMissionOptions stress_mission_options(const pipeline::FaultPlan& plan,
+                                                        pipeline::FaultCounts& injected,
+                                                        pipeline::StallInjector& stalls,
+                                                        pipeline::StressMonitor*& monitor_ptr,
+                                                        const FaultyCamera*& camera,
+                                                        double rate_hz) {
   pipeline::ThreadedMissionOptions options;
   for (const Stage s : kStages) {
     if (plan.enabled(FaultKind::kStall)) {
@@ -284,13 +279,13 @@ void run_stress(const GlobalOptions& global, const StressOptions& opt) {
   if (plan.enabled(FaultKind::kStall)) {
     options.before_plan = [&stalls](int iteration) { stalls.before_plan(iteration); };
   }
-  options.wrap_source = [&](std::unique_ptr<pipeline::FrameSource> inner) {
+  options.wrap_source = [&plan, &injected, &camera](std::unique_ptr<pipeline::FrameSource> inner) {
     auto wrapped = std::make_unique<FaultyCamera>(std::move(inner), plan, injected);
     camera = wrapped.get();
     return std::unique_ptr<pipeline::FrameSource>(std::move(wrapped));
   };
   if (plan.enabled(FaultKind::kBadProbs)) {
-    options.wrap_segmenter = [&](std::unique_ptr<Segmenter> inner) {
+    options.wrap_segmenter = [&plan, &injected](std::unique_ptr<Segmenter> inner) {
       return std::unique_ptr<Segmenter>(
           std::make_unique<pipeline::BadProbsSegmenter>(std::move(inner), plan, injected));
     };
@@ -299,6 +294,166 @@ void run_stress(const GlobalOptions& global, const StressOptions& opt) {
   options.iterations = std::numeric_limits<int>::max();
   options.rate_hz = rate_hz;
   options.measure_each = false;
+  return options;
+}
+
+// How the mission's run ended, as the stress report needs it.
+struct StressRun {
+  pipeline::ThreadedMissionResult mission_result;
+  std::optional<Clock::time_point> stop_at;  // when the stop was requested, if it was
+  bool by_signal = false;
+  Clock::time_point returned;  // when run() returned
+};
+
+// Runs the mission until the Stopper ends it (the duration, or a signal). A failing run
+// stops the monitor, leaves what was mapped before the failure on disk, and rethrows.
+StressRun run_until_stopped(pipeline::ThreadedMission& mission, pipeline::StressMonitor& monitor,
+                            pipeline::StallInjector& stalls, const StopSignal& signal,
+                            const StressOptions& opt) {
+  StressRun run;
+  Stopper stopper(
+      mission, monitor, stalls, signal,
+      std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(opt.duration_s)));
+  try {
+    run.mission_result = mission.run();
+  } catch (...) {
+    stopper.finish();
+    monitor.stop();
+    save_map_after_failure(mission.map(), opt.out_dir);  // what was mapped before it
+    throw;
+  }
+  run.returned = Clock::now();
+  stopper.finish();
+  run.stop_at = stopper.requested_at();
+  run.by_signal = stopper.by_signal();
+  return run;
+}
+
+// Throws Error naming the invariants that failed, if any.
+void fail_on_invariants(const std::vector<pipeline::Invariant>& invariants, bool ok,
+                        const fs::path& out) {
+  if (!ok) {
+    std::string failed;
+    for (const auto& i : invariants) {
+      if (!i.ok) failed += (failed.empty() ? "" : ", ") + i.name;
+    }
+    throw Error("stress: invariant(s) failed: " + failed + " (see " +
+                (out / "stress.json").string() + ")");
+  }
+}
+
+// The run's invariants: the monitor's, then those of the saved map (map.ot, written here; its
+// node count in `nodes`), the accounting, the queues' high water, the stop latency and the
+// fault rejections.
+std::vector<pipeline::Invariant> check_stress_run(
+    const pipeline::StressMonitor& monitor, pipeline::StagedPipeline& pipe, const StressRun& run,
+    const std::vector<pipeline::QueueStats>& queues, const pipeline::StressConfig& stress,
+    const pipeline::FaultPlan& plan, const pipeline::FaultCounts& injected,
+    const fs::path& map_file, std::size_t& nodes) {
+  std::vector<pipeline::Invariant> invariants = monitor.invariants();
+  pipe.map().read([&](const SemanticOcTree& tree) {
+    const StopSignal::ExitDeferral whole_map;
+    tree.save(map_file);  // atomic: a temporary beside it, renamed
+    nodes = tree.size();
+    invariants.push_back(pipeline::check_map_file(map_file, tree));
+  });
+  invariants.push_back(pipeline::check_accounting(run.mission_result.pipeline));
+  invariants.push_back(pipeline::check_queue_high_water(queues));
+  invariants.push_back(pipeline::check_stop_latency(
+      run.stop_at ? run.returned - *run.stop_at : Clock::duration::zero(),
+      run.mission_result.pipeline, stress.bounds.stop_latency_ms));
+  invariants.push_back(
+      pipeline::check_fault_rejections(plan, injected, run.mission_result.pipeline.counts));
+  return invariants;
+}
+
+// stress.json: the invariants, faults, accounting, queues, rate, mission, run, monitor,
+// latency and map.
+nlohmann::json stress_report(const std::vector<pipeline::Invariant>& invariants, bool ok,
+                             const StressOptions& opt, const AppConfig& config,
+                             const pipeline::FaultPlan& plan, const pipeline::FaultCounts& injected,
+                             const std::vector<pipeline::QueueStats>& queues, double rate_hz,
+                             const FaultyCamera& camera, pipeline::ThreadedMission& mission,
+                             const StressRun& run, Clock::duration wall,
+                             const pipeline::StressMonitor& monitor, const fs::path& map_file,
+                             std::size_t nodes) {
+  const pipeline::ThreadedMissionResult& mission_result = run.mission_result;
+  const pipeline::PipelineResult& result = mission_result.pipeline;
+  const PinholeCamera cam = camera.camera();
+  nlohmann::json enabled = nlohmann::json::array();
+  for (const FaultKind k : plan.enabled_faults()) enabled.push_back(std::string(to_string(k)));
+  const nlohmann::json pipeline_report = mission.pipeline().report(result);
+  return {{"ok", ok},
+          {"invariants", invariants},
+          {"faults",
+           {{"enabled", enabled},
+            {"probability", plan.options().probability},
+            {"seed", opt.seed},
+            {"stall_ms", plan.options().stall_ms},
+            {"injected", injected.to_json()},
+            {"injected_total", injected.total()}}},
+          {"accounting", result.to_json()["accounting"]},
+          {"queues", queues},
+          {"rate",
+           {{"requested_hz", rate_hz},
+            {"achieved_hz", mission_result.rate_hz_achieved},
+            {"rendered", camera.faults().pulled()},
+            {"source_delivered", camera.faults().delivered()},
+            {"late_frames", mission_result.late_frames}}},
+          {"mission",
+           {{"termination", to_string(mission_result.termination)},
+            {"plans", mission.records().empty() ? 0 : mission.records().back().iteration},
+            {"grid_rebuilds", mission_result.grid_rebuilds}}},
+          {"run",
+           {{"duration_s", opt.duration_s},
+            {"wall_s", seconds(wall)},
+            {"stopped_by", run.by_signal ? "signal" : (run.stop_at ? "duration" : "end of source")},
+            {"stop_latency_ms", result.to_json()["stop_latency_ms"]},
+            {"segmentation", config.segmentation.backend},
+            {"camera", {cam.width, cam.height}},
+            {"rate_multiplier", opt.rate_multiplier}}},
+          {"monitor", monitor.to_json()},
+          {"latency",
+           {{"stages", pipeline_report["latency"]["stages"]},
+            {"end_to_end", pipeline_report["latency"]["end_to_end"]}}},
+          {"map", {{"file", map_file.filename().string()}, {"nodes", nodes}}}};
+}
+
+void run_stress(const GlobalOptions& global, const StressOptions& opt) {
+  check_stress_options(opt);
+  // From the start, so a signal during the setup is a clean stop too, not the default kill.
+  const StopSignal signal;
+  std::vector<FaultKind> kinds;
+  try {
+    kinds = pipeline::parse_fault_list(opt.faults);
+  } catch (const pipeline::FaultListError& e) {
+    throw UsageError(e.what());
+  }
+  std::vector<std::string> app_sets;
+  std::vector<std::string> stress_sets;
+  split_assignments(global.assignments, app_sets, stress_sets);
+  const AppConfig config = load_app_config(global.config_file, app_sets);
+  pipeline::StressConfig stress = load_stress_config(opt, global, stress_sets);
+  apply_stall_override(opt, stress);
+  std::optional<pipeline::FaultPlan> plan_storage;
+  try {
+    plan_storage.emplace(kinds, stress.faults, opt.seed);
+  } catch (const InvalidField& e) {
+    throw UsageError("stress.faults." + e.field() + ": " + e.what() + " (--faults " + opt.faults +
+                     ")");
+  }
+  const pipeline::FaultPlan& plan = *plan_storage;
+
+  const double rate_hz = stress_rate_hz(config, opt, stress, plan);
+  pipeline::FaultCounts injected;
+
+  // Declared before the mission, whose hooks use them: they outlive it.
+  pipeline::StallInjector stalls(plan, injected);
+  std::unique_ptr<pipeline::StressMonitor> monitor;
+  pipeline::StressMonitor* monitor_ptr = nullptr;
+  const FaultyCamera* camera = nullptr;
+  pipeline::ThreadedMissionOptions options =
+      stress_mission_options(plan, injected, stalls, monitor_ptr, camera, rate_hz);
   pipeline::PipelineConfig pc = config.pipeline;
   pc.pacing = pipeline::CapturePacing::kRealTime;
   prepare_output_directory(opt.out_dir);
@@ -315,103 +470,29 @@ void run_stress(const GlobalOptions& global, const StressOptions& opt) {
       stress.faults.probability, config.segmentation.backend, cam.width, cam.height);
   monitor->start();
   const auto started = Clock::now();
-  pipeline::ThreadedMissionResult mission_result;
-  std::optional<Clock::time_point> stop_at;
-  bool by_signal = false;
-  Clock::time_point returned;
-  {
-    Stopper stopper(
-        mission, *monitor, stalls, signal,
-        std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(opt.duration_s)));
-    try {
-      mission_result = mission.run();
-    } catch (...) {
-      stopper.finish();
-      monitor->stop();
-      save_map_after_failure(mission.map(), opt.out_dir);  // what was mapped before it
-      throw;
-    }
-    returned = Clock::now();
-    stopper.finish();
-    stop_at = stopper.requested_at();
-    by_signal = stopper.by_signal();
-  }
+  const StressRun run = run_until_stopped(mission, *monitor, stalls, signal, opt);
+  const Clock::duration wall = run.returned - started;
   monitor->stop();
-  const pipeline::PipelineResult& result = mission_result.pipeline;
+  const pipeline::PipelineResult& result = run.mission_result.pipeline;
   std::vector<pipeline::QueueStats> queues = result.queues;
-  queues.push_back(mission_result.planning_queue);
+  queues.push_back(run.mission_result.planning_queue);
 
   const fs::path out(opt.out_dir);
   create_output_directory(out);
   const fs::path map_file = out / "map.ot";
   std::size_t nodes = 0;
-  std::vector<pipeline::Invariant> invariants = monitor->invariants();
-  pipe.map().read([&](const SemanticOcTree& tree) {
-    const StopSignal::ExitDeferral whole_map;
-    tree.save(map_file);  // atomic: a temporary beside it, renamed
-    nodes = tree.size();
-    invariants.push_back(pipeline::check_map_file(map_file, tree));
-  });
-  invariants.push_back(pipeline::check_accounting(result));
-  invariants.push_back(pipeline::check_queue_high_water(queues));
-  invariants.push_back(
-      pipeline::check_stop_latency(stop_at ? returned - *stop_at : Clock::duration::zero(), result,
-                                   stress.bounds.stop_latency_ms));
-  invariants.push_back(pipeline::check_fault_rejections(plan, injected, result.counts));
-
-  const double achieved_hz = mission_result.rate_hz_achieved;
-
+  const std::vector<pipeline::Invariant> invariants =
+      check_stress_run(*monitor, pipe, run, queues, stress, plan, injected, map_file, nodes);
+  const double achieved_hz = run.mission_result.rate_hz_achieved;
   bool ok = true;
   for (const auto& i : invariants) ok = ok && i.ok;
-  nlohmann::json enabled = nlohmann::json::array();
-  for (const FaultKind k : plan.enabled_faults()) enabled.push_back(std::string(to_string(k)));
-  const nlohmann::json pipeline_report = pipe.report(result);
-  nlohmann::json report = {
-      {"ok", ok},
-      {"invariants", invariants},
-      {"faults",
-       {{"enabled", enabled},
-        {"probability", plan.options().probability},
-        {"seed", opt.seed},
-        {"stall_ms", plan.options().stall_ms},
-        {"injected", injected.to_json()},
-        {"injected_total", injected.total()}}},
-      {"accounting", result.to_json()["accounting"]},
-      {"queues", queues},
-      {"rate",
-       {{"requested_hz", rate_hz},
-        {"achieved_hz", achieved_hz},
-        {"rendered", camera->faults().pulled()},
-        {"source_delivered", camera->faults().delivered()},
-        {"late_frames", mission_result.late_frames}}},
-      {"mission",
-       {{"termination", to_string(mission_result.termination)},
-        {"plans", mission.records().empty() ? 0 : mission.records().back().iteration},
-        {"grid_rebuilds", mission_result.grid_rebuilds}}},
-      {"run",
-       {{"duration_s", opt.duration_s},
-        {"wall_s", seconds(returned - started)},
-        {"stopped_by", by_signal ? "signal" : (stop_at ? "duration" : "end of source")},
-        {"stop_latency_ms", result.to_json()["stop_latency_ms"]},
-        {"segmentation", config.segmentation.backend},
-        {"camera", {cam.width, cam.height}},
-        {"rate_multiplier", opt.rate_multiplier}}},
-      {"monitor", monitor->to_json()},
-      {"latency",
-       {{"stages", pipeline_report["latency"]["stages"]},
-        {"end_to_end", pipeline_report["latency"]["end_to_end"]}}},
-      {"map", {{"file", map_file.filename().string()}, {"nodes", nodes}}}};
+  const nlohmann::json report =
+      stress_report(invariants, ok, opt, config, plan, injected, queues, rate_hz, *camera, mission,
+                    run, wall, *monitor, map_file, nodes);
   write_file_atomically(out / "stress.json", report.dump(2) + "\n");
   print_summary(invariants, result.counts, injected, achieved_hz, rate_hz, out);
 
-  if (!ok) {
-    std::string failed;
-    for (const auto& i : invariants) {
-      if (!i.ok) failed += (failed.empty() ? "" : ", ") + i.name;
-    }
-    throw Error("stress: invariant(s) failed: " + failed + " (see " +
-                (out / "stress.json").string() + ")");
-  }
+  fail_on_invariants(invariants, ok, out);
 }
 
 }  // namespace
