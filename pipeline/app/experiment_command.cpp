@@ -30,18 +30,6 @@ namespace {
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 
-std::vector<std::string_view> split_commas(std::string_view list) {
-  std::vector<std::string_view> items;
-  std::size_t start = 0;
-  while (true) {
-    const std::size_t comma = list.find(',', start);
-    items.push_back(trim_whitespace(list.substr(start, comma - start)));
-    if (comma == std::string_view::npos) break;
-    start = comma + 1;
-  }
-  return items;
-}
-
 std::uint64_t parse_seed(std::string_view token, std::string_view spec) {
   const std::optional<long long> value = parse_integer(token);
   if (!value || *value < 0 || token.empty() || token.front() == '+') {
@@ -170,7 +158,7 @@ std::vector<ExperimentMethod> experiment_methods() {
 std::vector<ExperimentMethod> select_methods(std::string_view list) {
   const std::vector<ExperimentMethod> all = experiment_methods();
   std::vector<ExperimentMethod> chosen;
-  for (std::string_view name : split_commas(list)) {
+  for (std::string_view name : split_at_commas(list)) {
     if (name.empty()) {
       throw UsageError("--methods '" + std::string(list) +
                        "': an empty name; give a comma list of " + known_method_names());
@@ -193,7 +181,7 @@ std::vector<ExperimentMethod> select_methods(std::string_view list) {
 std::vector<std::uint64_t> parse_seed_spec(std::string_view spec) {
   std::vector<std::uint64_t> seeds;
   std::set<std::uint64_t> seen;
-  for (std::string_view item : split_commas(spec)) {
+  for (std::string_view item : split_at_commas(spec)) {
     if (item.empty()) {
       throw UsageError("--seeds '" + std::string(spec) +
                        "': an empty item; expected e.g. 0-9 or 1,3,5 or 0-4,7");
@@ -301,15 +289,13 @@ std::vector<std::string> experiment_job_commands(const GlobalOptions& global,
   return commands;
 }
 
-ExperimentOutcome run_experiment(const GlobalOptions& global, const ExperimentOptions& options,
-                                 const std::function<bool()>& stop_requested) {
-  validate(options);
-  const std::vector<ExperimentMethod> methods =
-      options.methods.empty() ? experiment_methods() : select_methods(options.methods);
-  const std::vector<std::uint64_t> seeds = parse_seed_spec(options.seeds);
-  const fs::path program = options.program.empty() ? this_executable() : options.program;
+namespace {
 
-  ExperimentOutcome outcome;
+// Every (method, seed) of the experiment, counted as planned; those already complete are
+// counted as skipped (with a warning when they ran fewer iterations), the rest returned.
+std::vector<PlannedRun> plan_runs(const std::vector<ExperimentMethod>& methods,
+                                  const std::vector<std::uint64_t>& seeds,
+                                  const ExperimentOptions& options, ExperimentOutcome& outcome) {
   std::vector<PlannedRun> to_run;
   for (const ExperimentMethod& method : methods) {
     for (std::uint64_t seed : seeds) {
@@ -323,102 +309,108 @@ ExperimentOutcome run_experiment(const GlobalOptions& global, const ExperimentOp
       to_run.push_back(std::move(run));
     }
   }
-  spdlog::info(
-      "experiment: {} method(s) x {} seed(s) = {} runs of {} iterations; {} already complete, {} "
-      "to run, {} at a time; logs in {}/runs/<method>/seed_<S>/log.txt",
-      methods.size(), seeds.size(), outcome.planned, options.iterations, outcome.skipped,
-      to_run.size(), options.jobs, options.out.string());
+  return to_run;
+}
 
-  std::vector<ChildSpec> specs;
-  for (const PlannedRun& run : to_run) {
-    specs.push_back({program,
-                     run_arguments(global, *run.method, run.seed, options.iterations, run.dir),
-                     run.dir / "log.txt"});
-  }
-  std::vector<RunIssue> failures;
-  std::map<std::string, std::uint64_t> rejected_methods;  // method -> seed whose log says why
-  std::vector<Clock::time_point> started(to_run.size());
-  std::size_t finished = 0;
-  const auto where = [&](std::size_t i) {
-    return RunLocation{to_run[i].method->name, to_run[i].seed, to_run[i].dir};
-  };
+// The process pool's view of the runs: what it starts, what each exit means for the outcome,
+// and the failures the report lists.
+class RunBook {
+ public:
+  RunBook(const std::vector<PlannedRun>& to_run, ExperimentOutcome& outcome)
+      : to_run_(to_run), outcome_(outcome), started_(to_run.size()) {}
 
-  ProcessPoolOptions pool;
-  pool.parallel = static_cast<std::size_t>(options.jobs);
-  pool.stop_requested = [&] {
-    if (!outcome.stopped && stop_requested && stop_requested()) {
-      outcome.stopped = true;
-      spdlog::warn("stop requested: starting no more runs; asking the running ones to finish");
-    }
-    return outcome.stopped;
-  };
-  pool.should_start = [&](std::size_t i) {
-    if (rejected_methods.count(to_run[i].method->name) != 0) return false;
+  // False for a run whose directory cannot be made (a failure) or whose method's arguments
+  // were rejected by an earlier seed.
+  bool should_start(std::size_t i) {
+    if (rejected_methods_.count(to_run_[i].method->name) != 0) return false;
     std::error_code ec;
-    fs::create_directories(to_run[i].dir, ec);
+    fs::create_directories(to_run_[i].dir, ec);
     if (ec) {
-      ++outcome.failed;
-      failures.push_back({where(i), "could not create the run directory: " + ec.message(), true});
-      spdlog::error("{} seed {}: cannot create {}: {}", to_run[i].method->name, to_run[i].seed,
-                    to_run[i].dir.string(), ec.message());
+      ++outcome_.failed;
+      failures_.push_back({where(i), "could not create the run directory: " + ec.message(), true});
+      spdlog::error("{} seed {}: cannot create {}: {}", to_run_[i].method->name, to_run_[i].seed,
+                    to_run_[i].dir.string(), ec.message());
       return false;
     }
     return true;
-  };
-  pool.on_start = [&](std::size_t i) {
-    started[i] = Clock::now();
-    spdlog::info("started {} seed {}", to_run[i].method->name, to_run[i].seed);
-  };
-  pool.on_exit = [&](std::size_t i, const ExitStatus& status) {
-    ++finished;
-    const PlannedRun& run = to_run[i];
+  }
+
+  void on_start(std::size_t i) {
+    started_[i] = Clock::now();
+    spdlog::info("started {} seed {}", to_run_[i].method->name, to_run_[i].seed);
+  }
+
+  void on_exit(std::size_t i, const ExitStatus& status) {
+    ++finished_;
+    const PlannedRun& run = to_run_[i];
     const fs::path log = run.dir / "log.txt";
-    const std::string took = duration_text(Clock::now() - started[i]);
+    const std::string took = duration_text(Clock::now() - started_[i]);
     const std::optional<std::string> incomplete = run_incomplete_reason(run.dir);
     if (status.success() && !incomplete) {
-      ++outcome.completed;
-      spdlog::info("[{}/{}] {} seed {} done in {}: {}", finished, to_run.size(), run.method->name,
+      ++outcome_.completed;
+      spdlog::info("[{}/{}] {} seed {} done in {}: {}", finished_, to_run_.size(), run.method->name,
                    run.seed, took, summary_text(run.dir));
       return;
     }
-    if (outcome.stopped) {
+    if (outcome_.stopped) {
       // Interrupted by our forwarded signal: not a failure; the next call redoes it.
       spdlog::warn("{} seed {} stopped ({}) after {}", run.method->name, run.seed,
                    status.describe(), took);
       return;
     }
-    ++outcome.failed;
+    ++outcome_.failed;
     std::string problem = status.success()
                               ? "exited with status 0 but is not complete: " + *incomplete
                               : "failed: " + status.describe();
-    if (status.exit_code == kExitUsage && rejected_methods.count(run.method->name) == 0) {
+    if (status.exit_code == kExitUsage && rejected_methods_.count(run.method->name) == 0) {
       // Exit status 2 is a usage or configuration error: the method's other seeds would get
       // the same arguments but for the seed, so they are not started.
-      rejected_methods[run.method->name] = run.seed;
+      rejected_methods_[run.method->name] = run.seed;
       problem += " (a usage or configuration error: the method's remaining seeds are not run)";
     }
     spdlog::error("{} seed {} {} after {}; log: {}", run.method->name, run.seed, problem, took,
                   log.string());
-    failures.push_back({where(i), problem + "; log: " + log.string(), true});
-  };
-  const std::vector<std::optional<ExitStatus>> results = run_process_pool(specs, pool);
+    failures_.push_back({where(i), problem + "; log: " + log.string(), true});
+  }
 
-  for (std::size_t i = 0; i < results.size(); ++i) {
-    if (results[i]) continue;
-    const bool failed_to_create =
-        std::any_of(failures.begin(), failures.end(),
-                    [&](const RunIssue& f) { return f.where.dir == to_run[i].dir; });
-    if (failed_to_create) continue;
-    ++outcome.not_run;
-    const auto rejected = rejected_methods.find(to_run[i].method->name);
-    if (rejected != rejected_methods.end()) {
-      failures.push_back({where(i),
-                          "not run: the method's arguments were rejected (see seed " +
-                              std::to_string(rejected->second) + "'s log)",
-                          true});
+  // After the pool: the runs it never started are counted as not run; those of a method
+  // whose arguments were rejected are failures too.
+  void account_not_started(const std::vector<std::optional<ExitStatus>>& results) {
+    for (std::size_t i = 0; i < results.size(); ++i) {
+      if (results[i]) continue;
+      const bool failed_to_create =
+          std::any_of(failures_.begin(), failures_.end(),
+                      [&](const RunIssue& f) { return f.where.dir == to_run_[i].dir; });
+      if (failed_to_create) continue;
+      ++outcome_.not_run;
+      const auto rejected = rejected_methods_.find(to_run_[i].method->name);
+      if (rejected != rejected_methods_.end()) {
+        failures_.push_back({where(i),
+                             "not run: the method's arguments were rejected (see seed " +
+                                 std::to_string(rejected->second) + "'s log)",
+                             true});
+      }
     }
   }
 
+  [[nodiscard]] std::vector<RunIssue>& failures() { return failures_; }
+
+ private:
+  [[nodiscard]] RunLocation where(std::size_t i) const {
+    return RunLocation{to_run_[i].method->name, to_run_[i].seed, to_run_[i].dir};
+  }
+
+  const std::vector<PlannedRun>& to_run_;
+  ExperimentOutcome& outcome_;
+  std::vector<RunIssue> failures_;
+  std::map<std::string, std::uint64_t> rejected_methods_;  // method -> seed whose log says why
+  std::vector<Clock::time_point> started_;
+  std::size_t finished_ = 0;
+};
+
+// Writes the report of every complete run in options.out, this call's failures listed in it.
+void write_experiment_outputs(const ExperimentOptions& options, std::vector<RunIssue> failures,
+                              ExperimentOutcome& outcome) {
   ReportOptions report_options;
   report_options.method_order = method_order();
   report_options.reference_path_m = options.reference_path_m;
@@ -434,6 +426,47 @@ ExperimentOutcome run_experiment(const GlobalOptions& global, const ExperimentOp
       "report of {} complete run(s) is in {}",
       outcome.completed, outcome.skipped, outcome.failed, outcome.not_run, complete,
       (options.out / "experiment.md").string());
+}
+
+}  // namespace
+
+ExperimentOutcome run_experiment(const GlobalOptions& global, const ExperimentOptions& options,
+                                 const std::function<bool()>& stop_requested) {
+  validate(options);
+  const std::vector<ExperimentMethod> methods =
+      options.methods.empty() ? experiment_methods() : select_methods(options.methods);
+  const std::vector<std::uint64_t> seeds = parse_seed_spec(options.seeds);
+  const fs::path program = options.program.empty() ? this_executable() : options.program;
+
+  ExperimentOutcome outcome;
+  std::vector<PlannedRun> to_run = plan_runs(methods, seeds, options, outcome);
+  spdlog::info(
+      "experiment: {} method(s) x {} seed(s) = {} runs of {} iterations; {} already complete, {} "
+      "to run, {} at a time; logs in {}/runs/<method>/seed_<S>/log.txt",
+      methods.size(), seeds.size(), outcome.planned, options.iterations, outcome.skipped,
+      to_run.size(), options.jobs, options.out.string());
+
+  std::vector<ChildSpec> specs;
+  for (const PlannedRun& run : to_run) {
+    specs.push_back({program,
+                     run_arguments(global, *run.method, run.seed, options.iterations, run.dir),
+                     run.dir / "log.txt"});
+  }
+  RunBook book(to_run, outcome);
+  ProcessPoolOptions pool;
+  pool.parallel = static_cast<std::size_t>(options.jobs);
+  pool.stop_requested = [&] {
+    if (!outcome.stopped && stop_requested && stop_requested()) {
+      outcome.stopped = true;
+      spdlog::warn("stop requested: starting no more runs; asking the running ones to finish");
+    }
+    return outcome.stopped;
+  };
+  pool.should_start = [&book](std::size_t i) { return book.should_start(i); };
+  pool.on_start = [&book](std::size_t i) { book.on_start(i); };
+  pool.on_exit = [&book](std::size_t i, const ExitStatus& status) { book.on_exit(i, status); };
+  book.account_not_started(run_process_pool(specs, pool));
+  write_experiment_outputs(options, std::move(book.failures()), outcome);
   return outcome;
 }
 
