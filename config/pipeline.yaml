@@ -24,8 +24,8 @@ pipeline:
   #   block        the producer waits for room (backpressure; no frame is lost)
   #   drop_newest  a full queue drops the new frame (counted, reason "full")
   #   latest       the queue keeps the newest frames: a full queue drops its oldest to make
-  #                room, and the consumer takes the newest and drops the older ones (both
-  #                reason "superseded")
+  #                room (reason "full"), and the consumer takes the newest and drops the
+  #                older ones (reason "superseded")
   # Lossless by default: the simulator can wait, and a run without drops builds the same map
   # as the sequential mode. A real camera, which cannot be paused, wants drop_newest or latest
   # on capture_to_segmentation.

@@ -9,22 +9,24 @@
 //                within one slice even when the consumer has gone.
 //   drop_newest  a full queue refuses the new item at once; it is counted as dropped "full"
 //                and handed back to the producer.
-//   latest       the queue keeps the newest items: a push to a full queue takes the oldest
+//   latest       the queue keeps the newest items. A push to a full queue takes the oldest
 //                queued item out to make room (only a consumer stalled for `capacity`
-//                producer periods lets it fill, since every pop empties it), and the consumer
-//                takes everything queued and keeps the newest. The items given up either way
-//                are counted as dropped "superseded": the oldest goes back to the producer in
-//                the push's result, the older ones of a pop to the pop's sink. The circular
-//                buffer allows one reader only, so under `latest` every dequeue (the
-//                producer's included) holds a mutex; the producer waits at most for a dequeue
-//                in progress, never for room.
+//                producer periods lets it fill, since every pop empties it); that item is
+//                counted as dropped "full", as under drop_newest (the queue was full), and
+//                handed back to the producer. The consumer takes everything queued and keeps
+//                the newest; the older items are counted as dropped "superseded" and handed
+//                to the pop's sink. The circular buffer allows one reader only, so under
+//                `latest` every dequeue (the producer's included) holds a mutex; the producer
+//                only tries it, and while the consumer holds it (reading, which frees slots)
+//                retries the push, yielding, instead of waiting.
 //
-// No item is ever destroyed unseen: a refused push returns the item, a superseded one goes
-// back with the push that gave it up or to the sink of pop(), and drain() returns what is
-// left at shutdown. The counters satisfy
-//   pushed == popped + superseded + drained + depth
-// at any quiescent point. Exactly one thread may push and one thread may pop; the counters,
-// stats(), depth() and request_stop() may be used from any thread.
+// No item is ever destroyed unseen: a refused push returns the item, so does a push that
+// made room (the oldest), superseded items go to the sink of pop(), and drain() returns what
+// is left at shutdown. The counters satisfy, at any quiescent point,
+//   pushed == popped + dropped_superseded + evicted + drained + depth
+// where evicted is dropped_full under `latest` (its full drops were queued first) and 0 under
+// the other policies (theirs never were). Exactly one thread may push and one thread may pop; the
+// counters, stats(), depth() and request_stop() may be used from any thread.
 
 #include <readerwriterqueue/readerwritercircularbuffer.h>
 
@@ -39,6 +41,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <thread>
 #include <utility>
 #include <vector>
 
@@ -62,13 +65,13 @@ enum class PushStatus { kPushed, kDroppedFull, kStopped };
 [[nodiscard]] std::string_view to_string(PushStatus status);
 
 // The outcome of a push. When the item was not queued (dropped_full, stopped) it comes back
-// here, and so does the oldest item a full `latest` queue gave up for it, so the producer can
-// account for them (FrameAccounting) before letting them go.
+// here, and so does the oldest item a full `latest` queue dropped to make room for it, so the
+// producer can account for them (FrameAccounting) before letting them go.
 template <class T>
 struct [[nodiscard]] PushResult {
   PushStatus status = PushStatus::kPushed;
-  std::optional<T> item;        // set exactly when status != kPushed
-  std::optional<T> superseded;  // `latest` only: the oldest item, taken out to make room
+  std::optional<T> item;     // set exactly when status != kPushed
+  std::optional<T> evicted;  // `latest` only: the oldest item, dropped ("full") for room
 
   [[nodiscard]] bool pushed() const { return status == PushStatus::kPushed; }
 };
@@ -85,8 +88,9 @@ struct QueueStats {
   QueuePolicy policy = QueuePolicy::kBlock;
   std::uint64_t pushed = 0;              // items queued
   std::uint64_t popped = 0;              // items handed to the consumer by pop()
-  std::uint64_t dropped_full = 0;        // pushes refused because the queue was full
-  std::uint64_t dropped_superseded = 0;  // items a `latest` push or pop gave up for a newer one
+  std::uint64_t dropped_full = 0;        // dropped for a full queue: the new item (drop_newest)
+                                         // or the oldest (latest)
+  std::uint64_t dropped_superseded = 0;  // items discarded by a `latest` pop
   std::uint64_t refused_stopped = 0;     // pushes refused because stop was requested
   std::uint64_t drained = 0;             // items taken out by drain()
   std::size_t high_water = 0;            // largest depth seen right after a push
@@ -109,7 +113,7 @@ template <class T>
 requires std::movable<T> && std::default_initializable<T>
 class FrameQueue {
  public:
-  // Receives the items a `latest` pop gives up, oldest first, in the consumer's thread.
+  // Receives the items a `latest` pop discards, oldest first, in the consumer's thread.
   using Sink = std::function<void(T)>;
 
   explicit FrameQueue(FrameQueueOptions options)
@@ -120,7 +124,7 @@ class FrameQueue {
   // Producer thread only. See the policies above.
   [[nodiscard]] PushResult<T> push(T item) {
     if (stop_requested()) return refuse(PushStatus::kStopped, std::move(item));
-    std::optional<T> superseded;
+    std::optional<T> evicted;
     if (options_.policy == QueuePolicy::kBlock) {
       // The rvalue overload moves from `item` only when it enqueues, so a timed-out slice
       // leaves it intact for the next one.
@@ -128,15 +132,14 @@ class FrameQueue {
         if (stop_requested()) return refuse(PushStatus::kStopped, std::move(item));
       }
     } else if (options_.policy == QueuePolicy::kLatest) {
-      if (!buffer_.try_enqueue(std::move(item))) {
-        superseded = take_oldest();
-        // Only this thread enqueues and a slot is free now (the consumer only frees more), so
-        // this succeeds; the check keeps both items should that ever change.
-        if (!buffer_.try_enqueue(std::move(item))) {
-          PushResult<T> refused = refuse(PushStatus::kDroppedFull, std::move(item));
-          refused.superseded = std::move(superseded);
-          return refused;
+      // Full: take the oldest out, then try again (only this thread enqueues, so a slot
+      // freed stays free). take_oldest gives nothing when the consumer is reading: it is
+      // emptying the queue, so a retry soon finds room.
+      while (!buffer_.try_enqueue(std::move(item))) {
+        if (!evicted) {
+          evicted = take_oldest();
         }
+        if (!evicted) std::this_thread::yield();
       }
     } else if (!buffer_.try_enqueue(std::move(item))) {
       return refuse(PushStatus::kDroppedFull, std::move(item));
@@ -147,7 +150,7 @@ class FrameQueue {
     if (depth > high_water_.load(std::memory_order_relaxed)) {
       high_water_.store(depth, std::memory_order_relaxed);
     }
-    return {PushStatus::kPushed, std::nullopt, std::move(superseded)};
+    return {PushStatus::kPushed, std::nullopt, std::move(evicted)};
   }
 
   // Consumer thread only. Waits up to `timeout` for an item (in slices, so a stop request
@@ -235,21 +238,23 @@ class FrameQueue {
     return {status, std::optional<T>(std::move(item)), std::nullopt};
   }
 
-  // Under `latest` the producer dequeues too (make_room), and the buffer allows one reader:
+  // Under `latest` the producer dequeues too (take_oldest), and the buffer allows one reader:
   // every dequeue holds reader_mutex_. The other policies have one reader and take no lock.
   [[nodiscard]] std::unique_lock<std::mutex> reader_lock() {
     return options_.policy == QueuePolicy::kLatest ? std::unique_lock(reader_mutex_)
                                                    : std::unique_lock<std::mutex>();
   }
 
-  // Producer, `latest`, the queue full: takes the oldest item out (counted as superseded) so
-  // the new one fits. A consumer waiting on an empty queue holds the lock, but the queue is
-  // full, so that wait has ended and this waits only for the consumer's dequeue.
+  // Producer, `latest`, the queue full: takes the oldest item out (counted as dropped full)
+  // so the new one fits. Never waits for the lock: the consumer holds it while it reads, and
+  // also while it waits on an empty queue, which a push fills without the lock. Nothing when
+  // the lock is taken or the queue is empty by now.
   [[nodiscard]] std::optional<T> take_oldest() {
-    const auto lock = reader_lock();
+    const std::unique_lock lock(reader_mutex_, std::try_to_lock);
+    if (!lock.owns_lock()) return std::nullopt;
     T oldest;
     if (!buffer_.try_dequeue(oldest)) return std::nullopt;  // the consumer emptied it
-    dropped_superseded_.fetch_add(1, std::memory_order_relaxed);
+    dropped_full_.fetch_add(1, std::memory_order_relaxed);
     return std::optional<T>(std::move(oldest));
   }
 

@@ -249,7 +249,9 @@ void PlanningStage::run() {
       // Take every notice already queued before planning on them.
       update = updates_.pop(std::chrono::nanoseconds(0), lost);
     }
-    const std::uint64_t dropped = updates_.stats().dropped_full;
+    // Refused pushes and the oldest notices a full `latest` edge evicted at a push: either
+    // way the grid missed voxels.
+    const std::uint64_t dropped = updates_.stats().dropped();
     if (dropped != dropped_seen) {
       dropped_seen = dropped;
       stale_ = true;

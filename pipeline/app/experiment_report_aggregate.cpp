@@ -45,10 +45,12 @@ std::string method_rank_key(const std::string& name, const std::vector<std::stri
   return std::string(20 - key.size(), '0') + key + "/" + name;
 }
 
-std::vector<std::string> curve_metrics(const std::vector<std::string>& classes) {
+std::vector<std::string> curve_metrics(const std::vector<std::string>& classes,
+                                       const std::string& target_class) {
   std::vector<std::string> metrics;
   for (const std::string& c : classes) metrics.push_back("coverage_" + c);
   metrics.push_back("coverage_total");
+  metrics.push_back("coverage_observable_" + target_class);
   metrics.push_back("coverage_observable_total");
   metrics.push_back("entropy_total");
   return metrics;
@@ -243,7 +245,7 @@ ExperimentReport aggregate_runs(const std::vector<RunData>& runs,
   for (const RunData& run : runs) {
     by_method[method_rank_key(run.where.method, options.method_order)].push_back(&run);
   }
-  const std::vector<std::string> metrics = curve_metrics(report.classes);
+  const std::vector<std::string> metrics = curve_metrics(report.classes, options.target_class);
   for (auto& [key, method_runs] : by_method) {
     std::sort(method_runs.begin(), method_runs.end(),
               [](const RunData* a, const RunData* b) { return a->where.seed < b->where.seed; });

@@ -207,8 +207,11 @@ std::string experiment_markdown(const ExperimentReport& report) {
   for (const std::string& c : report.classes) {
     md << "![coverage of " << c << "](coverage_" << c << ".png)\n\n";
   }
+  const std::string target = report.options.target_class;
   md << "![total coverage](coverage_total.png)\n\n"
-        "![total coverage of the observable surface](coverage_observable_total.png)\n\n"
+     << "![coverage of the observable " << target << "](coverage_observable_" << target
+     << ".png)\n\n"
+     << "![total coverage of the observable surface](coverage_observable_total.png)\n\n"
         "![entropy](entropy.png)\n";
 
   if (!report.issues.empty()) {
@@ -406,6 +409,13 @@ void write_experiment_report(const fs::path& out, const ExperimentReport& report
   total.y_min = 0.0;
   total.y_max = 1.0;
   write_curve_plot(out / "coverage_total.png", report, "coverage_total", true, total);
+  PlotOptions observable_class = total;
+  const std::string& target = report.options.target_class;
+  observable_class.title =
+      "coverage of the observable " + target + " (mean over seeds, band: min..max)";
+  observable_class.y_label = "fraction of the observable " + target;
+  write_curve_plot(out / ("coverage_observable_" + target + ".png"), report,
+                   "coverage_observable_" + target, true, observable_class);
   PlotOptions observable = total;
   observable.title = "total coverage of the observable surface (mean over seeds, band: min..max)";
   observable.y_label = "fraction of the observable surface";

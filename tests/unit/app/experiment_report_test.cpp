@@ -527,6 +527,9 @@ TEST_F(ExperimentReportTest, ObservableCoverageGoesBesideTheRawOne) {
   EXPECT_NE(runs.find(",coverage_observable_vessel,coverage_observable_total\n"), std::string::npos)
       << runs;
   EXPECT_TRUE(fs::is_regular_file(out / "coverage_observable_total.png"));
+  // The target class's observable coverage has a plot of its own, linked from the report.
+  EXPECT_TRUE(fs::is_regular_file(out / "coverage_observable_vessel.png"));
+  EXPECT_NE(md.find("(coverage_observable_vessel.png)"), std::string::npos) << md;
 }
 
 TEST_F(ExperimentReportTest, EmptyExperimentStillWritesAReport) {
