@@ -23,8 +23,9 @@ pipeline:
   # Per edge: capacity (frames, [1, 1024]) and policy:
   #   block        the producer waits for room (backpressure; no frame is lost)
   #   drop_newest  a full queue drops the new frame (counted, reason "full")
-  #   latest       the consumer takes the newest frame and drops the older ones (reason
-  #                "superseded"); a full queue drops the new frame as under drop_newest
+  #   latest       the queue keeps the newest frames: a full queue drops its oldest to make
+  #                room (reason "full"), and the consumer takes the newest and drops the
+  #                older ones (reason "superseded")
   # Lossless by default: the simulator can wait, and a run without drops builds the same map
   # as the sequential mode. A real camera, which cannot be paused, wants drop_newest or latest
   # on capture_to_segmentation.

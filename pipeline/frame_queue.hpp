@@ -9,17 +9,24 @@
 //                within one slice even when the consumer has gone.
 //   drop_newest  a full queue refuses the new item at once; it is counted as dropped "full"
 //                and handed back to the producer.
-//   latest       the producer never waits either (a full queue refuses the new item as under
-//                drop_newest: only a consumer stalled for `capacity` producer periods lets it
-//                fill, since every pop empties it); the consumer takes everything queued and
-//                keeps the newest, the older items are counted as dropped "superseded" and
-//                handed to the pop's sink.
+//   latest       the queue keeps the newest items. A push to a full queue takes the oldest
+//                queued item out to make room (only a consumer stalled for `capacity`
+//                producer periods lets it fill, since every pop empties it); that item is
+//                counted as dropped "full", as under drop_newest (the queue was full), and
+//                handed back to the producer. The consumer takes everything queued and keeps
+//                the newest; the older items are counted as dropped "superseded" and handed
+//                to the pop's sink. The circular buffer allows one reader only, so under
+//                `latest` every dequeue (the producer's included) holds a mutex; the producer
+//                only tries it, and while the consumer holds it (reading, which frees slots)
+//                retries the push, yielding, instead of waiting.
 //
-// No item is ever destroyed unseen: a refused push returns the item, superseded items go to
-// the sink of pop(), and drain() returns what is left at shutdown. The counters satisfy
-//   pushed == popped + superseded + drained + depth
-// at any quiescent point. Exactly one thread may push and one thread may pop; the counters,
-// stats(), depth() and request_stop() may be used from any thread.
+// No item is ever destroyed unseen: a refused push returns the item, so does a push that
+// made room (the oldest), superseded items go to the sink of pop(), and drain() returns what
+// is left at shutdown. The counters satisfy, at any quiescent point,
+//   pushed == popped + dropped_superseded + evicted + drained + depth
+// where evicted is dropped_full under `latest` (its full drops were queued first) and 0 under
+// the other policies (theirs never were). Exactly one thread may push and one thread may pop; the
+// counters, stats(), depth() and request_stop() may be used from any thread.
 
 #include <readerwriterqueue/readerwritercircularbuffer.h>
 
@@ -29,10 +36,12 @@
 #include <cstddef>
 #include <cstdint>
 #include <functional>
+#include <mutex>
 #include <nlohmann/json_fwd.hpp>
 #include <optional>
 #include <string>
 #include <string_view>
+#include <thread>
 #include <utility>
 #include <vector>
 
@@ -56,11 +65,13 @@ enum class PushStatus { kPushed, kDroppedFull, kStopped };
 [[nodiscard]] std::string_view to_string(PushStatus status);
 
 // The outcome of a push. When the item was not queued (dropped_full, stopped) it comes back
-// here, so the producer can account for it (FrameAccounting) before letting it go.
+// here, and so does the oldest item a full `latest` queue dropped to make room for it, so the
+// producer can account for them (FrameAccounting) before letting them go.
 template <class T>
 struct [[nodiscard]] PushResult {
   PushStatus status = PushStatus::kPushed;
-  std::optional<T> item;  // set exactly when status != kPushed
+  std::optional<T> item;     // set exactly when status != kPushed
+  std::optional<T> evicted;  // `latest` only: the oldest item, dropped ("full") for room
 
   [[nodiscard]] bool pushed() const { return status == PushStatus::kPushed; }
 };
@@ -77,7 +88,8 @@ struct QueueStats {
   QueuePolicy policy = QueuePolicy::kBlock;
   std::uint64_t pushed = 0;              // items queued
   std::uint64_t popped = 0;              // items handed to the consumer by pop()
-  std::uint64_t dropped_full = 0;        // pushes refused because the queue was full
+  std::uint64_t dropped_full = 0;        // dropped for a full queue: the new item (drop_newest)
+                                         // or the oldest (latest)
   std::uint64_t dropped_superseded = 0;  // items discarded by a `latest` pop
   std::uint64_t refused_stopped = 0;     // pushes refused because stop was requested
   std::uint64_t drained = 0;             // items taken out by drain()
@@ -112,11 +124,22 @@ class FrameQueue {
   // Producer thread only. See the policies above.
   [[nodiscard]] PushResult<T> push(T item) {
     if (stop_requested()) return refuse(PushStatus::kStopped, std::move(item));
+    std::optional<T> evicted;
     if (options_.policy == QueuePolicy::kBlock) {
       // The rvalue overload moves from `item` only when it enqueues, so a timed-out slice
       // leaves it intact for the next one.
       while (!buffer_.wait_enqueue_timed(std::move(item), slice_us())) {
         if (stop_requested()) return refuse(PushStatus::kStopped, std::move(item));
+      }
+    } else if (options_.policy == QueuePolicy::kLatest) {
+      // Full: take the oldest out, then try again (only this thread enqueues, so a slot
+      // freed stays free). take_oldest gives nothing when the consumer is reading: it is
+      // emptying the queue, so a retry soon finds room.
+      while (!buffer_.try_enqueue(std::move(item))) {
+        if (!evicted) {
+          evicted = take_oldest();
+        }
+        if (!evicted) std::this_thread::yield();
       }
     } else if (!buffer_.try_enqueue(std::move(item))) {
       return refuse(PushStatus::kDroppedFull, std::move(item));
@@ -127,7 +150,7 @@ class FrameQueue {
     if (depth > high_water_.load(std::memory_order_relaxed)) {
       high_water_.store(depth, std::memory_order_relaxed);
     }
-    return {PushStatus::kPushed, std::nullopt};
+    return {PushStatus::kPushed, std::nullopt, std::move(evicted)};
   }
 
   // Consumer thread only. Waits up to `timeout` for an item (in slices, so a stop request
@@ -135,6 +158,7 @@ class FrameQueue {
   // stop, so a consumer can finish them). nullopt on timeout, or when stopped and empty.
   // Under `latest` the older items queued with the newest go to `superseded` (when set).
   [[nodiscard]] std::optional<T> pop(std::chrono::nanoseconds timeout, const Sink& superseded) {
+    const auto lock = reader_lock();
     std::optional<T> item = wait_for_item(timeout);
     if (!item) return item;
     if (options_.policy == QueuePolicy::kLatest) {
@@ -156,6 +180,7 @@ class FrameQueue {
   // Consumer side (or after the consumer thread ended): takes every queued item, oldest
   // first, without waiting, for in-flight accounting at shutdown.
   [[nodiscard]] std::vector<T> drain() {
+    const auto lock = reader_lock();
     std::vector<T> items;
     T item;
     while (buffer_.try_dequeue(item)) items.push_back(std::move(item));
@@ -210,7 +235,27 @@ class FrameQueue {
   [[nodiscard]] PushResult<T> refuse(PushStatus status, T item) {
     auto& counter = status == PushStatus::kStopped ? refused_stopped_ : dropped_full_;
     counter.fetch_add(1, std::memory_order_relaxed);
-    return {status, std::optional<T>(std::move(item))};
+    return {status, std::optional<T>(std::move(item)), std::nullopt};
+  }
+
+  // Under `latest` the producer dequeues too (take_oldest), and the buffer allows one reader:
+  // every dequeue holds reader_mutex_. The other policies have one reader and take no lock.
+  [[nodiscard]] std::unique_lock<std::mutex> reader_lock() {
+    return options_.policy == QueuePolicy::kLatest ? std::unique_lock(reader_mutex_)
+                                                   : std::unique_lock<std::mutex>();
+  }
+
+  // Producer, `latest`, the queue full: takes the oldest item out (counted as dropped full)
+  // so the new one fits. Never waits for the lock: the consumer holds it while it reads, and
+  // also while it waits on an empty queue, which a push fills without the lock. Nothing when
+  // the lock is taken or the queue is empty by now.
+  [[nodiscard]] std::optional<T> take_oldest() {
+    const std::unique_lock lock(reader_mutex_, std::try_to_lock);
+    if (!lock.owns_lock()) return std::nullopt;
+    T oldest;
+    if (!buffer_.try_dequeue(oldest)) return std::nullopt;  // the consumer emptied it
+    dropped_full_.fetch_add(1, std::memory_order_relaxed);
+    return std::optional<T>(std::move(oldest));
   }
 
   [[nodiscard]] std::optional<T> wait_for_item(std::chrono::nanoseconds timeout) {
@@ -231,6 +276,7 @@ class FrameQueue {
 
   FrameQueueOptions options_;
   moodycamel::BlockingReaderWriterCircularBuffer<T> buffer_;
+  std::mutex reader_mutex_;  // `latest` only: see reader_lock()
   std::atomic<bool> stop_{false};
   std::atomic<std::uint64_t> pushed_{0};
   std::atomic<std::uint64_t> popped_{0};

@@ -334,6 +334,11 @@ FrameOutcome StagedPipeline::forward(Stage stage, FrameQueue<Item>& out, Edge ed
   frame.at(next_stage(stage)).enqueued_ns = steady_now_ns();
   PushResult<Item> pushed = out.push(std::move(item));
   recorder_.record_queue_depth(out.name(), steady_now_ns(), out.depth());
+  // A full `latest` edge dropped its oldest frame to make room for this one.
+  if (pushed.evicted) {
+    accounting_.add_dropped(edge_name(edge), kDropFull);
+    pushed.evicted.reset();
+  }
   FrameOutcome outcome = FrameOutcome::kForwarded;
   switch (pushed.status) {
     case PushStatus::kPushed:

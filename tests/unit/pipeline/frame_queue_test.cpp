@@ -111,13 +111,51 @@ TEST(FrameQueueTest, LatestPopKeepsTheNewestAndHandsTheOlderOnesToTheSink) {
   EXPECT_EQ(q.stats().dropped_superseded, 3u);
 }
 
-TEST(FrameQueueTest, LatestNeverBlocksTheProducer) {
+TEST(FrameQueueTest, AFullLatestQueueKeepsTheNewestItems) {
+  auto q = make_queue(3, QueuePolicy::kLatest);
+  std::vector<std::uint64_t> evicted;
+  for (std::uint64_t id = 1; id <= 7; ++id) {
+    PushResult<FramePtr> r = q.push(frame(id));
+    EXPECT_TRUE(r.pushed()) << id;  // the producer is never refused for room
+    EXPECT_FALSE(r.item.has_value());
+    if (r.evicted) evicted.push_back((*r.evicted)->id);
+  }
+  // Each push past the capacity gave the oldest back, so 5, 6 and 7 are queued.
+  EXPECT_EQ(evicted, (std::vector<std::uint64_t>{1, 2, 3, 4}));
+  EXPECT_EQ(q.depth(), 3u);
+  std::vector<FramePtr> left = q.drain();
+  ASSERT_EQ(left.size(), 3u);
+  EXPECT_EQ(left[0]->id, 5u);
+  EXPECT_EQ(left[1]->id, 6u);
+  EXPECT_EQ(left[2]->id, 7u);
+  const QueueStats s = q.stats();
+  EXPECT_EQ(s.pushed, 7u);
+  EXPECT_EQ(s.dropped_full, 4u);  // the queue was full for each of them
+  EXPECT_EQ(s.dropped_superseded, 0u);
+  // Under latest the full drops were queued first.
+  EXPECT_EQ(s.pushed, s.popped + s.dropped_superseded + s.dropped_full + s.drained + s.depth);
+}
+
+TEST(FrameQueueTest, AFullLatestQueuePopsTheNewestPushed) {
   auto q = make_queue(1, QueuePolicy::kLatest);
   EXPECT_TRUE(q.push(frame(1)).pushed());
   PushResult<FramePtr> r = q.push(frame(2));
-  EXPECT_EQ(r.status, PushStatus::kDroppedFull);
-  EXPECT_EQ((*r.item)->id, 2u);
-  EXPECT_EQ(q.stats().dropped_full, 1u);
+  EXPECT_EQ(r.status, PushStatus::kPushed);
+  ASSERT_TRUE(r.evicted.has_value());
+  EXPECT_EQ((*r.evicted)->id, 1u);
+  EXPECT_EQ((*q.pop(0ms))->id, 2u);
+  const QueueStats s = q.stats();
+  EXPECT_EQ(s.dropped_full, 1u);
+  EXPECT_EQ(s.dropped_superseded, 0u);
+  EXPECT_EQ(s.pushed, s.popped + s.dropped_superseded + s.dropped_full + s.drained + s.depth);
+}
+
+TEST(FrameQueueTest, APushWithRoomGivesNothingUp) {
+  for (QueuePolicy p : {QueuePolicy::kBlock, QueuePolicy::kDropNewest, QueuePolicy::kLatest}) {
+    auto q = make_queue(2, p);
+    EXPECT_FALSE(q.push(frame(1)).evicted.has_value()) << to_string(p);
+    EXPECT_FALSE(q.push(frame(2)).evicted.has_value()) << to_string(p);
+  }
 }
 
 TEST(FrameQueueTest, BlockedPushCompletesOnceTheConsumerMakesRoom) {
@@ -225,10 +263,13 @@ void run_concurrent(QueuePolicy policy, std::size_t capacity, int items) {
   FrameQueue<int> q(FrameQueueOptions{"edge", capacity, policy, 1ms});
   std::latch start(2);
   std::uint64_t refused = 0;
+  std::uint64_t evicted = 0;  // the oldest items a full `latest` queue gave back
   std::thread producer([&] {
     start.arrive_and_wait();
     for (int i = 0; i < items; ++i) {
-      if (!q.push(i).pushed()) ++refused;
+      PushResult<int> r = q.push(i);
+      if (!r.pushed()) ++refused;
+      if (r.evicted) ++evicted;
     }
     q.request_stop();  // the consumer still gets what is queued
   });
@@ -248,11 +289,15 @@ void run_concurrent(QueuePolicy policy, std::size_t capacity, int items) {
   const QueueStats s = q.stats();
   EXPECT_LE(s.high_water, capacity);
   EXPECT_GE(s.high_water, 1u);
-  EXPECT_EQ(s.pushed + s.dropped_full, static_cast<std::uint64_t>(items));
-  EXPECT_EQ(refused, s.dropped_full);
+  // Only `latest` gives the oldest back at a push, and it never refuses one for room; its
+  // full drops were queued first, the other policies' never were.
+  const bool latest = policy == QueuePolicy::kLatest;
+  EXPECT_EQ(latest ? refused : evicted, 0u);
+  EXPECT_EQ(refused + evicted, s.dropped_full);
+  EXPECT_EQ(s.pushed + refused, static_cast<std::uint64_t>(items));
   EXPECT_EQ(s.popped, received.size());
   EXPECT_EQ(s.dropped_superseded, superseded);
-  EXPECT_EQ(s.pushed, s.popped + s.dropped_superseded);
+  EXPECT_EQ(s.pushed, s.popped + s.dropped_superseded + evicted);
   for (std::size_t i = 1; i < received.size(); ++i) ASSERT_LT(received[i - 1], received[i]);
   ASSERT_FALSE(received.empty());
   if (policy == QueuePolicy::kBlock) {
