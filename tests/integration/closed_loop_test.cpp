@@ -2,16 +2,19 @@
 // that arrives at each waypoint at once (one pose per frame, as fast pacing expects) and a
 // source rendering at its pose. The loop gives the initial turn first, then one edge per plan
 // within the planner's extension range, ends the vehicle once and stops the source at the
-// iteration limit, measures the map without a ground truth, and a vehicle that refuses a
+// iteration limit, measures the map without a ground truth, backs off along the flown path
+// when stuck and ends stuck after max_stuck back-offs, and a vehicle that refuses a
 // waypoint ends the run with that error instead of hanging.
 
 #include "pipeline/closed_loop.hpp"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <condition_variable>
 #include <deque>
+#include <limits>
 #include <memory>
 #include <mutex>
 #include <string>
@@ -26,10 +29,12 @@
 namespace semex::pipeline {
 namespace {
 
-app::AppConfig small_config() {
-  return app::load_app_config(app::default_config_path(),
-                              {"camera.width=128", "camera.height=72",
-                               "segmentation.backend=oracle", "planner.initial_turn_deg=360"});
+app::AppConfig small_config(std::vector<std::string> sets = {}) {
+  for (const char* s : {"camera.width=128", "camera.height=72", "segmentation.backend=oracle",
+                        "planner.initial_turn_deg=360"}) {
+    sets.emplace_back(s);
+  }
+  return app::load_app_config(app::default_config_path(), sets);
 }
 
 // Arrives at each waypoint it is given, one waypoint per frame the camera takes.
@@ -42,6 +47,10 @@ class ScriptedVehicle final : public VehicleLink {
     PathEnd end;
     end.hovering = path_.empty();
     end.pose = path_.empty() ? pose_ : path_.back();
+    // A state estimate gone astray: once lost, the vehicle says it hovers at `lost_at_`.
+    if (lost_after_ >= 0 && static_cast<int>(given_.size()) >= lost_after_ && end.hovering) {
+      end.pose.position = lost_at_;
+    }
     end.remaining_s = static_cast<double>(path_.size());
     end.sim_time_s = static_cast<double>(trajectory_.size());
     return end;
@@ -106,6 +115,12 @@ class ScriptedVehicle final : public VehicleLink {
   }
 
   void refuse_after(int calls) { refuse_after_ = calls; }
+  // After `calls` paths given, path_end() reports `where` whenever the vehicle hovers.
+  void lost_after(int calls, const Eigen::Vector3d& where) {
+    const std::lock_guard lock(mutex_);
+    lost_after_ = calls;
+    lost_at_ = where;
+  }
   std::vector<std::vector<Waypoint>> given() const {
     const std::lock_guard lock(mutex_);
     return given_;
@@ -126,6 +141,8 @@ class ScriptedVehicle final : public VehicleLink {
   int ends_ = 0;
   bool released_ = false;
   int refuse_after_ = -1;
+  int lost_after_ = -1;
+  Eigen::Vector3d lost_at_ = Eigen::Vector3d::Zero();
 };
 
 class VehicleCamera final : public FrameSource {
@@ -156,7 +173,9 @@ class VehicleCamera final : public FrameSource {
 };
 
 struct Rig {
-  app::AppConfig config = small_config();
+  explicit Rig(std::vector<std::string> sets = {}) : config(small_config(std::move(sets))) {}
+
+  app::AppConfig config;
   Renderer renderer{config.scene, config.camera, config.sky_class};
   ScriptedVehicle vehicle{mission_start_pose(config.planner)};
   VehicleCamera camera{renderer, vehicle};
@@ -205,6 +224,56 @@ TEST(ClosedLoopTest, FliesAVehicleOfItsOwnToTheIterationLimit) {
   EXPECT_GT(records.back().occupancy_entropy, 0.0);
   EXPECT_EQ(records.back().coverage_total, 0.0);
   EXPECT_GT(records.back().path_length_m, 0.0);
+}
+
+// Distance from p to the polyline through `points`.
+double distance_to_path(const Eigen::Vector3d& p, const std::vector<Eigen::Vector3d>& points) {
+  double best = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 1; i < points.size(); ++i) {
+    const Eigen::Vector3d a = points[i - 1];
+    const Eigen::Vector3d ab = points[i] - a;
+    const double t =
+        ab.squaredNorm() > 0.0 ? std::clamp((p - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0) : 0.0;
+    best = std::min(best, (a + t * ab - p).norm());
+  }
+  return best;
+}
+
+TEST(ClosedLoopTest, StuckPlansBackOffAlongTheFlownPathThenEndTheMissionStuck) {
+  Rig rig({"planner.max_stuck=2"});
+  // After the initial turn and three edges the vehicle reports a pose at the far end of the
+  // dock, in space the map has never seen: no extension from there is collision free.
+  rig.vehicle.lost_after(4, Eigen::Vector3d(140.0, 28.0, 7.0));
+  auto loop = rig.loop(20);
+  const ClosedLoopResult result = loop->run();
+  EXPECT_EQ(result.termination, Termination::kStuck);
+  EXPECT_TRUE(result.pipeline.check.balanced) << result.pipeline.check.description;
+  EXPECT_EQ(loop->stuck_events(), 3);  // max_stuck back-offs, then the end
+
+  const std::vector<std::vector<Waypoint>> given = rig.vehicle.given();
+  ASSERT_EQ(given.size(), 4u + 2u);  // turn, three edges, two back-offs
+  std::vector<Eigen::Vector3d> flown{mission_start_pose(rig.config.planner).position};
+  for (std::size_t i = 0; i < 4; ++i) {
+    for (const Waypoint& w : given[i]) flown.push_back(w.position);
+  }
+  double flown_length = 0.0;
+  for (std::size_t i = 1; i < flown.size(); ++i) flown_length += (flown[i] - flown[i - 1]).norm();
+  ASSERT_GT(flown_length, 0.5) << "the three edges flew nowhere";
+  // The first back-off retraces the flown path, ending backoff_distance behind its end.
+  const std::vector<Waypoint>& back = given[4];
+  ASSERT_FALSE(back.empty());
+  for (const Waypoint& w : back) EXPECT_LT(distance_to_path(w.position, flown), 1e-6);
+  double retraced = (back.front().position - flown.back()).norm();
+  for (std::size_t i = 1; i < back.size(); ++i) {
+    retraced += (back[i].position - back[i - 1].position).norm();
+  }
+  EXPECT_NEAR(retraced, std::min(rig.config.planner.backoff_distance, flown_length), 1e-6);
+
+  const std::vector<IterationRecord>& records = loop->records();
+  ASSERT_EQ(records.size(), 1u + 3u + 3u);
+  EXPECT_EQ(records[4].action, "backoff");
+  EXPECT_EQ(records[5].action, "backoff");
+  EXPECT_EQ(records[6].action, "stuck");
 }
 
 TEST(ClosedLoopTest, AVehicleThatRefusesAWaypointEndsTheRunWithItsError) {
