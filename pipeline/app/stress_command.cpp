@@ -43,6 +43,9 @@ using Clock = std::chrono::steady_clock;
 
 struct StressOptions {
   double duration_s = 20.0;
+  // Stop once this many frames were captured (the duration still bounds the run): a run that
+  // sees the same frames on a fast machine and a slow one. 0: the duration alone.
+  std::uint64_t frames = 0;
   double rate_multiplier = 1.0;
   std::string faults = "all";
   std::string out_dir;
@@ -132,13 +135,18 @@ class RecorderQueueProbe {
   std::vector<pipeline::QueueSample> cache_;
 };
 
-// Requests the stop at the deadline or on SIGINT/SIGTERM, from its own thread, so the stop
-// latency is that of the pipeline and not of this loop.
+// Why the Stopper asked for the stop.
+enum class StopReason { kNone, kDuration, kFrames, kSignal };
+
+// Requests the stop at the deadline, once `frames` frames were captured (when not 0), or on
+// SIGINT/SIGTERM, from its own thread, so the stop latency is that of the pipeline and not of
+// this loop.
 class Stopper {
  public:
   Stopper(pipeline::ThreadedMission& mission, pipeline::StressMonitor& monitor,
-          pipeline::StallInjector& stalls, const StopSignal& signal, Clock::duration duration)
-      : mission_(mission), monitor_(monitor), stalls_(stalls), signal_(signal) {
+          pipeline::StallInjector& stalls, const StopSignal& signal, Clock::duration duration,
+          std::uint64_t frames)
+      : mission_(mission), monitor_(monitor), stalls_(stalls), signal_(signal), frames_(frames) {
     thread_ = std::thread([this, duration] { loop(duration); });
   }
   ~Stopper() { finish(); }
@@ -152,7 +160,7 @@ class Stopper {
     if (thread_.joinable()) thread_.join();
   }
   [[nodiscard]] std::optional<Clock::time_point> requested_at() const { return requested_at_; }
-  [[nodiscard]] bool by_signal() const { return by_signal_; }
+  [[nodiscard]] StopReason reason() const { return reason_; }
 
  private:
   void loop(Clock::duration duration) {
@@ -163,13 +171,19 @@ class Stopper {
       const auto wake = std::min(deadline, Clock::now() + std::chrono::milliseconds(10));
       cv_.wait_until(lock, wake, [this] { return done_; });
       if (done_) return;
-      by_signal_ = signal_.requested();
-      if (by_signal_ || Clock::now() >= deadline) break;
+      if (signal_.requested()) {
+        reason_ = StopReason::kSignal;
+      } else if (frames_ > 0 && mission_.pipeline().accounting().counts().captured >= frames_) {
+        reason_ = StopReason::kFrames;
+      } else if (Clock::now() >= deadline) {
+        reason_ = StopReason::kDuration;
+      }
+      if (reason_ != StopReason::kNone) break;
     }
     if (done_) return;
     requested_at_ = Clock::now();
     lock.unlock();
-    if (by_signal_) spdlog::warn("stop requested by a signal");
+    if (reason_ == StopReason::kSignal) spdlog::warn("stop requested by a signal");
     monitor_.on_stop_requested(*requested_at_);
     stalls_.stop();
     mission_.request_stop();
@@ -179,15 +193,30 @@ class Stopper {
   pipeline::StressMonitor& monitor_;
   pipeline::StallInjector& stalls_;
   const StopSignal& signal_;
+  std::uint64_t frames_;
   std::mutex mutex_;
   std::condition_variable cv_;
   bool done_ = false;
-  bool by_signal_ = false;
+  StopReason reason_ = StopReason::kNone;
   std::optional<Clock::time_point> requested_at_;
   std::thread thread_;
 };
 
 double seconds(Clock::duration d) { return std::chrono::duration<double>(d).count(); }
+
+const char* stop_reason_text(StopReason r) {
+  switch (r) {
+    case StopReason::kDuration:
+      return "duration";
+    case StopReason::kFrames:
+      return "frames";
+    case StopReason::kSignal:
+      return "signal";
+    case StopReason::kNone:
+      break;
+  }
+  return "end of source";
+}
 
 void print_summary(const std::vector<pipeline::Invariant>& invariants,
                    const pipeline::FrameCounts& counts, const pipeline::FaultCounts& injected,
@@ -301,7 +330,7 @@ pipeline::ThreadedMissionOptions stress_mission_options(const pipeline::FaultPla
 struct StressRun {
   pipeline::ThreadedMissionResult mission_result;
   std::optional<Clock::time_point> stop_at;  // when the stop was requested, if it was
-  bool by_signal = false;
+  StopReason stopped_by = StopReason::kNone;
   Clock::time_point returned;  // when run() returned
 };
 
@@ -313,7 +342,8 @@ StressRun run_until_stopped(pipeline::ThreadedMission& mission, pipeline::Stress
   StressRun run;
   Stopper stopper(
       mission, monitor, stalls, signal,
-      std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(opt.duration_s)));
+      std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(opt.duration_s)),
+      opt.frames);
   try {
     run.mission_result = mission.run();
   } catch (...) {
@@ -325,7 +355,7 @@ StressRun run_until_stopped(pipeline::ThreadedMission& mission, pipeline::Stress
   run.returned = Clock::now();
   stopper.finish();
   run.stop_at = stopper.requested_at();
-  run.by_signal = stopper.by_signal();
+  run.stopped_by = stopper.reason();
   return run;
 }
 
@@ -407,7 +437,8 @@ nlohmann::json stress_report(const std::vector<pipeline::Invariant>& invariants,
           {"run",
            {{"duration_s", opt.duration_s},
             {"wall_s", seconds(wall)},
-            {"stopped_by", run.by_signal ? "signal" : (run.stop_at ? "duration" : "end of source")},
+            {"frames", opt.frames},
+            {"stopped_by", stop_reason_text(run.stopped_by)},
             {"stop_latency_ms", result.to_json()["stop_latency_ms"]},
             {"segmentation", config.segmentation.backend},
             {"camera", {cam.width, cam.height}},
@@ -505,6 +536,10 @@ void add_stress_command(CLI::App& app, const GlobalOptions& global) {
       "multiple of its rate and injected faults, under a watchdog; write stress.json "
       "(invariants, faults, accounting, queues, rate) and map.ot; exit 1 if an invariant fails");
   cmd->add_option("--duration", opt->duration_s, "Seconds to run")->capture_default_str();
+  cmd->add_option("--frames", opt->frames,
+                  "Stop once this many frames were captured (0: the duration alone; the "
+                  "duration still bounds the run)")
+      ->capture_default_str();
   cmd->add_option("--rate-multiplier", opt->rate_multiplier,
                   "Capture rate as a multiple of camera.rate_hz")
       ->capture_default_str();

@@ -113,7 +113,10 @@ INSTANTIATE_TEST_SUITE_P(EachFault, StressFaultClass, ::testing::ValuesIn(pipeli
                          [](const auto& info) { return std::string(to_string(info.param)); });
 
 TEST_F(StressCommand, AllFaultsTogetherAreAccountedForAndTheMapLoads) {
-  ASSERT_EQ(stress("--set stress.faults.probability=0.06", "--duration 3 --faults all"), 0)
+  // 90 frames (3 s at the camera's 30 Hz), however long a slow machine takes for them: the
+  // fault classes drawn depend on the frames, not on the machine's speed.
+  ASSERT_EQ(
+      stress("--set stress.faults.probability=0.06", "--duration 120 --frames 90 --faults all"), 0)
       << log();
   const nlohmann::json r = report();
   expect_all_invariants_hold(r);
@@ -126,11 +129,13 @@ TEST_F(StressCommand, AllFaultsTogetherAreAccountedForAndTheMapLoads) {
   const auto& acc = r["accounting"];
   EXPECT_TRUE(acc["balanced"].get<bool>());
   // Frames keep reaching the map through every fault class. How many depends on the machine
-  // (29 of the 90 in 3 s seen under TSan pinned to one CPU); a dead stage is the watchdog's
+  // (29 of the 90 seen under TSan pinned to one CPU); a dead stage is the watchdog's
   // invariant above, not this bound's.
   EXPECT_GT(acc["completed"].get<int>(), 10);
   EXPECT_GT(acc["rejected_total"].get<int>(), 0);
-  EXPECT_EQ(r["run"]["stopped_by"], "duration");
+  EXPECT_EQ(r["run"]["stopped_by"], "frames");
+  EXPECT_EQ(r["run"]["frames"], 90);
+  EXPECT_GE(acc["captured"].get<int>(), 90);
   EXPECT_LT(invariant(r, "stop_latency")["value"].get<double>(), 1000.0);
   // Never faster than the camera (pacing is never early); the lower bound only catches a
   // pacer that stalls, since a loaded 2-core machine renders late (24 Hz seen beside a
