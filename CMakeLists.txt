@@ -112,7 +112,7 @@ semex_add_library(planning SOURCES ${SEMEX_planning_SOURCES}
   PUBLIC semex_mapping
   PRIVATE TBB::tbb)
 
-# Latency recorder, histograms, Chrome traces, the profile report (DESIGN §6): the runtime
+# Latency recorder, histograms, Chrome traces, the profile report: the runtime
 # records through it, so it is built with or without the benchmarks.
 semex_add_library(profiling
   SOURCES ${PROJECT_SOURCE_DIR}/profiling/recorder/latency_histogram.cpp

@@ -37,10 +37,7 @@ void measure_map(const SemanticOcTree& tree, const MissionConfig& config,
   const MapMetrics m =
       compute_map_metrics(tree, config.scene.workspace, ground_truth.surface,
                           ground_truth.observable, config.mapping.occupied_threshold);
-  r.occupancy_entropy = m.statistics.occupancy_entropy;
-  r.semantic_entropy = m.statistics.semantic_entropy;
-  r.occupied_total = m.statistics.occupied;
-  r.occupied_per_class = m.statistics.occupied_per_class;
+  record_map_statistics(m.statistics, r);
   r.coverage_total = m.surface.coverage;
   r.coverage_per_class = m.surface.coverage_per_class;
   r.coverage_observable_total = m.observable->coverage;

@@ -1,5 +1,5 @@
 #pragma once
-// A bounded single-producer / single-consumer queue for one stage edge (DESIGN §5), on
+// A bounded single-producer / single-consumer queue for one stage edge, on
 // moodycamel's BlockingReaderWriterCircularBuffer: its capacity is fixed at construction and
 // no call ever grows it, so a slow stage can hold at most `capacity` frames of an edge.
 //

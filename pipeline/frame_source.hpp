@@ -1,5 +1,5 @@
 #pragma once
-// Where the capture stage gets its frames (DESIGN §1, stage 1): a recorded sequence replayed
+// Where the capture stage gets its frames (stage 1): a recorded sequence replayed
 // from disk (ReplaySource), or any producer of frames one at a time (GeneratorSource: the
 // simulator rendering along a flight, a test's synthetic frames).
 //

@@ -2,8 +2,6 @@
 
 #include <spdlog/spdlog.h>
 
-#include "semex/mapping/map_statistics.hpp"
-
 namespace semex {
 
 const char* to_string(Termination t) {
@@ -74,13 +72,16 @@ void record_step(const PlanStep& step, double gain_threshold, IterationRecord& r
   }
 }
 
-void measure_map_statistics(const SemanticOcTree& tree, const Aabb& workspace,
-                            double occupied_threshold, IterationRecord& r) {
-  const MapStatistics s = compute_map_statistics(tree, workspace, occupied_threshold);
+void record_map_statistics(const MapStatistics& s, IterationRecord& r) {
   r.occupancy_entropy = s.occupancy_entropy;
   r.semantic_entropy = s.semantic_entropy;
   r.occupied_total = s.occupied;
   r.occupied_per_class = s.occupied_per_class;
+}
+
+void measure_map_statistics(const SemanticOcTree& tree, const Aabb& workspace,
+                            double occupied_threshold, IterationRecord& r) {
+  record_map_statistics(compute_map_statistics(tree, workspace, occupied_threshold), r);
 }
 
 }  // namespace semex

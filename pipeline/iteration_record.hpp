@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "semex/core/aabb.hpp"
+#include "semex/mapping/map_statistics.hpp"
 #include "semex/mapping/semantic_octree.hpp"
 #include "semex/planning/exploration_planner.hpp"
 
@@ -51,8 +52,10 @@ struct IterationRecord {
 // step flown or the end its action and view gain; logs a global plan and the end.
 void record_step(const PlanStep& step, double gain_threshold, IterationRecord& record);
 
-// Fills the map figures of `record` that need no ground truth: the entropies and the occupied
-// voxels (in all and per class) of `tree` inside `workspace`.
+// The map figures of `record` that need no ground truth: the entropies and the occupied
+// voxels, in all and per class.
+void record_map_statistics(const MapStatistics& statistics, IterationRecord& record);
+// The same, computed from `tree` inside `workspace`.
 void measure_map_statistics(const SemanticOcTree& tree, const Aabb& workspace,
                             double occupied_threshold, IterationRecord& record);
 

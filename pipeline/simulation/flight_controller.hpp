@@ -1,5 +1,5 @@
 #pragma once
-// The simulated vehicle as the closed loop shares it (DESIGN §5): the capture thread steps
+// The simulated vehicle as the closed loop shares it: the capture thread steps
 // it one frame period at a time while the planning thread looks at where its path ends and
 // extends the path, so the vehicle flies continuously while the next view is planned.
 // Thread safe: one mutex around the Vehicle and the paths. The simulator's VehicleLink.

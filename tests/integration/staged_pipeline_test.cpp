@@ -147,6 +147,36 @@ class StagedPipelineTest : public ::testing::Test {
         n);
   }
 
+  // A threaded run on queues of capacity 1 whose fusion stage holds frame 0 until
+  // release_fusion: frames 1..5 fill the three queues and the two middle stages, and the
+  // source is asked for frame 6 only once frame 5 is queued, so capture's push of frame 6
+  // blocks. Constructed, it returns once capture is blocked; join the runner after a stop.
+  struct BlockedRun {
+    explicit BlockedRun(const PipelineConfig& config)
+        : pipeline(config, components(), fusion_holds_frame_0()),
+          source(frames(kFrames, {},
+                        [this](std::size_t i) {
+                          if (i == 6) capture_blocked.count_down();
+                        })),
+          runner([this] { result = pipeline.run(source); }) {
+      capture_blocked.wait();
+    }
+    PipelineHooks fusion_holds_frame_0() {
+      PipelineHooks hooks;
+      hooks.before_stage[static_cast<int>(Stage::kFusion)] = [this](const Frame& f) {
+        if (f.id == 0) release_fusion.wait();
+      };
+      return hooks;
+    }
+
+    std::latch release_fusion{1};
+    std::latch capture_blocked{1};
+    StagedPipeline pipeline;
+    GeneratorSource source;
+    std::optional<PipelineResult> result;
+    std::thread runner;
+  };
+
   static inline std::unique_ptr<app::AppConfig> config_;
   static inline std::unique_ptr<test::TempDir> dir_;
   static inline std::unique_ptr<PinholeCamera> camera_;
@@ -249,31 +279,16 @@ TEST_F(StagedPipelineTest, StopWithFullBlockingQueuesEndsWithinTheStopTimeout) {
   PipelineConfig config = all_edges(1);
   config.stop_timeout_ms = 1000;
 
-  std::latch release_fusion(1);
-  std::latch capture_blocked(1);
-  PipelineHooks hooks;
-  hooks.before_stage[static_cast<int>(Stage::kFusion)] = [&](const Frame& f) {
-    if (f.id == 0) release_fusion.wait();
-  };
-  StagedPipeline pipeline(config, components(), hooks);
-  // With fusion holding frame 0 and capacity 1, frames 1..5 fill the three queues and the
-  // two middle stages; the source is asked for frame 6 only once frame 5 is queued, so
-  // every queue is full (or about to be) and capture's push of frame 6 blocks.
-  GeneratorSource source = frames(kFrames, {}, [&](std::size_t i) {
-    if (i == 6) capture_blocked.count_down();
-  });
-  std::optional<PipelineResult> result;
-  std::thread runner([&] { result = pipeline.run(source); });
-  capture_blocked.wait();
+  BlockedRun run(config);
 
   const auto t0 = std::chrono::steady_clock::now();
-  pipeline.request_stop();
-  release_fusion.count_down();  // the stalled stage returns; it must not fuse after the stop
-  runner.join();
+  run.pipeline.request_stop();
+  run.release_fusion.count_down();  // the stalled stage returns; it must not fuse after the stop
+  run.runner.join();
   const auto elapsed = std::chrono::steady_clock::now() - t0;
 
-  ASSERT_TRUE(result.has_value());
-  const PipelineResult& r = *result;
+  ASSERT_TRUE(run.result.has_value());
+  const PipelineResult& r = *run.result;
   EXPECT_LT(elapsed, config.stop_timeout());
   EXPECT_TRUE(r.stopped);
   EXPECT_FALSE(r.stop_timed_out);
@@ -284,7 +299,7 @@ TEST_F(StagedPipelineTest, StopWithFullBlockingQueuesEndsWithinTheStopTimeout) {
   EXPECT_EQ(r.counts.dropped_total(), 0u);
   EXPECT_EQ(r.counts.rejected_total(), 0u);
   EXPECT_EQ(r.counts.in_flight_at_stop, 7u);
-  pipeline.map().read([](const SemanticOcTree& t) { EXPECT_EQ(t.size(), 0u); });
+  run.pipeline.map().read([](const SemanticOcTree& t) { EXPECT_EQ(t.size(), 0u); });
 }
 
 TEST_F(StagedPipelineTest, RejectedFramesAreCountedByReasonAndTheRunGoesOn) {
@@ -379,35 +394,23 @@ TEST_F(StagedPipelineTest, AStageOverrunningTheStopTimeoutIsReportedAndStillJoin
   PipelineConfig config = all_edges(1);
   config.stop_timeout_ms = 50;
 
-  std::latch release_fusion(1);
-  std::latch capture_blocked(1);
-  PipelineHooks hooks;
-  hooks.before_stage[static_cast<int>(Stage::kFusion)] = [&](const Frame& f) {
-    if (f.id == 0) release_fusion.wait();
-  };
-  StagedPipeline pipeline(config, components(), hooks);
-  GeneratorSource source = frames(kFrames, {}, [&](std::size_t i) {
-    if (i == 6) capture_blocked.count_down();
-  });
-  std::optional<PipelineResult> result;
-  std::thread runner([&] { result = pipeline.run(source); });
-  capture_blocked.wait();
+  BlockedRun run(config);
 
-  pipeline.request_stop();
+  run.pipeline.request_stop();
   // Held six times stop_timeout past the stop: an overrun on any machine.
   std::this_thread::sleep_for(6 * config.stop_timeout());
-  release_fusion.count_down();
-  runner.join();
+  run.release_fusion.count_down();
+  run.runner.join();
 
-  ASSERT_TRUE(result.has_value());
-  const PipelineResult& r = *result;
+  ASSERT_TRUE(run.result.has_value());
+  const PipelineResult& r = *run.result;
   EXPECT_TRUE(r.stopped);
   EXPECT_TRUE(r.stop_timed_out);
   EXPECT_GE(r.stop_latency, config.stop_timeout());
   expect_balanced(r);
   EXPECT_EQ(r.counts.completed, 0u);
   EXPECT_EQ(r.counts.in_flight_at_stop, r.counts.captured);
-  pipeline.map().read([](const SemanticOcTree& t) { EXPECT_EQ(t.size(), 0u); });
+  run.pipeline.map().read([](const SemanticOcTree& t) { EXPECT_EQ(t.size(), 0u); });
 }
 
 TEST_F(StagedPipelineTest, AStageThatThrowsStopsTheRunAndTheErrorComesUp) {

@@ -1,10 +1,10 @@
 #pragma once
-// The fusion stage (DESIGN §4): one semantic cloud -> one update of the semantic octree.
+// The fusion stage: one semantic cloud -> one update of the semantic octree.
 //
 // Per frame, every voxel gets at most one update:
 // - endpoint voxels (those holding returns): a hit. `octomap` mode: OctoMap's prob_hit.
 //   `geometric` / `semantic`: p_hit = min(p_in(r), p_hit_max) with r the nearest return in
-//   the voxel (the largest p_hit, as DESIGN §4 asks); p_hit <= 0.5 gives no update.
+//   the voxel (the largest p_hit: the strongest evidence wins); p_hit <= 0.5 gives no update.
 //   `semantic` also fuses the normalised geometric mean of the voxel's class distributions
 //   into the voxel (only with a hit update: a return too uncertain to place in its voxel
 //   says nothing about that voxel's class either), mixed with the uniform by

@@ -1,5 +1,5 @@
 #pragma once
-// Whole-map statistics of a semantic octree inside the workspace (DESIGN §4 entropies):
+// Whole-map statistics of a semantic octree inside the workspace (the entropies the gains use):
 // total occupancy and semantic entropy, and voxel counts (unknown / free / occupied, and
 // occupied per most likely class), all in finest-resolution voxels whose centre lies in
 // the bounds.

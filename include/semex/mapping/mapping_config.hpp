@@ -1,5 +1,5 @@
 #pragma once
-// config/mapping.yaml: the semantic octree and how frames are fused into it (DESIGN §4).
+// config/mapping.yaml: the semantic octree and how frames are fused into it.
 
 #include <string_view>
 
@@ -22,7 +22,7 @@ enum class FusionMode {
 struct MappingConfig {
   double resolution = 0.4;  // voxel edge (m), the paper's
   FusionMode mode = FusionMode::kSemantic;
-  // Traversed voxels: p_free (DESIGN §4). Endpoints: min(p_in(r), p_hit_max), where p_in is
+  // Traversed voxels: p_free. Endpoints: min(p_in(r), p_hit_max), where p_in is
   // the mass of N(r, sigma_a(r)^2) inside one voxel. 0.7 is OctoMap's hit probability: a
   // single close return moves a voxel as far as OctoMap would, a far one less, and one
   // whose p_in <= 0.5 (about 7.7 m at 0.4 m and lambda_a 0.005) not at all.

@@ -1,5 +1,5 @@
 #pragma once
-// Seeded axial depth noise, sigma = lambda_a * r^2 (DESIGN §4). Counter-based: the sample
+// Seeded axial depth noise, sigma = lambda_a * r^2. Counter-based: the sample
 // of pixel i in a frame depends only on (seed, i), never on thread scheduling.
 
 #include <cmath>
