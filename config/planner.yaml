@@ -24,6 +24,11 @@ planner:
   degressive_lambda: 0.5   # node gain weight exp(-lambda * path length)
   gain_threshold: 5.0      # done when no node sees this much (unknown-voxel units)
   unknown_is_obstacle: true  # collision checks avoid unknown space, as a real drone must
+  # m of clearance every collision check keeps around the vehicle's box (the body at every
+  # yaw), for tracking error and for a map that places a surface only to within a voxel;
+  # the observable ground truth uses the same box. It keeps the vehicle out of the 5 cm gap
+  # under the default hull (flat bottom at 1.2 m, box top at 1.15 m from bounds.min.z).
+  safety_margin: 0.2
   yaw_mode: random         # random (nbvplanner), best_sector (each node's best) or best_next (random in the tree, the next pose's best)
   yaw_sectors: 16          # candidate yaws for best_sector
   initial_turn_deg: 360.0  # turn on the spot at start to map the surroundings

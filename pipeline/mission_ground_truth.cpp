@@ -11,7 +11,8 @@ namespace semex {
 MissionGroundTruth load_mission_ground_truth(const MissionConfig& config) {
   const ObservabilityParams params = make_observability_params(
       config.observability, config.camera, config.vehicle.body_half_extents,
-      config.planner.bounds_min, config.planner.bounds_max, config.mapping.resolution);
+      config.planner.safety_margin, config.planner.bounds_min, config.planner.bounds_max,
+      config.mapping.resolution);
   ObservableLoad load = load_or_compute_observable_surface(
       config.scene, config.mapping.resolution, params, config.observability.cache_directory());
   const std::size_t seen = load.result.observable_count();

@@ -44,9 +44,9 @@ void run_observable(const GlobalOptions& global, const ObservableOptions& opt) {
     bounds_max = hi - Eigen::Vector3d(0.5, 0.5, 0.5);
   }
   const double res = config.mapping.resolution;
-  const ObservabilityParams params =
-      make_observability_params(config.observability, config.camera,
-                                config.vehicle.body_half_extents, bounds_min, bounds_max, res);
+  const ObservabilityParams params = make_observability_params(
+      config.observability, config.camera, config.vehicle.body_half_extents,
+      config.planner.safety_margin, bounds_min, bounds_max, res);
   const ObservableLoad load = load_or_compute_observable_surface(
       scene, res, params, config.observability.cache_directory());
 

@@ -101,6 +101,7 @@ struct Endpoint {
   std::uint32_t voxel = 0;
   std::uint32_t count = 0;
   float min_range = std::numeric_limits<float>::infinity();
+  Eigen::Vector3f nearest = Eigen::Vector3f::Zero();  // the return at min_range
 };
 
 // The points of one chunk that fall in one voxel.
@@ -108,6 +109,7 @@ struct Run {
   std::uint64_t code = 0;  // packed key
   std::uint32_t count = 0;
   float min_range = 0.0f;
+  Eigen::Vector3f nearest = Eigen::Vector3f::Zero();  // the return at min_range
 };
 
 // What one chunk of points gives: its runs (with K log-probability sums each), the box of
@@ -192,7 +194,7 @@ void collect_voxels_k(const SemanticCloud& cloud, const VoxelGrid& grid, std::si
         table.keys[h] = code;
         table.records[h] = static_cast<std::uint32_t>(out.runs.size());
         table.used.push_back(static_cast<std::uint32_t>(h));
-        out.runs.push_back(Run{code, 0, std::numeric_limits<float>::infinity()});
+        out.runs.push_back(Run{code, 0, std::numeric_limits<float>::infinity(), p});
         out.box.add(k);
         if constexpr (K > 0) {
           table.products.insert(table.products.end(), K, 1.0);
@@ -206,7 +208,10 @@ void collect_voxels_k(const SemanticCloud& cloud, const VoxelGrid& grid, std::si
     // A point the voxel filter merged from several returns counts as all of them.
     const std::uint32_t returns = cloud.returns.empty() ? 1u : cloud.returns[i];
     run.count += returns;
-    run.min_range = std::min(run.min_range, cloud.ranges[i]);
+    if (cloud.ranges[i] < run.min_range) {
+      run.min_range = cloud.ranges[i];
+      run.nearest = p;
+    }
     if constexpr (K > 0) {
       const float* probs = cloud.probs.data() + i * K;
       // Measured: without it the class loop waits on memory (the cloud was written long
@@ -474,12 +479,15 @@ void MapFuser::merge_endpoints(std::size_t num_chunks, FusionStats& stats) {
       const std::uint32_t slot =
           s.slots.find_or_insert(voxel, static_cast<std::uint32_t>(s.endpoints.size()), inserted);
       if (inserted) {
-        s.endpoints.push_back(Endpoint{run.code, voxel, 0, run.min_range});
+        s.endpoints.push_back(Endpoint{run.code, voxel, 0, run.min_range, run.nearest});
         if (semantic) s.log_sums.resize(s.log_sums.size() + K, 0.0f);
       }
       Endpoint& ep = s.endpoints[slot];
       ep.count += run.count;
-      ep.min_range = std::min(ep.min_range, run.min_range);
+      if (run.min_range < ep.min_range) {
+        ep.min_range = run.min_range;
+        ep.nearest = run.nearest;
+      }
       if (semantic) {
         float* to = s.log_sums.data() + static_cast<std::size_t>(slot) * K;
         const float* from = chunk.log_sums.data() + r * K;
@@ -504,6 +512,8 @@ void MapFuser::mark_rays(const VoxelGrid& grid, const float (&origin)[3], Fusion
                                   ? 0.0f
                                   : static_cast<float>(config_.free_ray_margin_sigmas);
   const auto lambda_a = static_cast<float>(config_.depth_noise_lambda_a);
+  const bool to_nearest_return =
+      config_.mode != FusionMode::kOctomap && config_.ray_end == RayEnd::kNearestReturn;
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, num_rays, 64),
                     [&](const tbb::blocked_range<std::size_t>& r) {
                       detail::VoxelBitSet& bits = s.thread_free.local();
@@ -513,7 +523,9 @@ void MapFuser::mark_rays(const VoxelGrid& grid, const float (&origin)[3], Fusion
                       };
                       for (std::size_t i = r.begin(); i != r.end(); ++i) {
                         float end[3];
-                        if (i < s.endpoints.size()) {
+                        if (i < s.endpoints.size() && to_nearest_return) {
+                          for (int d = 0; d < 3; ++d) end[d] = s.endpoints[i].nearest[d];
+                        } else if (i < s.endpoints.size()) {
                           const octomap::OcTreeKey k = unpack(s.endpoints[i].key);
                           for (int d = 0; d < 3; ++d)
                             end[d] = static_cast<float>(grid.key_to_coord(k[d]));

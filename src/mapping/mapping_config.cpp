@@ -20,6 +20,10 @@ std::string_view to_string(FusionMode mode) {
   return "semantic";
 }
 
+std::string_view to_string(RayEnd end) {
+  return end == RayEnd::kNearestReturn ? "nearest_return" : "voxel_centre";
+}
+
 namespace {
 
 bool in_open_unit(double p) { return std::isfinite(p) && p > 0.0 && p < 1.0; }
@@ -65,11 +69,13 @@ MappingConfig MappingConfig::from_config(const ConfigReader& root,
   c.depth_noise_lambda_a = camera_depth_noise_lambda_a;
   ConfigReader r = root.child("mapping");
   std::string mode = std::string(to_string(c.mode));
+  std::string ray_end = std::string(to_string(c.ray_end));
   r.get("resolution", c.resolution)
       .get("fusion_mode", mode)
       .get("p_free", c.p_free)
       .get("p_hit_max", c.p_hit_max)
       .get("free_ray_margin_sigmas", c.free_ray_margin_sigmas)
+      .get("ray_end", ray_end)
       .get("octomap_prob_hit", c.octomap_prob_hit)
       .get("octomap_prob_miss", c.octomap_prob_miss)
       .get("clamp_min", c.clamp_min)
@@ -85,6 +91,13 @@ MappingConfig MappingConfig::from_config(const ConfigReader& root,
     c.mode = FusionMode::kSemantic;
   } else {
     r.fail("fusion_mode", "must be octomap, geometric or semantic, got '" + mode + "'");
+  }
+  if (ray_end == "voxel_centre") {
+    c.ray_end = RayEnd::kVoxelCentre;
+  } else if (ray_end == "nearest_return") {
+    c.ray_end = RayEnd::kNearestReturn;
+  } else {
+    r.fail("ray_end", "must be voxel_centre or nearest_return, got '" + ray_end + "'");
   }
   r.finish();
   r.validate(c);

@@ -2,6 +2,7 @@
 
 #include <limits>
 
+#include "semex/core/collision_box.hpp"
 #include "semex/core/config/config_reader.hpp"
 #include "semex/mapping/sensor_model.hpp"
 
@@ -41,17 +42,16 @@ double occupied_marking_range(double lambda_a, double voxel_edge) {
   return lo;
 }
 
-ObservabilityParams make_observability_params(const ObservabilityConfig& config,
-                                              const CameraConfig& camera,
-                                              const Eigen::Vector3d& body_half_extents,
-                                              const Eigen::Vector3d& bounds_min,
-                                              const Eigen::Vector3d& bounds_max,
-                                              double resolution) {
+ObservabilityParams make_observability_params(
+    const ObservabilityConfig& config, const CameraConfig& camera,
+    const Eigen::Vector3d& body_half_extents, double safety_margin,
+    const Eigen::Vector3d& bounds_min, const Eigen::Vector3d& bounds_max, double resolution) {
   ObservabilityParams p;
   p.bounds_min = bounds_min;
   p.bounds_max = bounds_max;
-  p.box_half_horizontal = std::hypot(body_half_extents.x(), body_half_extents.y());
-  p.box_half_vertical = body_half_extents.z();
+  const Eigen::Vector3d box = collision_half_extents(body_half_extents, safety_margin);
+  p.box_half_horizontal = box.x();
+  p.box_half_vertical = box.z();
   p.camera = camera.intrinsics();
   p.T_B_C = camera.T_B_C();
   p.max_range =

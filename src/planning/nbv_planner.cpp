@@ -7,6 +7,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "semex/core/collision_box.hpp"
 #include "semex/core/errors.hpp"
 #include "semex/core/ns_since.hpp"
 
@@ -70,10 +71,7 @@ NbvPlanner::NbvPlanner(PlannerConfig config, ViewFrustum frustum, Eigen::Vector3
   if (!body_half_extents.allFinite() || (body_half_extents.array() < 0.0).any()) {
     throw InvalidField("body_half_extents", "must be finite and >= 0");
   }
-  // The box turns with the vehicle's yaw: the axis-aligned box that contains it at every
-  // yaw has the diagonal of its horizontal half sizes as both horizontal half sizes.
-  const double r = std::hypot(body_half_extents.x(), body_half_extents.y());
-  check_half_ = Eigen::Vector3d(r, r, body_half_extents.z());
+  check_half_ = collision_half_extents(body_half_extents, config_.safety_margin);
 }
 
 bool NbvPlanner::box_is_free(const ExplorationGrid& grid, const Eigen::Vector3d& centre) const {

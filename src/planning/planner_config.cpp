@@ -60,6 +60,8 @@ void PlannerConfig::validate() const {
               "must be >= 0");
   check_field(std::isfinite(gain_threshold) && gain_threshold >= 0.0, "gain_threshold",
               "must be >= 0");
+  check_field(std::isfinite(safety_margin) && safety_margin >= 0.0 && safety_margin <= 5.0,
+              "safety_margin", "must be in [0, 5] metres");
   check_field(yaw_sectors >= 1 && yaw_sectors <= 360, "yaw_sectors", "must be in [1, 360]");
   check_field(
       std::isfinite(initial_turn_deg) && initial_turn_deg >= 0.0 && initial_turn_deg <= 720.0,
@@ -118,6 +120,7 @@ PlannerConfig PlannerConfig::from_config(const ConfigReader& root, int num_class
       .get("degressive_lambda", c.degressive_lambda)
       .get("gain_threshold", c.gain_threshold)
       .get("unknown_is_obstacle", c.unknown_is_obstacle)
+      .get("safety_margin", c.safety_margin)
       .get("yaw_mode", yaw)
       .get("yaw_sectors", c.yaw_sectors)
       .get("initial_turn_deg", c.initial_turn_deg)

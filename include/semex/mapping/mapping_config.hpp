@@ -7,6 +7,17 @@ namespace semex {
 
 class ConfigReader;
 
+// Where the free ray of an endpoint voxel ends (geometric and semantic modes).
+enum class RayEnd {
+  // The voxel's centre, as OctoMap's insertPointCloud(discretize = true) casts it.
+  kVoxelCentre,
+  // The voxel's nearest return: the line of a real pixel ray, so the ray clears only what
+  // that pixel's ray crossed. A line to the centre is moved by up to half a voxel diagonal
+  // from every real ray; near the endpoint it cuts through the neighbouring voxels, and on
+  // a curved or sloped surface those are surface voxels no ray of the frame crossed.
+  kNearestReturn,
+};
+
 enum class FusionMode {
   // Plain hit/miss exactly as OctoMap's insertPointCloud(discretize = true): the parity
   // baseline. Uses octomap_prob_hit / octomap_prob_miss, no classes.
@@ -18,6 +29,7 @@ enum class FusionMode {
 };
 
 [[nodiscard]] std::string_view to_string(FusionMode mode);
+[[nodiscard]] std::string_view to_string(RayEnd end);
 
 struct MappingConfig {
   double resolution = 0.4;  // voxel edge (m), the paper's
@@ -37,9 +49,10 @@ struct MappingConfig {
   // by its own rays; at 0 the rays run to the endpoint voxel (the paper, OctoMap). The
   // `octomap` mode always runs them to the endpoint voxel.
   double free_ray_margin_sigmas = 0.0;
-  double octomap_prob_hit = 0.7;   // `octomap` mode only (OctoMap's defaults)
-  double octomap_prob_miss = 0.4;  // `octomap` mode only
-  double clamp_min = 0.12;         // occupancy probability clamping (paper)
+  RayEnd ray_end = RayEnd::kVoxelCentre;  // `octomap` mode: always the voxel centre
+  double octomap_prob_hit = 0.7;          // `octomap` mode only (OctoMap's defaults)
+  double octomap_prob_miss = 0.4;         // `octomap` mode only
+  double clamp_min = 0.12;                // occupancy probability clamping (paper)
   double clamp_max = 0.97;
   double occupied_threshold = 0.7;  // P_occ: "occupied" above it (paper)
   // Lower bound of every stored class probability, so the map can change its mind.

@@ -35,12 +35,13 @@ struct ObservabilityConfig {
 // Infinite for exact depth (lambda_a = 0).
 [[nodiscard]] double occupied_marking_range(double lambda_a, double voxel_edge);
 
-// The params for a mission: vehicle centres in [bounds_min, bounds_max], the box that holds
-// the body at every yaw (hypot(hx, hy) across, hz up), the camera's intrinsics and mount, and
-// a range of min(camera.max_range, occupied_marking_range(lambda_a, resolution)).
+// The params for a mission: vehicle centres in [bounds_min, bounds_max], the planner's
+// collision box (collision_half_extents: the body at every yaw grown by the planner's
+// safety_margin), the camera's intrinsics and mount, and a range of
+// min(camera.max_range, occupied_marking_range(lambda_a, resolution)).
 [[nodiscard]] ObservabilityParams make_observability_params(
     const ObservabilityConfig& config, const CameraConfig& camera,
-    const Eigen::Vector3d& body_half_extents, const Eigen::Vector3d& bounds_min,
-    const Eigen::Vector3d& bounds_max, double resolution);
+    const Eigen::Vector3d& body_half_extents, double safety_margin,
+    const Eigen::Vector3d& bounds_min, const Eigen::Vector3d& bounds_max, double resolution);
 
 }  // namespace semex

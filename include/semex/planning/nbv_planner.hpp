@@ -68,7 +68,8 @@ struct PlanResult {
 class NbvPlanner {
  public:
   // body_half_extents: the vehicle's box in the body frame; edges are checked with the box
-  // that contains it at every yaw. Throws InvalidField for a bad config.
+  // that contains it at every yaw, grown by config.safety_margin (collision_half_extents).
+  // Throws InvalidField for a bad config.
   NbvPlanner(PlannerConfig config, ViewFrustum frustum, Eigen::Vector3d body_half_extents,
              std::uint64_t seed);
 
@@ -87,7 +88,7 @@ class NbvPlanner {
 
   [[nodiscard]] const PlannerConfig& config() const { return config_; }
   [[nodiscard]] const ViewFrustum& frustum() const { return frustum_; }
-  // The yaw-independent box used for collision checks (half sizes, m).
+  // The yaw-independent box used for collision checks (half sizes, m; margin included).
   [[nodiscard]] const Eigen::Vector3d& check_half_extents() const { return check_half_; }
 
  private:

@@ -82,6 +82,9 @@ struct PlannerConfig {
   double gain_threshold = 5.0;
   // Collision checks treat unknown voxels as obstacles (the safe default).
   bool unknown_is_obstacle = true;
+  // m of clearance kept around the vehicle's box (semex/core/collision_box.hpp) by every
+  // collision check, and by the poses the observable ground truth may use.
+  double safety_margin = 0.0;
   YawMode yaw_mode = YawMode::kRandom;
   int yaw_sectors = 16;  // kBestSector: candidate yaws, evenly spread
   // Start of the mission: turn on the spot by this much (degrees), in steps of at most

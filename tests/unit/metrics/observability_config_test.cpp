@@ -63,20 +63,25 @@ TEST(ObservabilityConfig, ParamsTakeTheYawFreeBoxAndTheShorterRange) {
   ObservabilityConfig config;
   config.min_incidence_deg = 15.0;
   const ObservabilityParams p =
-      make_observability_params(config, camera, {0.3, 0.4, 0.15}, {0, 0, 1}, {10, 10, 5}, 0.4);
+      make_observability_params(config, camera, {0.3, 0.4, 0.15}, 0.0, {0, 0, 1}, {10, 10, 5}, 0.4);
   EXPECT_DOUBLE_EQ(p.box_half_horizontal, 0.5);
   EXPECT_DOUBLE_EQ(p.box_half_vertical, 0.15);
   EXPECT_NEAR(p.max_range, 7.70, 0.01);  // the sensor model's, below the camera's 10 m
   EXPECT_DOUBLE_EQ(p.min_incidence_deg, 15.0);
+  // The planner's safety margin grows the box on every side (0.5 + 0.2 across, 0.15 + 0.2 up).
+  const ObservabilityParams m =
+      make_observability_params(config, camera, {0.3, 0.4, 0.15}, 0.2, {0, 0, 1}, {10, 10, 5}, 0.4);
+  EXPECT_DOUBLE_EQ(m.box_half_horizontal, 0.7);
+  EXPECT_DOUBLE_EQ(m.box_half_vertical, 0.35);
   camera.max_range = 5.0;
   EXPECT_DOUBLE_EQ(
-      make_observability_params(config, camera, {0.3, 0.4, 0.15}, {0, 0, 1}, {10, 10, 5}, 0.4)
+      make_observability_params(config, camera, {0.3, 0.4, 0.15}, 0.0, {0, 0, 1}, {10, 10, 5}, 0.4)
           .max_range,
       5.0);
   camera.depth_noise_lambda_a = 0.0;
   camera.max_range = 10.0;
   EXPECT_DOUBLE_EQ(
-      make_observability_params(config, camera, {0.3, 0.4, 0.15}, {0, 0, 1}, {10, 10, 5}, 0.4)
+      make_observability_params(config, camera, {0.3, 0.4, 0.15}, 0.0, {0, 0, 1}, {10, 10, 5}, 0.4)
           .max_range,
       10.0);
 }

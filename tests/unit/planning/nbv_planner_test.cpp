@@ -36,6 +36,28 @@ TEST(NbvPlannerTest, CollisionBoxContainsTheBodyAtEveryYaw) {
   EXPECT_NEAR(p.check_half_extents().z(), 0.15, 1e-12);
 }
 
+TEST(NbvPlannerTest, TheSafetyMarginGrowsTheCollisionBoxOnEverySide) {
+  PlannerConfig c = test_config();
+  c.safety_margin = 0.2;
+  const NbvPlanner p(c, test_frustum(), kBody, 1);
+  EXPECT_NEAR(p.check_half_extents().x(), std::hypot(0.3, 0.3) + 0.2, 1e-12);
+  EXPECT_NEAR(p.check_half_extents().y(), std::hypot(0.3, 0.3) + 0.2, 1e-12);
+  EXPECT_NEAR(p.check_half_extents().z(), 0.35, 1e-12);
+  // The unknown space starts at x = 10: without the margin the box (0.42 m) ends at 9.92
+  // from a centre at 9.5; with it (0.62 m) at 10.12, inside the unknown; from 9.3 at 9.92.
+  HalfKnown m;
+  EXPECT_FALSE(p.box_is_free(m.grid, {9.5, 5, 2}));
+  EXPECT_TRUE(p.box_is_free(m.grid, {9.3, 5, 2}));
+  EXPECT_FALSE(p.edge_is_free(m.grid, {8, 5, 2}, {9.5, 5, 2}));
+  // Under an occupied cell [2, 2.5) above the centre: 0.15 m of body clears it from z 1.8
+  // (top 1.95), the margin does not (top 2.15).
+  test::set_occupied(*m.tree, {5.25, 5.25, 2.25});
+  m.grid.rebuild(*m.tree);
+  const NbvPlanner bare(test_config(), test_frustum(), kBody, 1);
+  EXPECT_TRUE(bare.box_is_free(m.grid, {5.25, 5.25, 1.8}));
+  EXPECT_FALSE(p.box_is_free(m.grid, {5.25, 5.25, 1.8}));
+}
+
 TEST(NbvPlannerTest, EdgesMustStayInKnownFreeSpaceAndInsideTheBounds) {
   HalfKnown m;
   const NbvPlanner p(test_config(), test_frustum(), kBody, 1);
