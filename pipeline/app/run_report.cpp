@@ -1,5 +1,7 @@
 #include "pipeline/app/run_report.hpp"
 
+#include <spdlog/spdlog.h>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -20,6 +22,7 @@
 #include "semex/io/tum_index_file.hpp"
 #include "semex/mapping/map_export.hpp"
 #include "semex/mapping/map_picture.hpp"
+#include "semex/sim/body_collision.hpp"
 
 namespace semex::app {
 namespace {
@@ -164,6 +167,27 @@ void write_plots(const MissionOutcome& mission, const std::vector<IterationRecor
                   ent_opt);
 }
 
+// Whether the body flew into the scene (BodyCollisionChecker): poses checked, poses in
+// collision and the first of them (null without one). Logs a warning when it did.
+nlohmann::json collisions_json(const MissionOutcome& mission) {
+  const MissionConfig& c = mission.config;
+  nlohmann::json j{{"poses_checked", 0}, {"colliding_poses", 0}, {"first", nullptr}};
+  if (!c.scene.built()) return j;
+  const CollisionReport r =
+      BodyCollisionChecker(c.scene, c.vehicle.body_half_extents).check(mission.trajectory);
+  j["poses_checked"] = r.poses;
+  j["colliding_poses"] = r.colliding_poses;
+  if (r.first) {
+    const Eigen::Vector3d p = r.first->T_W_B.translation();
+    j["first"] = {{"stamp", r.first->stamp}, {"position", {p.x(), p.y(), p.z()}}};
+    spdlog::warn(
+        "the vehicle's body was inside the scene at {} of {} poses, first at t = {:.1f} s, "
+        "({:.2f}, {:.2f}, {:.2f}): the map let the planner fly through a solid",
+        r.colliding_poses, r.poses, r.first->stamp, p.x(), p.y(), p.z());
+  }
+  return j;
+}
+
 void write_summary(const MissionOutcome& mission, const std::vector<IterationRecord>& records,
                    const RunInfo& info, const std::vector<std::string>& outputs_failed,
                    const fs::path& out) {
@@ -215,6 +239,7 @@ void write_summary(const MissionOutcome& mission, const std::vector<IterationRec
   s["frames_fused"] = mission.frames_fused;
   s["rejected"] = mission.rejected;
   s["stuck_events"] = mission.stuck_events;
+  s["collisions"] = collisions_json(mission);
   s["seed"] = info.seed;
   s["gain"] = to_string(c.planner.gain);
   s["segmentation"] = c.segmentation.backend;

@@ -17,120 +17,12 @@
 
 #include "semex/core/atomic_file.hpp"
 #include "semex/core/errors.hpp"
+#include "semex/sim/triangle_box_grid.hpp"
 
 namespace semex {
 namespace {
 
 constexpr double kDegToRad = std::numbers::pi / 180.0;
-
-// --- Triangle-box overlap (separating axes, after Akenine-Moeller) ------------------------
-
-bool axis_separates(const Eigen::Vector3f& axis, const Eigen::Vector3f& v0,
-                    const Eigen::Vector3f& v1, const Eigen::Vector3f& v2,
-                    const Eigen::Vector3f& half) {
-  const float p0 = axis.dot(v0), p1 = axis.dot(v1), p2 = axis.dot(v2);
-  const float r = half.x() * std::fabs(axis.x()) + half.y() * std::fabs(axis.y()) +
-                  half.z() * std::fabs(axis.z());
-  return std::min({p0, p1, p2}) > r || std::max({p0, p1, p2}) < -r;
-}
-
-// True if the triangle (a, b, c) and the box centre +- half overlap (touching counts).
-bool triangle_overlaps_box(const Eigen::Vector3f& centre, const Eigen::Vector3f& half,
-                           const Eigen::Vector3f& a, const Eigen::Vector3f& b,
-                           const Eigen::Vector3f& c) {
-  const Eigen::Vector3f v0 = a - centre, v1 = b - centre, v2 = c - centre;
-  for (int k = 0; k < 3; ++k) {
-    if (std::min({v0[k], v1[k], v2[k]}) > half[k] || std::max({v0[k], v1[k], v2[k]}) < -half[k]) {
-      return false;
-    }
-  }
-  const std::array<Eigen::Vector3f, 3> edges{v1 - v0, v2 - v1, v0 - v2};
-  if (axis_separates(edges[0].cross(edges[1]), v0, v1, v2, half)) return false;
-  for (const Eigen::Vector3f& e : edges) {
-    for (int k = 0; k < 3; ++k) {
-      if (axis_separates(e.cross(Eigen::Vector3f::Unit(k)), v0, v1, v2, half)) return false;
-    }
-  }
-  return true;
-}
-
-// Triangles bucketed in cubic cells, for box queries (the BVH answers rays only).
-class TriangleGrid {
- public:
-  TriangleGrid(const SceneGeometry& g, const Aabb& region, float cell) : g_(g), cell_(cell) {
-    origin_ = region.min;
-    for (int k = 0; k < 3; ++k) {
-      dims_[k] = std::max(1, static_cast<int>(std::ceil((region.max[k] - region.min[k]) / cell)));
-    }
-    cells_.resize(static_cast<std::size_t>(dims_[0]) * dims_[1] * dims_[2]);
-    const Eigen::Vector3f half = Eigen::Vector3f::Constant(0.5f * cell);
-    for (int t = 0; t < static_cast<int>(g.triangles.size()); ++t) {
-      const auto& ids = g.triangles[t];
-      const Eigen::Vector3f &a = g.vertices[ids[0]], &b = g.vertices[ids[1]],
-                            &c = g.vertices[ids[2]];
-      Aabb box;
-      box.extend(a);
-      box.extend(b);
-      box.extend(c);
-      std::array<int, 3> lo{}, hi{};
-      if (!range_of(box, lo, hi)) continue;
-      for (int z = lo[2]; z <= hi[2]; ++z) {
-        for (int y = lo[1]; y <= hi[1]; ++y) {
-          for (int x = lo[0]; x <= hi[0]; ++x) {
-            const Eigen::Vector3f centre =
-                origin_ + (Eigen::Vector3f(x, y, z).array() + 0.5f).matrix() * cell_;
-            if (triangle_overlaps_box(centre, half, a, b, c)) cells_[flat(x, y, z)].push_back(t);
-          }
-        }
-      }
-    }
-  }
-
-  // True if some triangle overlaps the box centre +- half.
-  [[nodiscard]] bool box_hits(const Eigen::Vector3f& centre, const Eigen::Vector3f& half) const {
-    Aabb box;
-    box.min = centre - half;
-    box.max = centre + half;
-    std::array<int, 3> lo{}, hi{};
-    if (!range_of(box, lo, hi)) return false;
-    for (int z = lo[2]; z <= hi[2]; ++z) {
-      for (int y = lo[1]; y <= hi[1]; ++y) {
-        for (int x = lo[0]; x <= hi[0]; ++x) {
-          for (int t : cells_[flat(x, y, z)]) {
-            const auto& ids = g_.triangles[t];
-            if (triangle_overlaps_box(centre, half, g_.vertices[ids[0]], g_.vertices[ids[1]],
-                                      g_.vertices[ids[2]])) {
-              return true;
-            }
-          }
-        }
-      }
-    }
-    return false;
-  }
-
- private:
-  // Cell index range of a box, clipped to the grid; false when it misses the grid.
-  bool range_of(const Aabb& box, std::array<int, 3>& lo, std::array<int, 3>& hi) const {
-    for (int k = 0; k < 3; ++k) {
-      lo[k] = static_cast<int>(std::floor((box.min[k] - origin_[k]) / cell_));
-      hi[k] = static_cast<int>(std::floor((box.max[k] - origin_[k]) / cell_));
-      if (hi[k] < 0 || lo[k] >= dims_[k]) return false;
-      lo[k] = std::max(lo[k], 0);
-      hi[k] = std::min(hi[k], dims_[k] - 1);
-    }
-    return true;
-  }
-  [[nodiscard]] std::size_t flat(int x, int y, int z) const {
-    return (static_cast<std::size_t>(z) * dims_[1] + y) * dims_[0] + x;
-  }
-
-  const SceneGeometry& g_;
-  float cell_;
-  Eigen::Vector3f origin_;
-  std::array<int, 3> dims_{};
-  std::vector<std::vector<int>> cells_;
-};
 
 // --- The pose lattice ---------------------------------------------------------------------
 
@@ -162,7 +54,7 @@ Lattice make_lattice(const Scene& scene, const ObservabilityParams& p) {
   Aabb region;
   region.min = p.bounds_min.cast<float>() - half - Eigen::Vector3f::Constant(0.01f);
   region.max = p.bounds_max.cast<float>() + half + Eigen::Vector3f::Constant(0.01f);
-  const TriangleGrid grid(scene.geometry(), region, 1.0f);
+  const TriangleBoxGrid grid(scene.geometry(), region, 1.0f);
   l.free.assign(static_cast<std::size_t>(l.n[0]) * l.n[1] * l.n[2], 0);
   tbb::parallel_for(0, l.n[2], [&](int k) {
     for (int j = 0; j < l.n[1]; ++j) {

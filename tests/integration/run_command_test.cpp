@@ -74,6 +74,11 @@ TEST_F(RunCommand, FliesTheMissionAndWritesEveryOutput) {
   EXPECT_EQ(s["iterations"], 4);
   EXPECT_EQ(s["termination"], "iterations");
   EXPECT_EQ(s["seed"], 3);
+  // Every frame's pose was checked against the scene, and none is inside it.
+  EXPECT_EQ(s["collisions"]["poses_checked"].get<std::size_t>(),
+            lines_of(read(out / "trajectory.txt")) - 2);  // less the two comment lines
+  EXPECT_EQ(s["collisions"]["colliding_poses"], 0);
+  EXPECT_TRUE(s["collisions"]["first"].is_null());
   EXPECT_EQ(s["gain"], "semantic_frontier");
   EXPECT_GT(s["path_length_m"].get<double>(), 1.0);
   EXPECT_GT(s["occupied"]["floor"].get<int>(), 0);
