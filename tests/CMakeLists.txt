@@ -45,3 +45,10 @@ endif()
 add_test(NAME layers.check
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/layers/layer_check_test.sh ${PROJECT_SOURCE_DIR})
 set_tests_properties(layers.check PROPERTIES LABELS layers)
+
+# tools/check_doc_links: every relative link of the README, the changelog, the model card and
+# docs/ resolves, and a copy of the tree with a broken link added fails the check
+# (tests/docs/doc_links_test.sh, a few seconds).
+add_test(NAME docs.links
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/docs/doc_links_test.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(docs.links PROPERTIES LABELS docs)
