@@ -12,10 +12,10 @@ set(CMAKE_CXX_FLAGS_RELEASE "-O2 -DNDEBUG")
 
 # Unity build by default: each target's sources compile in batches of 8 per translation unit,
 # so the template code of the headers every file uses (GoogleTest, Eigen, CLI11, spdlog,
-# nlohmann-json) is parsed and instantiated once per batch instead of once per file. Measured
-# on two cores: the ASan+UBSan build (GCC) 995 s instead of about 1640 s file by file, the
-# TSan build (clang) 348 s instead of 861 s. It requires that names at file scope (anonymous
-# namespaces included) are unique within a target: a clash is a compile error.
+# nlohmann-json) is parsed and instantiated once per batch instead of once per file (the
+# sanitizer builds take about half the time; docs/development.md has the figures). It requires
+# that names at file scope (anonymous namespaces included) are unique within a target: a clash
+# is a compile error.
 # -DCMAKE_UNITY_BUILD=OFF compiles file by file (quicker rebuilds after a one-file change).
 if(NOT DEFINED CMAKE_UNITY_BUILD)
   set(CMAKE_UNITY_BUILD ON)
@@ -26,9 +26,9 @@ option(SEMEX_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(SEMEX_BUILD_BENCHMARKS "Build the profiling/ benchmarks" ON)
 set(SEMEX_SANITIZE "" CACHE STRING "Sanitizers to build with: '', 'address,undefined' or 'thread'")
 
-# Sanitizer builds: configure with -DCMAKE_BUILD_TYPE=Sanitize. Under ASan+UBSan a file at
-# -O1 -g1 compiles in about half the time of -O2 -g (three files measured); -g1 keeps the line
-# tables the reports' stack traces need.
+# Sanitizer builds: configure with -DCMAKE_BUILD_TYPE=Sanitize. -O1 -g1 compiles much faster
+# than -O2 -g under ASan+UBSan (docs/development.md); -g1 keeps the line tables the reports'
+# stack traces need.
 set(CMAKE_CXX_FLAGS_SANITIZE "-O1 -g1 -DNDEBUG")
 if(SEMEX_SANITIZE)
   add_compile_options(-fsanitize=${SEMEX_SANITIZE} -fno-sanitize-recover=all -fno-omit-frame-pointer)

@@ -1,4 +1,5 @@
-# Forward-looking RGB-D camera (DESIGN §3, §4). Image size as the paper (512 x 288).
+# Forward-looking RGB-D camera (docs/architecture.md, Conventions, Sensor model). Image size as the
+# paper (512 x 288).
 camera:
   width: 512
   height: 288

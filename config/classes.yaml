@@ -1,5 +1,5 @@
-# Semantic classes (DESIGN §3). Ids are 0..K-1 in order; colours are RGB 0-255 and are used
-# for label images, map pictures and exported maps.
+# Semantic classes (docs/architecture.md, Conventions). Ids are 0..K-1 in order; colours are RGB
+# 0-255 and are used for label images, map pictures and exported maps.
 classes:
   - {id: 0, name: sky,         colour: [135, 206, 235]}
   - {id: 1, name: floor,       colour: [128, 128, 128]}

@@ -1,5 +1,5 @@
-# The semantic octree and the fusion of frames into it (DESIGN §4). The depth noise model
-# (sigma_a = lambda_a * r^2) is the camera's: camera.depth_noise_lambda_a.
+# The semantic octree and the fusion of frames into it (docs/architecture.md, Fusion). The depth
+# noise model (sigma_a = lambda_a * r^2) is the camera's: camera.depth_noise_lambda_a.
 mapping:
   resolution: 0.4               # m, voxel edge (paper)
   fusion_mode: semantic         # octomap (OctoMap's hit/miss, parity baseline) | geometric | semantic
@@ -15,7 +15,7 @@ mapping:
   clamp_min: 0.12               # occupancy probability clamping (paper)
   clamp_max: 0.97
   occupied_threshold: 0.7       # P_occ: occupied above it (paper)
-  # Stored class probabilities never drop below it (DESIGN: 1e-3; 1e-4 remembers more of a
+  # Stored class probabilities never drop below it (the paper: 1e-3; 1e-4 remembers more of a
   # flight, chosen with the mixing below on the validation flights, models/MODEL_CARD.md).
   class_probability_floor: 0.0001
   # Each frame's class measurement of a voxel is (1 - a) q + a / K, q the network's: the

@@ -1,5 +1,6 @@
-# The threaded pipeline (DESIGN §5, §6): one queue per stage edge, a deadline per stage and
-# the oneTBB arena of the stages that run parallel loops. Read by semex::pipeline::PipelineConfig.
+# The threaded pipeline (docs/architecture.md, Stages and threads): one queue per stage edge, a
+# deadline per stage and the oneTBB arena of the stages that run parallel loops. Read by
+# semex::pipeline::PipelineConfig.
 pipeline:
   push_timeout_ms: 5       # block policy: a waiting producer re-checks the stop flag this often, [1, 1000]
   stop_timeout_ms: 1000    # how long a stop waits for the stage threads to finish, [1, 600000]

@@ -1,5 +1,5 @@
-# Depth + class-probability planes -> semantic point cloud (DESIGN §1, §4). Range limits
-# come from camera.yaml (min_range, max_range).
+# Depth + class-probability planes -> semantic point cloud (docs/architecture.md, Fusion). Range
+# limits come from camera.yaml (min_range, max_range).
 projection:
   pixel_stride: 1              # use every n-th pixel in u and v; 1 = every pixel, in [1, 64]
   downsample_voxel: 0.0        # m; merge returns in one world voxel (centroid, geometric-mean classes); 0 = off

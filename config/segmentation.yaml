@@ -1,4 +1,4 @@
-# Segmentation (DESIGN §1). Read by semex::SegmentationConfig.
+# Segmentation (docs/architecture.md, Segmentation). Read by semex::SegmentationConfig.
 segmentation:
   # `onnx`: our BiSeNet (models/, trained by tools/train_bisenet.py) run with OpenCV DNN;
   # `oracle`: the simulator's ground-truth labels as class probabilities.

@@ -1,6 +1,6 @@
-# `semex stress` (issue 5, "Stress"): the invariant bounds its watchdog checks and the
-# parameters of the injected faults. Read by semex::pipeline::StressConfig. Not included from
-# default.yaml: only the stress command reads it (from beside the root config file, or
+# `semex stress` (docs/architecture.md, Faults and stress): the invariant bounds its watchdog checks
+# and the parameters of the injected faults. Read by semex::pipeline::StressConfig. Not included
+# from default.yaml: only the stress command reads it (from beside the root config file, or
 # --stress-config FILE); `--set stress.<key>=value` overrides its keys.
 stress:
   sample_period_ms: 50      # watchdog sampling period, [1, 10000]

@@ -1,7 +1,7 @@
 #pragma once
-// Where every captured frame went (DESIGN §5): completed, dropped on an edge (with the
-// reason), rejected by a stage (bad input, with the reason), or still in flight when the
-// pipeline stopped. check() verifies the balance
+// Where every captured frame went (docs/architecture.md, Stages and threads): completed, dropped on
+// an edge (with the reason), rejected by a stage (bad input, with the reason), or still in flight
+// when the pipeline stopped. check() verifies the balance
 //   captured == completed + dropped + rejected + in_flight_at_stop
 // so a run that loses a frame silently is caught. All calls are thread safe (one mutex: a
 // few hundred updates a second do not contend).

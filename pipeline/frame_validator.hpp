@@ -1,8 +1,8 @@
 #pragma once
-// The capture stage's check of incoming frames (DESIGN §5: bad frames are rejected with a
-// reason and counted). Stateful: a frame is compared with the last frame it accepted, so a
-// duplicate, an out-of-order frame or a pose that teleports is caught at the door, before
-// segmentation spends time on it.
+// The capture stage's check of incoming frames (docs/architecture.md, Stages and threads:
+// bad frames are rejected with a reason and counted). Stateful: a frame is compared with the last
+// frame it accepted, so a duplicate, an out-of-order frame or a pose that teleports is caught at
+// the door, before segmentation spends time on it.
 //
 // What it checks, in this order (the first failure is the verdict):
 //   bad_pose     T_W_C not finite, or not a rigid motion: the rotation block not orthonormal

@@ -1,6 +1,6 @@
 #pragma once
 // config/pipeline.yaml: the threaded pipeline's queues, deadlines and oneTBB arenas
-// (DESIGN §5, §6).
+// (docs/architecture.md, Stages and threads, Profiling).
 //
 //   pipeline:
 //     push_timeout_ms: 5        # block policy: how often a waiting producer re-checks stop

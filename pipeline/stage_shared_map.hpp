@@ -1,10 +1,10 @@
 #pragma once
 // The semantic map as the fusion stage owns it and other threads (the planner) read it
-// (DESIGN §5): one SemanticOcTree behind a std::shared_mutex. The fusion stage writes under
-// the exclusive lock (MapFuser::apply only: prepare() reads nothing of the tree, so it runs
-// outside the lock); readers take the shared lock. Every acquisition records how long it
-// waited for the lock and how long it held it (exact-percentile histograms, and slices on
-// two trace tracks when a ChromeTrace is attached), so lock contention shows in reports.
+// (docs/architecture.md, Stages and threads): one SemanticOcTree behind a std::shared_mutex. The
+// fusion stage writes under the exclusive lock (MapFuser::apply only: prepare() reads nothing of
+// the tree, so it runs outside the lock); readers take the shared lock. Every acquisition records
+// how long it waited for the lock and how long it held it (exact-percentile histograms, and slices
+// on two trace tracks when a ChromeTrace is attached), so lock contention shows in reports.
 
 #include <cstdint>
 #include <functional>

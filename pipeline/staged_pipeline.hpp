@@ -1,12 +1,12 @@
 #pragma once
-// The open-loop mapping pipeline (DESIGN §1, §5): capture -> segmentation -> projection ->
-// fusion, as four std::threads joined by bounded FrameQueues configured from
-// PipelineConfig, or the same component calls in order on the caller's thread
-// (run_sequential). Each stage makes exactly the calls of the sequential chain of `semex
-// map` (Segmenter::segment, CloudProjector::project, MapFuser::fuse split into prepare +
-// apply), so with `block` on every edge both modes build the same map. The capture stage
-// admits each frame the source delivers through a FrameValidator (pose, image sizes, stamps,
-// motion bounds of pipeline.capture_checks) and rejects the rest with its reason.
+// The open-loop mapping pipeline (docs/architecture.md, Stages and threads): capture ->
+// segmentation -> projection -> fusion, as four std::threads joined by bounded FrameQueues
+// configured from PipelineConfig, or the same component calls in order on the caller's thread
+// (run_sequential). Each stage makes exactly the calls of the sequential chain of `semex map`
+// (Segmenter::segment, CloudProjector::project, MapFuser::fuse split into prepare + apply), so with
+// `block` on every edge both modes build the same map. The capture stage admits each frame the
+// source delivers through a FrameValidator (pose, image sizes, stamps, motion bounds of
+// pipeline.capture_checks) and rejects the rest with its reason.
 //
 // Frames: every frame the source offers is accounted for in FrameAccounting:
 //   captured == completed (fused) + dropped (per edge and reason) + rejected (per stage and

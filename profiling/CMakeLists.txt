@@ -1,4 +1,4 @@
-# Benchmarks: each prints one JSON object on stdout (figures for the issue notes).
+# Benchmarks: each prints one JSON object on stdout (docs/benchmarks.md).
 add_executable(semex_bench_render bench_render.cpp)
 target_compile_options(semex_bench_render PRIVATE ${SEMEX_WARNINGS})
 target_link_libraries(semex_bench_render PRIVATE semex_mission CLI11::CLI11)

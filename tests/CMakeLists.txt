@@ -11,9 +11,8 @@ function(semex_add_test_area area)
   add_executable(semex_test_${name} ${sources})
   target_compile_options(semex_test_${name} PRIVATE ${SEMEX_WARNINGS})
   if(SEMEX_SANITIZE)
-    # The test code itself at -O0: under ASan+UBSan the 84 test files compile in 35 % less time
-    # than at -O1, and the code under test, in the libraries, keeps the build type's
-    # optimisation.
+    # The test code itself at -O0: under ASan+UBSan it compiles faster than at -O1, and the
+    # code under test, in the libraries, keeps the build type's optimisation.
     target_compile_options(semex_test_${name} PRIVATE -O0)
   endif()
   target_include_directories(semex_test_${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
@@ -30,8 +29,8 @@ foreach(area unit/core unit/sim unit/io unit/segmentation unit/projection unit/m
   semex_add_test_area(${area})
 endforeach()
 
-# The installed package and a consumer built against it (tests/install/install_test.sh, about
-# a minute: most of it compiles the example). Not in the sanitizer builds: their libraries
+# The installed package and a consumer built against it (tests/install/install_test.sh; most
+# of its time compiles the examples). Not in the sanitizer builds: their libraries
 # need the sanitizer runtime in every program that links them.
 if(NOT SEMEX_SANITIZE)
   add_test(NAME install.consumer

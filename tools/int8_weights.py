@@ -9,7 +9,7 @@ W lies on that grid. The network is put on the grid in PyTorch first (quantize_n
 int8 network's own; store_weights_as_int8 then only changes how the graph stores it, and
 refuses weights that are not on their grid.
 
-A quarter of the bytes: the file bound of 8 MB (issue 6) holds about 8 M weights instead of
+A quarter of the bytes: the 8 MB bound on a shipped model file holds about 8 M weights instead of
 2 M. Computation stays fp32.
 """
 

@@ -11,7 +11,7 @@ Writes three files:
   MODEL.reference.json   PyTorch's output on a fixed pattern input at sampled pixels, which
                          the C++ test compares with OpenCV's output.
 
-OpenCV 4.6 traps handled here (see issue 6): torch 1.13 emits Identity nodes for weight
+OpenCV 4.6 traps handled here: torch 1.13 emits Identity nodes for weight
 tensors used twice, which OpenCV cannot import, so each is replaced by a copy of the tensor
 under the Identity's output name; softmax is exported at opset 13, where it is a single node
 over axis 1 (below 13 it becomes transposes that cost ~10 ms); weights stay fp32 (fp16 and
@@ -24,8 +24,8 @@ import), the Conv with q and the bias divided by the scale, then a Mul by
 the per-output-channel scale s (q = round(W / s), s = max |W| / 127 over the channel). The
 network is quantized in PyTorch first (every BatchNorm folded into its conv, the weights
 rounded to their grid), so the reference output is the int8 network's and the C++ test
-holds OpenCV to it as tightly as an fp32 export. Computation stays fp32. The issue asks for
-fp32 weights in the file: the shipped model keeps them (models/MODEL_CARD.md, "Weights
+holds OpenCV to it as tightly as an fp32 export. Computation stays fp32. The shipped
+model keeps fp32 weights in the file (models/MODEL_CARD.md, "Weights
 stored as int8").
 
   python3 tools/onnx_export.py --from-onnx OLD.onnx --out NEW.onnx [--weights int8]
@@ -93,7 +93,7 @@ def replace_identities(model):
     return before - len(keep)
 
 
-MAX_MODEL_BYTES = 8_000_000  # the issue's bound on a shipped model
+MAX_MODEL_BYTES = 8_000_000  # the bound on a shipped model file
 
 
 def export(checkpoint_path, onnx_path):

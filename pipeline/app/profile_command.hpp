@@ -1,8 +1,8 @@
 #pragma once
-// `semex profile`: a latency profiling session (issue 5, DESIGN §6). Flies the closed loop
-// on its five threads with the camera paced in real time at --rate for --duration seconds,
-// and writes profile.json, profile.md, trace.json (Chrome trace events, one track per
-// stage), the PNG plots of profiling/report/profile_report.hpp and the map (map.ot).
+// `semex profile`: a latency profiling session (docs/architecture.md, Profiling). Flies the closed
+// loop on its five threads with the camera paced in real time at --rate for --duration seconds, and
+// writes profile.json, profile.md, trace.json (Chrome trace events, one track per stage), the PNG
+// plots of profiling/report/profile_report.hpp and the map (map.ot).
 
 #include <CLI/CLI.hpp>
 

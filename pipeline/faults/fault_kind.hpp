@@ -1,7 +1,7 @@
 #pragma once
-// The fault classes of `semex stress` (issue 5, "Stress"), by name, and what the pipeline is
-// to make of each: survive it (the frame is fused, or the run goes on), or reject the frame
-// at a given stage with a given reason (a frame accounting key).
+// The fault classes of `semex stress` (docs/architecture.md, Faults and stress), by name, and what
+// the pipeline is to make of each: survive it (the frame is fused, or the run goes on), or reject
+// the frame at a given stage with a given reason (a frame accounting key).
 //
 //   nan_depth, zero_depth, inf_depth   a rectangular patch of NaN / 0 / +inf depth: "no
 //                                      return" pixels, skipped by projection; survived

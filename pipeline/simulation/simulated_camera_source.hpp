@@ -1,7 +1,7 @@
 #pragma once
-// The closed loop's camera (DESIGN §1, stage 1): renders the simulated scene from the
-// FlightController's vehicle, one frame per period of the capture rate, stepping the vehicle
-// by one period per frame, so sim time is frames / rate whatever the wall clock does.
+// The closed loop's camera (docs/architecture.md, Stages and threads): renders the simulated scene
+// from the FlightController's vehicle, one frame per period of the capture rate, stepping the
+// vehicle by one period per frame, so sim time is frames / rate whatever the wall clock does.
 //
 // Pacing (pipeline.pacing): kRealTime releases frame i no earlier than one period after
 // frame i-1 on the steady clock; a frame that is late (the pipeline pushed back under

@@ -1,5 +1,6 @@
 #pragma once
-// The stress run's end-of-run invariants (issue 5, "Stress"), each an Invariant:
+// The stress run's end-of-run invariants (docs/architecture.md, Faults and stress), each an
+// Invariant:
 //   accounting_balanced   captured == completed + dropped + rejected + in flight
 //   queue_high_water      every edge's high-water mark (exact, from its counters) within
 //                         its capacity

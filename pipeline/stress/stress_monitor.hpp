@@ -1,5 +1,5 @@
 #pragma once
-// The stress run's watchdog (issue 5, "Stress"): a thread that samples every
+// The stress run's watchdog (docs/architecture.md, Faults and stress): a thread that samples every
 // bounds.sample_period_ms and checks, while the pipeline runs,
 //   queue_depth     every queue's depth and high-water mark at most its capacity
 //   memory_growth   resident memory (/proc/self/statm) after the warm-up at most

@@ -1,11 +1,11 @@
 #pragma once
-// A Chrome trace-event file (DESIGN §6) that opens in Perfetto (ui.perfetto.dev) or
-// chrome://tracing: {"traceEvents": [...], "displayTimeUnit": "ms", "otherData": {...}}.
-// Every slice is a complete event {"name", "cat", "ph": "X", "ts", "dur", "pid", "tid",
-// "args"} with ts and dur in microseconds (fractional, so nanosecond stamps keep their
-// precision) since the trace's origin. Each stage is one thread (tid = stage index + 1, named
-// by "ph": "M" thread_name metadata and ordered by thread_sort_index), so Perfetto shows one
-// track per stage in pipeline order; add_track() adds more (a lock, a queue).
+// A Chrome trace-event file (docs/architecture.md, Profiling) that opens in Perfetto
+// (ui.perfetto.dev) or chrome://tracing: {"traceEvents": [...], "displayTimeUnit": "ms",
+// "otherData": {...}}. Every slice is a complete event {"name", "cat", "ph": "X", "ts", "dur",
+// "pid", "tid", "args"} with ts and dur in microseconds (fractional, so nanosecond stamps keep
+// their precision) since the trace's origin. Each stage is one thread (tid = stage index + 1, named
+// by "ph": "M" thread_name metadata and ordered by thread_sort_index), so Perfetto shows one track
+// per stage in pipeline order; add_track() adds more (a lock, a queue).
 //
 // Thread safe. Bounded memory: at most max_events slices are kept, the first ones of the
 // run; later ones are counted (otherData.dropped_events) and not stored, so a long run

@@ -1,6 +1,6 @@
 #pragma once
-// Latency samples with exact percentiles (DESIGN §6): the samples are kept and sorted when a
-// summary is asked for, never estimated from an unsorted window.
+// Latency samples with exact percentiles (docs/architecture.md, Profiling): the samples are kept
+// and sorted when a summary is asked for, never estimated from an unsorted window.
 //
 // Percentiles follow the rule of semex/core/sample_statistics.hpp (linear interpolation
 // between the closest ranks; NaN for no samples).

@@ -1,7 +1,7 @@
 #pragma once
-// The pipeline's latency recorder (DESIGN §6). Per stage: service time (started ->
-// finished), queue wait (enqueued -> started) and deadline misses (service time above the
-// stage's budget); end to end: capture -> map updated (fusion finished) and capture -> plan
+// The pipeline's latency recorder (docs/architecture.md, Profiling). Per stage: service time
+// (started -> finished), queue wait (enqueued -> started) and deadline misses (service time above
+// the stage's budget); end to end: capture -> map updated (fusion finished) and capture -> plan
 // (planning finished), both from the capture stage's start; per queue: depth over time.
 //
 // Thread safe: every stage thread records into it at once (one lock per stage, one for the
@@ -38,7 +38,8 @@
 
 namespace semex::profiling {
 
-// steady_clock now in nanoseconds, the time base of every stamp (DESIGN §3).
+// steady_clock now in nanoseconds, the time base of every stamp (docs/architecture.md,
+// Conventions).
 [[nodiscard]] inline std::int64_t steady_now_ns() {
   return std::chrono::duration_cast<std::chrono::nanoseconds>(
              std::chrono::steady_clock::now().time_since_epoch())

@@ -1,7 +1,7 @@
 #pragma once
-// CPU time consumed so far, for the per-thread CPU figures of the profile (DESIGN §6): read
-// each stage thread's clock from inside that thread (at its end, or periodically) and the
-// process' from anywhere. Linux / POSIX clock_gettime; nanosecond resolution.
+// CPU time consumed so far, for the per-thread CPU figures of the profile (docs/architecture.md,
+// Profiling): read each stage thread's clock from inside that thread (at its end, or periodically)
+// and the process' from anywhere. Linux / POSIX clock_gettime; nanosecond resolution.
 
 #include <chrono>
 

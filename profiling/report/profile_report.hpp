@@ -1,6 +1,6 @@
 #pragma once
-// The report of `semex profile` (issue 5, DESIGN §6): profile.json, profile.md and PNG plots
-// from a run's recorder report and frame accounting, given as plain data (this library does
+// The report of `semex profile` (docs/architecture.md, Profiling): profile.json, profile.md and PNG
+// plots from a run's recorder report and frame accounting, given as plain data (this library does
 // not depend on pipeline/).
 //
 // profile.json:
@@ -68,7 +68,7 @@ struct ProfileInputs {  // all plain data
   std::string machine_load_unknown_because;
 };
 
-// One of the issue's targets, judged for this run.
+// One of the profile's latency targets, judged for this run.
 struct TargetCheck {
   std::string name;         // e.g. "oracle: capture->map p99"
   std::string requirement;  // e.g. "<= 50 ms"
@@ -76,7 +76,7 @@ struct TargetCheck {
   bool met = false;         // false when there is nothing to measure
 };
 
-// The issue's targets that apply to this run's backend:
+// The latency targets that apply to this run's backend:
 //  - oracle: a 30 Hz request for >= 60 s (the target's conditions; 1 % slack on the
 //    duration), no dropped frames, achieved rate >= 99 % of the request, capture->map
 //    p99 <= 50 ms;

@@ -81,7 +81,8 @@ std::size_t downsample_voxels(SemanticCloud& cloud, double voxel) {
       centroid /= static_cast<double>(group_returns);
       out.points.push_back(centroid.cast<float>());
       // The nearest return's range, not the centroid's: the fusion takes a voxel's p_hit at
-      // its nearest return (the largest, DESIGN §4), and the centroid is farther than it.
+      // its nearest return (the largest; docs/architecture.md, Fusion), and the centroid is
+      // farther than it.
       out.ranges.push_back(nearest);
       out.returns.push_back(static_cast<std::uint32_t>(
           std::min<std::uint64_t>(group_returns, std::numeric_limits<std::uint32_t>::max())));

@@ -1,5 +1,5 @@
 // `semex render` with no pose: the default viewpoint must show the vessel, the floor and a
-// harbor wall (the README's picture and the promise).
+// harbor wall (the README's picture).
 
 #include <gtest/gtest.h>
 #include <sys/wait.h>

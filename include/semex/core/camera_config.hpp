@@ -17,7 +17,8 @@ struct CameraConfig {
   double min_range = 0.3;  // metres
   double max_range = 10.0;
   double rate_hz = 10.0;  // frames per second the camera delivers
-  // Axial depth noise sigma_a = lambda_a * r^2 (DESIGN §4); 0 renders exact depth.
+  // Axial depth noise sigma_a = lambda_a * r^2 (docs/architecture.md, Sensor model); 0 renders
+  // exact depth.
   double depth_noise_lambda_a = 0.005;
   // Mount: camera position in the body frame and its roll/pitch/yaw (degrees, applied
   // about body x/y/z) relative to looking straight forward. Positive pitch looks down.

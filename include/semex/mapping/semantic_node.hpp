@@ -1,7 +1,8 @@
 #pragma once
 // One voxel of the semantic octree: OctoMap's occupancy log-odds plus a class distribution
-// stored as log-probabilities (DESIGN §4). After OctoMap's ColorOcTreeNode pattern; the tree
-// (SemanticOcTree) owns the class count K and the log floor, the node stores only data.
+// stored as log-probabilities (docs/architecture.md, Fusion). After OctoMap's ColorOcTreeNode
+// pattern; the tree (SemanticOcTree) owns the class count K and the log floor, the node stores only
+// data.
 
 #include <octomap/OcTreeNode.h>
 

@@ -1,8 +1,8 @@
 #pragma once
-// The semantic occupancy octree (DESIGN §4): OctoMap occupancy plus, per voxel, a class
-// distribution fused by a Bayes product in log space, clamped from below so the map can
-// change its mind. After OctoMap's ColorOcTree, with two fixes for semantics: pruning
-// compares the class data too, and inner nodes take the class of their most occupied child.
+// The semantic occupancy octree (docs/architecture.md, Fusion): OctoMap occupancy plus, per voxel,
+// a class distribution fused by a Bayes product in log space, clamped from below so the map can
+// change its mind. After OctoMap's ColorOcTree, with two fixes for semantics: pruning compares the
+// class data too, and inner nodes take the class of their most occupied child.
 
 #include <octomap/OccupancyOcTreeBase.h>
 
@@ -27,7 +27,7 @@ struct VoxelUpdate {
 class SemanticOcTree : public octomap::OccupancyOcTreeBase<SemanticOcTreeNode> {
  public:
   static constexpr const char* kTreeType = "SemanticOcTree";
-  // Default lower bound of every stored log-probability (DESIGN §4: log 1e-3).
+  // Default lower bound of every stored log-probability (log 1e-3, as the paper).
   static inline const float kDefaultLogFloor = std::log(1e-3f);
   // Two distributions whose log-probs differ by at most this are "equal" for pruning.
   // Why 1e-4: children that saw the same measurements in a different order (or a
@@ -68,12 +68,12 @@ class SemanticOcTree : public octomap::OccupancyOcTreeBase<SemanticOcTreeNode> {
   [[nodiscard]] int num_classes() const { return num_classes_; }
   [[nodiscard]] float log_floor() const { return log_floor_; }
 
-  // DESIGN §4 at the voxel `key` (depth 16): log P <- log P + log_likelihood, normalised by
-  // log-sum-exp, each entry clamped from below at log_floor; a never-observed voxel starts
-  // uniform. Only the first K entries of log_likelihood are read. A pruned voxel is
-  // expanded first; inner nodes on the path are updated (and re-pruned) as updateNode does.
-  // Returns false, changing nothing, when no voxel at `key` is in the map (update its
-  // occupancy first) or the likelihood has no finite entry.
+  // The class fusion (docs/architecture.md, Fusion) at the voxel `key` (depth 16): log P <- log P +
+  // log_likelihood, normalised by log-sum-exp, each entry clamped from below at log_floor; a
+  // never-observed voxel starts uniform. Only the first K entries of log_likelihood are read. A
+  // pruned voxel is expanded first; inner nodes on the path are updated (and re-pruned) as
+  // updateNode does. Returns false, changing nothing, when no voxel at `key` is in the map (update
+  // its occupancy first) or the likelihood has no finite entry.
   [[nodiscard]] bool integrate_class_log_likelihood(const octomap::OcTreeKey& key,
                                                     const ClassArray& log_likelihood);
 
@@ -102,10 +102,11 @@ class SemanticOcTree : public octomap::OccupancyOcTreeBase<SemanticOcTreeNode> {
 
  protected:
   // OctoMap's factory registration: AbstractOcTree::read creates trees by type name from a
-  // static prototype map, filled by one static object per tree type before main. DESIGN
-  // forbids global mutable state; this is the one exception, because OctoMap offers no
-  // other way to make AbstractOcTree::read (and tools such as octovis) know this type. It
-  // is written once during static initialisation and only read afterwards.
+  // static prototype map, filled by one static object per tree type before main. The
+  // project keeps no global mutable state (docs/architecture.md, Conventions); this is the one
+  // exception, because OctoMap offers no other way to make AbstractOcTree::read (and tools such as
+  // octovis) know this type. It is written once during static initialisation and only read
+  // afterwards.
   class StaticMemberInitializer {
    public:
     StaticMemberInitializer();

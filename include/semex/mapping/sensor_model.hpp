@@ -1,6 +1,6 @@
 #pragma once
-// The paper's depth sensor model (DESIGN §4): the probability that a return at range r lies
-// in its voxel, and the log-odds arithmetic of the occupancy update.
+// The paper's depth sensor model (docs/architecture.md, Sensor model): the probability that a
+// return at range r lies in its voxel, and the log-odds arithmetic of the occupancy update.
 
 #include <cmath>
 

@@ -1,7 +1,7 @@
 #pragma once
 // Projection stage: depth + K class-probability planes + intrinsics + T_W_C -> a semantic
-// point cloud in the world frame (DESIGN §1, §4). Bad frames are rejected with a reason,
-// never thrown, so the pipeline can count them.
+// point cloud in the world frame (docs/architecture.md, Stages and threads, Fusion). Bad frames are
+// rejected with a reason, never thrown, so the pipeline can count them.
 
 #include <string>
 #include <string_view>

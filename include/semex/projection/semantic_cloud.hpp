@@ -1,7 +1,7 @@
 #pragma once
-// The output of the projection stage (DESIGN §1): world-frame endpoints with their range
-// and class distribution, the free-space rays that have no endpoint, and per-reason counts
-// of the pixels that gave no point, for the pipeline to record.
+// The output of the projection stage (docs/architecture.md, Stages and threads): world-frame
+// endpoints with their range and class distribution, the free-space rays that have no endpoint, and
+// per-reason counts of the pixels that gave no point, for the pipeline to record.
 
 #include <Eigen/Core>
 #include <cstddef>
@@ -36,7 +36,7 @@ struct SemanticCloud {
   Eigen::Vector3f origin_W = Eigen::Vector3f::Zero();  // camera centre, world frame
   std::vector<Eigen::Vector3f> points;                 // endpoints, world frame
   // |point - origin_W|, metres; for a point downsample_voxels merged, its nearest return's
-  // (whose p_hit is the largest, DESIGN §4).
+  // (whose p_hit is the largest; docs/architecture.md, Fusion).
   std::vector<float> ranges;
   // Per point, the returns downsample_voxels merged into it; empty: one each. The fusion
   // weighs a point's distribution by it in the voxel's geometric mean.

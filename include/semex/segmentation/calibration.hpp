@@ -1,7 +1,7 @@
 #pragma once
 // How far the class probabilities a segmenter gives can be trusted as probabilities: the map
-// multiplies them frame after frame (DESIGN §4) and the planner's semantic gain is their
-// entropy, so a network that says 0.99 where it is right 80 % of the time misleads both.
+// multiplies them frame after frame (docs/architecture.md, Fusion) and the planner's semantic gain
+// is their entropy, so a network that says 0.99 where it is right 80 % of the time misleads both.
 // Per pixel, with p the K probabilities and t the true class:
 //   confidence   c = max_k p_k, right when argmax_k p_k == t (ties: the lowest id)
 //   ECE          = sum over B equal-width bins of c in [0, 1] (the last closed) of

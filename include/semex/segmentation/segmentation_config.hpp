@@ -1,6 +1,6 @@
 #pragma once
 // The `segmentation` section: which segmenter runs and the settings of each, and the
-// factory that builds it (DESIGN §1, stage 2).
+// factory that builds it (docs/architecture.md, Segmentation).
 
 #include <cstdint>
 #include <memory>

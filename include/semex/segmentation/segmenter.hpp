@@ -1,6 +1,7 @@
 #pragma once
-// The segmentation stage (DESIGN §1): a frame's colour image (and, for the oracle, its
-// ground-truth labels) -> K per-pixel class probability planes in frame.class_probs.
+// The segmentation stage (docs/architecture.md, Stages and threads): a frame's colour image (and,
+// for the oracle, its ground-truth labels) -> K per-pixel class probability planes in
+// frame.class_probs.
 
 #include <string>
 #include <string_view>

@@ -1,6 +1,6 @@
 #pragma once
 // Renders the samples of a segmentation dataset (semex dataset, semex eval-seg): for sample
-// i of a split, a scene variant (placement jitter, clutter, materials, light; DESIGN §1's
+// i of a split, a scene variant (placement jitter, clutter, materials, light: the
 // domain randomisation) and a random camera pose over the workspace, rendered to BGR and
 // ground-truth labels. Everything is drawn from (seed, split, i), so any sample can be
 // re-rendered alone and the splits never share a draw.

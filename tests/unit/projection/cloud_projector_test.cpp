@@ -108,8 +108,8 @@ TEST(CloudProjectorTest, CountsEveryInvalidDepthReason) {
   EXPECT_EQ(s.valid + s.invalid(), s.pixels);
   ASSERT_EQ(r.cloud.size(), 5u);
   expect_point(r.cloud.points[0], 3, 0, 2);  // (u=3, v=1): (1.5, 0, 1) * 2
-  // Beyond max range always clears free space (DESIGN §4): (u=1, v=1), ray (-0.5, 0, 1)
-  // scaled to 10 m.
+  // Beyond max range always clears free space (docs/architecture.md, Fusion): (u=1, v=1), ray
+  // (-0.5, 0, 1) scaled to 10 m.
   ASSERT_EQ(r.cloud.free_ray_ends.size(), 1u);
   expect_point(r.cloud.free_ray_ends[0], -4.4721360f, 0.0f, 8.9442719f);
 }

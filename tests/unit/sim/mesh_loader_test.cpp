@@ -519,7 +519,8 @@ TEST_F(MeshLoaderTest, RejectsMeshWithNoTriangles) {
 }
 
 TEST_F(MeshLoaderTest, RejectsObjIndexOfLlongMinWithLine) {
-  // -LLONG_MIN overflows; the old check let it through as "one past the last vertex".
+  // -LLONG_MIN overflows when negated; a check that negates first takes it for "one past the
+  // last vertex".
   const std::string triangle = "v 0 0 0\nv 10 0 0\nv 0 10 0\n";
   EXPECT_CONTAINS(load_error("a.obj", triangle + "f 1 2 -9223372036854775808\n"),
                   "a.obj:4: face refers to vertex -9223372036854775808, but only 3");
