@@ -16,10 +16,11 @@ mapping:
   clamp_max: 0.97
   occupied_threshold: 0.7       # P_occ: occupied above it (paper)
   # Stored class probabilities never drop below it (the paper: 1e-3; 1e-4 remembers more of a
-  # flight, chosen with the mixing below on the validation flights, models/MODEL_CARD.md).
+  # flight, chosen with the mixing below on the validation flights, docs/models/training_log.md).
   class_probability_floor: 0.0001
   # Each frame's class measurement of a voxel is (1 - a) q + a / K, q the network's: the
   # frames of a flight repeat each other's mistakes, and a bounds what one says (0 = the
   # paper's Bayes product of q). At 0.6 and 0.9 the planner, whose semantic gain reads the
-  # classes' entropy, revisits seen hull instead of exploring (the card, "In the map").
+  # classes' entropy, revisits seen hull instead of exploring (docs/models/training_log.md,
+  # "In the map").
   class_measurement_mixing: 0.3

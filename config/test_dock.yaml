@@ -1,7 +1,7 @@
 # The unseen test dock (scenes/shipyard_test.yaml: the segmentation test split's scene, which
 # training never renders) as a whole mission: `semex map --config config/test_dock.yaml
 # --waypoints config/waypoints/test_dock_loop.txt` measures how far the map's fusion cleans up
-# the network's errors where they are many (models/MODEL_CARD.md), and `semex run --config
+# the network's errors where they are many (docs/models/training_log.md), and `semex run --config
 # config/test_dock.yaml` explores it. Everything but the scene and the planner's bounds is the
 # default mission's.
 include:

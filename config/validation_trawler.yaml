@@ -2,7 +2,7 @@
 # as a whole mission, rendered as written: `semex map --config config/validation_trawler.yaml
 # --waypoints config/waypoints/trawler_dock_loop.txt` measures a model's map in a dock it has
 # not seen without touching the test dock, so that runs can be chosen on their maps too
-# (models/MODEL_CARD.md, "Choosing between runs"). Everything but the scene and the
+# (docs/models/training_log.md, "Choosing between runs"). Everything but the scene and the
 # planner's bounds is the default mission's.
 include:
   - classes.yaml

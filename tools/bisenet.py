@@ -193,21 +193,21 @@ class Head(nn.Sequential):
 # Named sizes. "v1" is the shipped model's (1.04 M parameters). The others add capacity where
 # it costs little time: at 1/16 and 1/32 of 512 x 288 a block works on 32 x 18 and 16 x 9
 # pixels, while the full-resolution layers stay as they are. Parameters are bounded by the
-# 8 MB model file (2 M in fp32); latencies are measured with semex_bench_seg (MODEL_CARD.md).
+# 8 MB model file (2 M in fp32); latencies are measured with semex_bench_seg (docs/models/training_log.md).
 ARCHITECTURES = {
     "v1": dict(spatial=(16, 32, 64), context=(16, 32, 48, 96, 192), fused=64, blocks=(1, 1, 1)),
     "deep": dict(spatial=(16, 32, 64), context=(16, 32, 48, 128, 192), fused=64, blocks=(1, 2, 1)),
     "deeper": dict(spatial=(16, 32, 64), context=(16, 32, 48, 128, 160), fused=64, blocks=(1, 2, 2)),
     # "deeper" with two bottleneck blocks at 1/16 (128 -> 48 -> 128) and two at 1/32
     # (160 -> 60 -> 160): depth and receptive field where the errors are (whole regions, see
-    # MODEL_CARD.md) for 0.18 M weights and 6 % more work. Grown from a trained "deeper" with
+    # docs/models/training_log.md) for 0.18 M weights and 6 % more work. Grown from a trained "deeper" with
     # the new blocks starting as the identity (grow_from): fine-tuning starts from its output.
     "deepest": dict(spatial=(16, 32, 64), context=(16, 32, 48, 128, 160), fused=64, blocks=(1, 2, 2),
                     bottlenecks=(2, 2)),
     # "deepest" whose spatial path reads the context stem's 1/4 output instead of computing its
     # own first two layers (SpatialPath from_stem): those convs at 1/2 and 1/4 on 3 and 16
     # input channels run at a quarter to a half of the deeper 3x3 convs' speed in OpenCV DNN and
-    # took 3.8 of run 16's 36 ms (getPerfProfile, MODEL_CARD.md "Run 23"). Made from a trained
+    # took 3.8 of run 16's 36 ms (getPerfProfile, docs/models/training_log.md "Run 23"). Made from a trained
     # "deepest" by share_stem_from, then distilled from it (train_bisenet.py --teacher).
     "deepest_shared": dict(spatial=(16, 32, 64), context=(16, 32, 48, 128, 160), fused=64, blocks=(1, 2, 2),
                            bottlenecks=(2, 2), spatial_from_stem=True),
@@ -343,7 +343,7 @@ SOFTMAX_AT = ("quarter", "eighth", "input")
 #                   exports, and a sidecar without the key.
 # The two are the same function; the first has no Resize and does 4/9 of the multiplies
 # (16 taps per input pixel against 9 per output pixel, four times as many): 4 % of the frame
-# in OpenCV DNN (MODEL_CARD.md "Latency").
+# in OpenCV DNN (docs/models/training_log.md "Latency").
 REFINE_UPSAMPLING = ("deconvolution", "resize")
 
 

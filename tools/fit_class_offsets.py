@@ -15,7 +15,7 @@ prior, the one correction that costs nothing at inference (the head's last 1x1 c
 has a bias; a constant added to the 1/8 logits passes unchanged through the bilinear
 upsampling, so the exported graph computes softmax(z + b) exactly) and leaves the
 network's features alone. The map fuses the probabilities frame after frame, so the change
-also moves the fused classes; only the validation flights say how (model card).
+also moves the fused classes; only the validation flights say how (docs/models/training_log.md).
 
 Each --fit set is scored on its own and the objective is the mean of their mIoUs (the model
 rule's part 1 averages the two validation docks). The search is deterministic coordinate
@@ -30,7 +30,7 @@ Scoring is on the deployed order (bisenet.DeployedBiSeNet, softmax_at "quarter")
 the input: each 4 x 4 cell's prediction is the argmax of the 1/4 logits plus the offsets,
 counted against every label in the cell. The probabilities upsampled to the input differ
 from that only within about 4 pixels of a change of class; `semex eval-seg` on the export
-gives the full-resolution scores (the card reports both).
+gives the full-resolution scores (the training log reports both).
 
 --check sets are scored with the fitted offsets and without, never used to fit: the gain
 there is the honest estimate. The output has the format of train_bisenet.py's checkpoints,

@@ -25,7 +25,7 @@ the per-output-channel scale s (q = round(W / s), s = max |W| / 127 over the cha
 network is quantized in PyTorch first (every BatchNorm folded into its conv, the weights
 rounded to their grid), so the reference output is the int8 network's and the C++ test
 holds OpenCV to it as tightly as an fp32 export. Computation stays fp32. The shipped
-model keeps fp32 weights in the file (models/MODEL_CARD.md, "Weights
+model keeps fp32 weights in the file (docs/models/training_log.md, "Weights
 stored as int8").
 
   python3 tools/onnx_export.py --from-onnx OLD.onnx --out NEW.onnx [--weights int8]
@@ -108,7 +108,7 @@ def export(checkpoint_path, onnx_path):
         "validation": ckpt.get("val"),
     }
     # Which sets the run trained and was validated on, so that "validation" can be read:
-    # runs are validated on different sets (model card, "Choosing between runs").
+    # runs are validated on different sets (docs/models/training_log.md, "Choosing between runs").
     args = ckpt.get("args") or {}
     if ckpt.get("averaged_from"):
         # An average of checkpoints (average_checkpoints.py): its args are its first input's,

@@ -6,7 +6,7 @@ errors lie from class boundaries, and what the head's 1/8 resolution alone would
 
 For each --data set (a `semex dataset` directory, DIR:START:END for samples START to END-1):
   * mIoU and pixel accuracy of the checkpoint (PyTorch, argmax of the logits at input size;
-    the deployed graph's softmax at 1/4 moves mIoU by about 2e-4, MODEL_CARD.md): a training
+    the deployed graph's softmax at 1/4 moves mIoU by about 2e-4, docs/models/training_log.md): a training
     set scored as well as a validation set says the network does not over-fit, it fits no
     better;
   * its errors by distance to the nearest pixel of another ground-truth class (chessboard

@@ -230,7 +230,7 @@ def zoom_in(x, y, scale, rng):
     """One image (3 x H x W float) and its labels (H x W long) enlarged by `scale` >= 1
     (bilinear for the image, nearest for the labels) and cut back to H x W at a random
     window drawn from rng: the scene as a camera closer to it, or with a longer lens, would
-    see it. A flight is made of close views that random poses rarely give (MODEL_CARD.md,
+    see it. A flight is made of close views that random poses rarely give (docs/models/training_log.md,
     "Runs 12a, 14, 15, 16 and 17"); this makes more of them from every image."""
     h, w = x.shape[1:]
     zh, zw = max(h, round(h * scale)), max(w, round(w * scale))
@@ -423,7 +423,7 @@ def train(args):
             if args.scale != 1.0:
                 # Smaller images: the same scenes and context for a quarter of the work at 0.5.
                 # Objects look smaller than at 512 x 288; an epoch at 0.5 cost 0.09 of full-scale
-                # mIoU (run 12a, MODEL_CARD.md), so a run at full scale must follow.
+                # mIoU (run 12a, docs/models/training_log.md), so a run at full scale must follow.
                 size = shrunk_size(x, args.scale)
                 x = F.interpolate(x, size=size, mode="area")
                 y = F.interpolate(y[:, None].float(), size=size, mode="nearest")[:, 0].long()

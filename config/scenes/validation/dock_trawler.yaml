@@ -1,6 +1,6 @@
 # A second validation scene (semex dataset --split val --scene), written on 2026-12-20
 # before any model was scored on it: with the tanker dock it chooses between
-# runs (MODEL_CARD.md, "Choosing between runs"). No training run renders it, and it is
+# runs (docs/models/training_log.md, "Choosing between runs"). No training run renders it, and it is
 # neither a training dock nor the test dock.
 # A 95 x 24 m fishing-harbour graving dock: walls of dark brick over a concrete footing, a
 # stepped concrete head, a steel caisson gate; a 62 m stern trawler, dark red over a black
