@@ -13,7 +13,7 @@ copy_tree() {  # the tree as symbolic links (cp -s), so the copy costs no file c
   rm -rf "$work/tree"
   mkdir "$work/tree"
   for entry in "$src"/* "$src"/.[!.]*; do
-    case "$(basename "$entry")" in build* | .git) continue ;; esac
+    case "$(basename "$entry")" in build* | .git | out | data*) continue ;; esac  # outputs
     if [ -e "$entry" ]; then cp -rs "$entry" "$work/tree/"; fi
   done
 }
