@@ -202,7 +202,7 @@ ProjectionResult CloudProjector::project(const Frame& frame) const {
             ++o.stats.below_min_range;
           } else if (r > max_range) {
             ++o.stats.beyond_max_range;
-            add_free_ray(ray_C);  // clears free space, no endpoint (architecture.md, Fusion)
+            add_free_ray(ray_C);  // clears free space, no endpoint (docs/architecture.md, Fusion)
           } else {
             // Only pixels that become endpoints carry semantics, so only they are checked.
             double sum = 0.0;
