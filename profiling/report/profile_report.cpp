@@ -425,7 +425,7 @@ std::string profile_markdown(const ProfileInputs& in) {
   md << "\nThe service row sums the stages' percentiles (not the percentile of the sum). A ratio "
         "below 1 is faster than the paper.\n";
 
-  md << "\n## Targets (issue 5)\n\n";
+  md << "\n## Targets\n\n";
   md << markdown_header({"target", "requirement", "this run", "result"});
   for (const TargetCheck& t : profile_targets(in)) {
     md << markdown_row({t.name, t.requirement, t.measured, t.met ? "met" : "not met"});
