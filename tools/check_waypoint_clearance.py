@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 # Clearance check of a waypoint file against the default dock: every leg, sampled every 5 cm,
-# keeps the vehicle's box (at any yaw: half extents hypot(0.3, 0.3) across, 0.15 up, plus a
-# 3 cm margin) inside planner.bounds and clear of the scene's boxes and cylinders (as boxes)
+# keeps the planner's collision box (the body at any yaw: half extents hypot(0.3, 0.3) across,
+# 0.15 up, grown by planner.safety_margin from config/planner.yaml) inside planner.bounds and
+# clear of the scene's boxes and cylinders (as boxes)
 # and of the hull, whose shape is evaluated from the hull parameters of shipyard.yaml with
 # the section formulas of src/sim/hull_builder.cpp (the mesh's chords lie inside that
 # curve). The waypoint flight itself checks no collision.
@@ -43,7 +44,8 @@ def in_hull(x, y, z, margin):
     r = abs(y-15.0)
     if r > hb: return False
     return (r/hb)**6 + ((deck-z)/(deck-keel))**6 <= 1.0
-def clear(p, margin=0.03):
+MARGIN = yaml.safe_load(open(os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "config", 'planner.yaml')))['planner'].get('safety_margin', 0.0)
+def clear(p, margin=MARGIN):
     x, y, z = p
     for i in range(3):
         if p[i] < BMIN[i]-1e-9 or p[i] > BMAX[i]+1e-9: return 'outside bounds'

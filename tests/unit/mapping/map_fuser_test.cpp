@@ -309,6 +309,51 @@ TEST(MapFuser, ARayNoLongerThanItsMarginClearsNothing) {
   EXPECT_EQ(row_voxel(*tree, 0), nullptr);
 }
 
+// The voxel of keys (kKeyOffset + i, kKeyOffset + j, kKeyOffset).
+const SemanticOcTreeNode* plane_voxel(const SemanticOcTree& tree, int i, int j) {
+  return tree.search(octomap::OcTreeKey(static_cast<octomap::key_type>(kKeyOffset + i),
+                                        static_cast<octomap::key_type>(kKeyOffset + j),
+                                        kKeyOffset));
+}
+
+// Two returns in the endpoint voxel of keys (12, 1): x in [4.8, 5.2), y in [0.4, 0.8). The
+// ray to its centre (5.0, 0.6) crosses y = 0.4 at x = 2.6, so it clears keys (6..11, 1); the
+// ray to the nearest return (4.81, 0.41) crosses it at x = 4.59 and clears keys (0..11, 0)
+// and (11, 1) only.
+SemanticCloud corner_cloud() {
+  return cloud_of({0.2f, 0.2f, 0.2f}, {{5.15f, 0.75f, 0.2f}, {4.81f, 0.41f, 0.2f}});
+}
+
+TEST(MapFuser, ARayToTheNearestReturnClearsOnlyWhatThatPixelsRayCrossed) {
+  MappingConfig c = config_for(FusionMode::kGeometric);
+  c.ray_end = RayEnd::kNearestReturn;
+  MapFuser fuser(c, 3);
+  auto tree = make_semantic_octree(fuser.config(), 3);
+  ASSERT_TRUE(fuser.fuse(corner_cloud(), *tree).ok());
+  for (int i = 0; i <= 11; ++i) {
+    ASSERT_NE(plane_voxel(*tree, i, 0), nullptr) << i;
+    EXPECT_FLOAT_EQ(plane_voxel(*tree, i, 0)->getLogOdds(), kMiss) << i;
+  }
+  for (int i = 6; i <= 10; ++i) EXPECT_EQ(plane_voxel(*tree, i, 1), nullptr) << i;
+  EXPECT_FLOAT_EQ(plane_voxel(*tree, 11, 1)->getLogOdds(), kMiss);
+  EXPECT_GT(plane_voxel(*tree, 12, 1)->getLogOdds(), 0.0f);  // the endpoint: a hit
+}
+
+TEST(MapFuser, ARayToTheVoxelCentreIsOctomapsAndTheOctomapModeKeepsIt) {
+  for (FusionMode mode : {FusionMode::kGeometric, FusionMode::kOctomap}) {
+    MappingConfig c = config_for(mode);
+    c.ray_end = mode == FusionMode::kOctomap ? RayEnd::kNearestReturn : RayEnd::kVoxelCentre;
+    MapFuser fuser(c, 3);
+    auto tree = make_semantic_octree(fuser.config(), 3);
+    ASSERT_TRUE(fuser.fuse(corner_cloud(), *tree).ok());
+    for (int i = 6; i <= 11; ++i) {
+      ASSERT_NE(plane_voxel(*tree, i, 1), nullptr) << i;
+      EXPECT_FLOAT_EQ(plane_voxel(*tree, i, 1)->getLogOdds(), kMiss) << i;
+    }
+    for (int i = 7; i <= 11; ++i) EXPECT_EQ(plane_voxel(*tree, i, 0), nullptr) << i;
+  }
+}
+
 TEST(MapFuser, FreeRaysEndingInOneVoxelAreCastOnce) {
   MapFuser fuser(config_for(FusionMode::kGeometric), 3);
   auto tree = make_semantic_octree(fuser.config(), 3);

@@ -39,7 +39,8 @@ TEST(MappingConfigTest, ReadsEveryKeyAndTheCameraNoise) {
       "mapping:\n  resolution: 0.2\n  fusion_mode: geometric\n  p_free: 0.3\n  p_hit_max: 0.8\n"
       "  octomap_prob_hit: 0.75\n  octomap_prob_miss: 0.35\n  clamp_min: 0.1\n  clamp_max: 0.95\n"
       "  occupied_threshold: 0.6\n  class_probability_floor: 0.01\n"
-      "  class_measurement_mixing: 0.25\n  free_ray_margin_sigmas: 1.5\n",
+      "  class_measurement_mixing: 0.25\n  free_ray_margin_sigmas: 1.5\n"
+      "  ray_end: nearest_return\n",
       0.01);
   EXPECT_DOUBLE_EQ(c.resolution, 0.2);
   EXPECT_EQ(c.mode, FusionMode::kGeometric);
@@ -53,6 +54,9 @@ TEST(MappingConfigTest, ReadsEveryKeyAndTheCameraNoise) {
   EXPECT_DOUBLE_EQ(c.class_probability_floor, 0.01);
   EXPECT_DOUBLE_EQ(c.class_measurement_mixing, 0.25);
   EXPECT_DOUBLE_EQ(c.free_ray_margin_sigmas, 1.5);
+  EXPECT_EQ(c.ray_end, RayEnd::kNearestReturn);
+  EXPECT_EQ(load("mapping: {}\n").ray_end, RayEnd::kVoxelCentre);
+  EXPECT_EQ(to_string(RayEnd::kNearestReturn), "nearest_return");
   EXPECT_DOUBLE_EQ(c.depth_noise_lambda_a, 0.01);
   EXPECT_EQ(load("mapping:\n  fusion_mode: octomap\n").mode, FusionMode::kOctomap);
   EXPECT_EQ(to_string(FusionMode::kSemantic), "semantic");
@@ -83,6 +87,8 @@ TEST(MappingConfigTest, RejectsUnknownKeysModesAndOutOfRangeValues) {
                           {"mapping.class_measurement_mixing"}));
   EXPECT_TRUE(throws_config_error([] { (void)load("mapping:\n  free_ray_margin_sigmas: -1\n"); },
                                   {"mapping.free_ray_margin_sigmas", "[0, 10]"}));
+  EXPECT_TRUE(throws_config_error([] { (void)load("mapping:\n  ray_end: middle\n"); },
+                                  {"mapping.ray_end", "voxel_centre or nearest_return"}));
   EXPECT_TRUE(throws_config_error([] { (void)load("mapping:\n  clamp_max: .nan\n"); },
                                   {"mapping.clamp_max"}));
   EXPECT_TRUE(
