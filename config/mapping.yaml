@@ -3,13 +3,22 @@
 mapping:
   resolution: 0.4               # m, voxel edge (paper)
   fusion_mode: semantic         # octomap (OctoMap's hit/miss, parity baseline) | geometric | semantic
-  p_free: 0.4                   # update of voxels a ray traverses, in (0, 0.5)
+  # Update of voxels a ray traverses, in (0, 0.5). 0.45 rather than OctoMap's 0.4: a hull voxel
+  # that a surface crosses only in a corner (the bilge, the sloped bottom) is crossed in its
+  # empty part by rays that pass under or beside it, and at 0.4 those misses clear it faster
+  # than its own returns mark it; on the same flight 0.45 keeps 0.793 of the observable vessel
+  # covered against 0.761 (docs/exploration.md).
+  p_free: 0.45
   p_hit_max: 0.7                # cap of the CDF endpoint probability, in (0.5, 1)
   # Free rays stop this many sigma_a(r) short of their return (or of max_range for a no-return
   # pixel): a return that noise puts behind its surface, or beyond max_range, does not clear
   # the surface. 0: rays to the endpoint voxel (the paper). 2 keeps 0.973 of the observable
   # vessel covered on the hand-made survey against 0.908 at 0 (docs/survey_yardstick.md).
   free_ray_margin_sigmas: 2.0
+  # Where an endpoint voxel's free ray ends: voxel_centre (OctoMap's discretized insert) or
+  # nearest_return (the voxel's nearest return, the line of a real pixel ray: it clears no
+  # neighbouring surface voxel that no ray of the frame crossed). The octomap mode keeps the centre.
+  ray_end: nearest_return
   octomap_prob_hit: 0.7         # octomap mode only
   octomap_prob_miss: 0.4        # octomap mode only
   clamp_min: 0.12               # occupancy probability clamping (paper)

@@ -46,4 +46,8 @@ planner:
     clusters_per_round: 8    # clusters whose viewpoints are scored at a time
     distance_lambda: 0.05    # 1/m: utility = view gain * exp(-lambda * flight distance)
     max_failures: 2          # a goal reached or abandoned this often is set aside
-    compare_every: 0         # also plan globally every N local steps, flown if it beats the local tree (0: never)
+    # Also plan globally every N local steps, and fly the global goal when it beats the local
+    # tree (0: only when the tree finds nothing). The RRT's random samples seldom land where a
+    # frontier cluster's viewpoints are; at 5 the vessel weights cover 0.772 of the observable
+    # vessel in 300 iterations against 0.59 without (docs/exploration.md).
+    compare_every: 5

@@ -1,18 +1,20 @@
 // semex_bench_plan: planning time per iteration for each gain on the same map states.
 //
-// Flies the default mission (semantic gain, seed 0) for --states iterations and keeps the
-// map and vehicle pose after each one. Then, for every gain (bircher, occupancy, semantic,
+// Flies the configured mission (seed 0) for --states x --every iterations and keeps the map
+// and vehicle pose after every --every-th one. Then, for every gain (bircher, occupancy, semantic,
 // semantic_frontier), it builds the planner's grid of each state (not timed:
 // in a run the mapping stage keeps it up to date) and times --plans plans from the state's
 // pose with different seeds. Prints one JSON object: per gain `median_ms`, `p95_ms`,
 // `nodes_median`, `samples_median`, `gain_ms_median` (of which view gains), and
 // `ratio_semantic_to_bircher` (median over median, same run); and `global`: a global
 // re-positioning plan (GlobalPlanner, the configured gain) from each state, timed --plans
-// times with a fresh planner: `median_ms`, `p95_ms`, `found` (share of states with a goal),
-// `settled_median` (Dijkstra cells), `evaluated_median` (view gains). The default settings
-// are those of config/planner.yaml.
+// times with a fresh planner: `median_ms`, `p95_ms`, `p99_ms`, `found` (share of states with a
+// goal), `distance_ms_median` and `settled_median` (the Dijkstra: time and cells), `gain_ms_median`
+// and `evaluated_median` (the view gains: time and count). The default settings are those of
+// config/planner.yaml.
 //
-//   ./build/profiling/semex_bench_plan [--states 40] [--plans 5] [--config FILE] [--set k=v]...
+//   ./build/profiling/semex_bench_plan [--states 40] [--every 1] [--plans 5] [--config FILE]
+//                                      [--set k=v]...
 
 #include <spdlog/spdlog.h>
 
@@ -46,11 +48,16 @@ int main(int argc, char** argv) {
   std::string config_file = semex::app::default_config_path().string();
   std::vector<std::string> sets;
   int states = 40;
+  int every = 1;
   int plans = 5;
   cli.add_option("--config", config_file);
   cli.add_option("--set", sets)->expected(1)->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
   cli.add_option("--states", states, "Map states (mission iterations)")
       ->check(CLI::Range(1, 10000));
+  cli.add_option("--every", every,
+                 "Keep the map state of every N-th iteration (--states counts the kept ones): "
+                 "states from late in a long mission")
+      ->check(CLI::Range(1, 1000));
   cli.add_option("--plans", plans, "Plans per state and gain")->check(CLI::Range(1, 1000));
   CLI11_PARSE(cli, argc, argv);
   // The JSON on stdout is the output: the mission's progress lines (spdlog writes to
@@ -60,12 +67,13 @@ int main(int argc, char** argv) {
   try {
     const semex::app::AppConfig config = semex::app::load_app_config(config_file, sets);
     semex::MissionConfig mc = semex::app::mission_config(config);
-    mc.planner.gain = semex::GainKind::kSemantic;
     semex::ExplorationMission mission(mc, 0);
     std::vector<MapState> snapshots;
     (void)mission.start();
-    for (int i = 0; i < states && mission.termination() == semex::Termination::kRunning; ++i) {
+    for (int i = 0; i < states * every && mission.termination() == semex::Termination::kRunning;
+         ++i) {
       (void)mission.iterate();
+      if ((i + 1) % every != 0) continue;
       const Eigen::Isometry3d T = mission.trajectory().back().T_W_B;
       snapshots.push_back({std::make_unique<semex::SemanticOcTree>(mission.map()), T.translation(),
                            std::atan2(T.linear()(1, 0), T.linear()(0, 0)),
@@ -75,6 +83,7 @@ int main(int argc, char** argv) {
     nlohmann::json out;
     semex::profiling::MachineLoadMeter load;
     out["states"] = snapshots.size();
+    out["every"] = every;
     out["plans_per_state"] = plans;
     const semex::Aabb& ws = config.scene.workspace;
     const semex::ViewFrustum frustum = semex::ViewFrustum::of_camera(
@@ -120,7 +129,7 @@ int main(int argc, char** argv) {
     }
     {
       const semex::PlannerConfig& pc = config.planner;
-      std::vector<double> ms, settled, evaluated;
+      std::vector<double> ms, settled, evaluated, distance_ms, gain_ms;
       std::size_t found = 0;
       for (const MapState& s : snapshots) {
         const semex::ExplorationGrid grid = grid_of(s, pc);
@@ -130,6 +139,8 @@ int main(int argc, char** argv) {
           const semex::GlobalPlan g = global.plan(grid, s.position);
           ms.push_back(static_cast<double>(g.total_ns) / 1e6);
           settled.push_back(static_cast<double>(g.settled));
+          distance_ms.push_back(static_cast<double>(g.distance_ns) / 1e6);
+          gain_ms.push_back(static_cast<double>(g.gain_ns) / 1e6);
           evaluated.push_back(static_cast<double>(g.evaluated));
           if (k == 0 && g.found) ++found;
         }
@@ -139,7 +150,10 @@ int main(int argc, char** argv) {
           {"gain", std::string(semex::to_string(pc.gain))},
           {"median_ms", semex::percentile_of_sorted(ms, 0.5)},
           {"p95_ms", semex::percentile_of_sorted(ms, 0.95)},
+          {"p99_ms", semex::percentile_of_sorted(ms, 0.99)},
           {"found", static_cast<double>(found) / std::max<std::size_t>(1, snapshots.size())},
+          {"distance_ms_median", semex::median_of(distance_ms)},
+          {"gain_ms_median", semex::median_of(gain_ms)},
           {"settled_median", semex::median_of(settled)},
           {"evaluated_median", semex::median_of(evaluated)}};
     }

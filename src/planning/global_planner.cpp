@@ -96,7 +96,9 @@ GlobalPlan GlobalPlanner::plan(const ExplorationGrid& grid, const Eigen::Vector3
     result.total_ns = ns_since(t0);
     return result;
   }
+  const auto t_field = std::chrono::steady_clock::now();
   field_.compute(grid, local_, position);
+  result.distance_ns = ns_since(t_field);
   result.settled = field_.settled();
 
   // Rank the clusters by their gain discounted to their nearest reachable viewpoint.
@@ -133,9 +135,11 @@ GlobalPlan GlobalPlanner::plan(const ExplorationGrid& grid, const Eigen::Vector3
       for (Candidate& k : ranked[r].candidates) batch.push_back(&k);
     }
     result.candidates += batch.size();
+    const auto t_gain = std::chrono::steady_clock::now();
     tbb::parallel_for(std::size_t{0}, batch.size(), [&](std::size_t i) {
       batch[i]->view_gain = view_gain(grid, frustum, batch[i]->position, batch[i]->yaw).gain;
     });
+    result.gain_ns += ns_since(t_gain);
     result.evaluated += batch.size();
     for (std::size_t r = first; r < last; ++r) {
       bool any = false;

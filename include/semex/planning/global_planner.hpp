@@ -57,6 +57,8 @@ struct GlobalPlan {
   std::size_t evaluated = 0;   // view gains computed
   std::size_t settled = 0;     // cells the Dijkstra settled
   std::int64_t total_ns = 0;
+  std::int64_t distance_ns = 0;  // of total_ns, the flight distances (Dijkstra)
+  std::int64_t gain_ns = 0;      // of total_ns, the candidates' view gains
 };
 
 class GlobalPlanner {
