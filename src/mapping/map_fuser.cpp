@@ -300,6 +300,7 @@ struct MapFuser::Scratch {
   tbb::enumerable_thread_specific<detail::VoxelBitSet> thread_free;
   detail::VoxelBitSet free_set;
   detail::VoxelBitSet endpoint_set;
+  detail::VoxelBitSet grazed_set;  // keep_grazed: voxels beside a return at its depth
   // Free rays, one per distinct end voxel (as for endpoints): a sky of no-return pixels
   // ends in ~1,500 voxels at 10 m, not 40,000 rays.
   detail::VoxelBitSet free_end_set;
@@ -354,6 +355,7 @@ FusionResult MapFuser::prepare(const SemanticCloud& cloud) {
   if (!collect_keys(cloud, grid, origin_key, result)) return result;
   merge_endpoints((cloud.points.size() + kPointChunk - 1) / kPointChunk, stats);
   mark_rays(grid, origin, stats);
+  if (config_.keep_grazed && config_.mode != FusionMode::kOctomap) mark_grazed(grid, origin);
   list_updates(stats);
   s.stats = stats;
   s.prepared = true;
@@ -547,6 +549,35 @@ void MapFuser::mark_rays(const VoxelGrid& grid, const float (&origin)[3], Fusion
   stats.rays_ns = ns_since(t);
 }
 
+void MapFuser::mark_grazed(const VoxelGrid& grid, const float (&origin)[3]) {
+  Scratch& s = *scratch_;
+  s.grazed_set.resize(s.window.num_blocks());
+  const Eigen::Vector3f o(origin[0], origin[1], origin[2]);
+  for (const Endpoint& ep : s.endpoints) {
+    const octomap::OcTreeKey k = unpack(ep.key);
+    for (int dz = -1; dz <= 1; ++dz) {
+      for (int dy = -1; dy <= 1; ++dy) {
+        for (int dx = -1; dx <= 1; ++dx) {
+          if (dx == 0 && dy == 0 && dz == 0) continue;
+          const int n[3] = {k[0] + dx, k[1] + dy, k[2] + dz};
+          if (n[0] < 0 || n[1] < 0 || n[2] < 0 || n[0] > 0xFFFF || n[1] > 0xFFFF || n[2] > 0xFFFF) {
+            continue;
+          }
+          const octomap::OcTreeKey nk(static_cast<octomap::key_type>(n[0]),
+                                      static_cast<octomap::key_type>(n[1]),
+                                      static_cast<octomap::key_type>(n[2]));
+          if (!s.window.contains(nk)) continue;
+          const Eigen::Vector3f c(static_cast<float>(grid.key_to_coord(nk[0])),
+                                  static_cast<float>(grid.key_to_coord(nk[1])),
+                                  static_cast<float>(grid.key_to_coord(nk[2])));
+          if ((c - o).norm() < ep.min_range) continue;  // in front of the return: a plain miss
+          s.grazed_set.insert(s.window.index(nk));
+        }
+      }
+    }
+  }
+}
+
 void MapFuser::list_updates(FusionStats& stats) {
   Scratch& s = *scratch_;
   const bool semantic = config_.mode == FusionMode::kSemantic;
@@ -569,6 +600,7 @@ void MapFuser::list_updates(FusionStats& stats) {
   std::sort(s.block_order.begin(), s.block_order.end());
 
   const bool octomap_mode = config_.mode == FusionMode::kOctomap;
+  const bool keep_grazed = config_.keep_grazed && !octomap_mode;
   const float miss = log_odds(octomap_mode ? config_.octomap_prob_miss : config_.p_free);
   const float octomap_hit = log_odds(config_.octomap_prob_hit);
   const auto mixing = static_cast<float>(config_.class_measurement_mixing);
@@ -583,8 +615,11 @@ void MapFuser::list_updates(FusionStats& stats) {
         const std::uint32_t voxel = block * detail::kBlockVoxels + in_block;
         const std::uint64_t code = morton | in_block;
         if (!s.endpoint_set.contains(voxel)) {
-          s.updates.push_back(VoxelUpdate{code, miss, -1});
+          const bool grazed = keep_grazed && s.grazed_set.contains(voxel);
+          s.updates.push_back(
+              VoxelUpdate{code, miss, grazed ? VoxelUpdate::kMissUnlessOccupied : -1});
           ++stats.free_updates;
+          if (grazed) ++stats.grazed_updates;
           continue;
         }
         const std::uint32_t ep_slot = s.slots.find(voxel);
@@ -614,6 +649,7 @@ void MapFuser::list_updates(FusionStats& stats) {
   }
   s.free_set.clear();
   s.endpoint_set.clear();
+  if (keep_grazed) s.grazed_set.clear();
   stats.collect_ns = ns_since(t);
 }
 

@@ -76,6 +76,7 @@ MappingConfig MappingConfig::from_config(const ConfigReader& root,
       .get("p_hit_max", c.p_hit_max)
       .get("free_ray_margin_sigmas", c.free_ray_margin_sigmas)
       .get("ray_end", ray_end)
+      .get("keep_grazed", c.keep_grazed)
       .get("octomap_prob_hit", c.octomap_prob_hit)
       .get("octomap_prob_miss", c.octomap_prob_miss)
       .get("clamp_min", c.clamp_min)

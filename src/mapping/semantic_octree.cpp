@@ -316,6 +316,10 @@ void SemanticOcTree::apply_recurs(SemanticOcTreeNode* node, bool just_created, u
                                   const VoxelUpdate* begin, const VoxelUpdate* end,
                                   const float* class_rows) {
   if (depth == tree_depth) {  // one voxel: `begin` is its only update (keys are unique)
+    if (begin->class_row == VoxelUpdate::kMissUnlessOccupied && !just_created &&
+        isNodeOccupied(node)) {
+      return;
+    }
     updateNodeLogOdds(node, begin->log_odds);
     if (begin->class_row >= 0) {
       integrate_at_leaf(*node,

@@ -11,7 +11,9 @@
 //   class_measurement_mixing (MappingConfig) before the Bayes product.
 // - voxels the rays traverse: a miss (OctoMap's prob_miss, or p_free). Endpoint voxels are
 //   never cleared in the frame that holds their return, even when the hit carries no
-//   information (occupied wins).
+//   information (occupied wins). With keep_grazed (MappingConfig), a miss of a voxel beside
+//   one of the frame's returns, at least as far from the camera as that return, leaves the
+//   voxel unchanged when the map holds it as occupied.
 // - free rays (cloud.free_ray_ends) clear up to their end and update no endpoint; like the
 //   returns, one ray is cast per distinct end voxel, to its centre.
 // One ray is cast per endpoint VOXEL, from the camera to the voxel's centre, as OctoMap's
@@ -62,6 +64,7 @@ struct FusionStats {
   std::size_t occupied_updates = 0;         // endpoint voxels given a hit
   std::size_t uninformative_endpoints = 0;  // p_hit <= 0.5: no update, not cleared
   std::size_t free_updates = 0;             // traversed voxels given a miss
+  std::size_t grazed_updates = 0;           // ... of which an occupied voxel ignores (keep_grazed)
   std::size_t class_updates = 0;            // voxels whose class distribution was fused
   std::size_t rays = 0;                     // rays cast (endpoint voxels + free-ray end voxels)
   std::size_t free_rays = 0;                // free rays in the cloud
@@ -132,6 +135,7 @@ class MapFuser {
                                   const octomap::OcTreeKey& origin_key, FusionResult& result);
   void merge_endpoints(std::size_t num_chunks, FusionStats& stats);
   void mark_rays(const VoxelGrid& grid, const float (&origin)[3], FusionStats& stats);
+  void mark_grazed(const VoxelGrid& grid, const float (&origin)[3]);
   void list_updates(FusionStats& stats);
 
   MappingConfig config_;

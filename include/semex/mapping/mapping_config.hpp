@@ -50,9 +50,15 @@ struct MappingConfig {
   // `octomap` mode always runs them to the endpoint voxel.
   double free_ray_margin_sigmas = 0.0;
   RayEnd ray_end = RayEnd::kVoxelCentre;  // `octomap` mode: always the voxel centre
-  double octomap_prob_hit = 0.7;          // `octomap` mode only (OctoMap's defaults)
-  double octomap_prob_miss = 0.4;         // `octomap` mode only
-  double clamp_min = 0.12;                // occupancy probability clamping (paper)
+  // Geometric and semantic modes: a voxel the map holds as occupied keeps its occupancy
+  // against a frame's miss when the frame has a return in a neighbouring voxel (26 around)
+  // at most as far from the camera as the voxel's centre: the ray then passes beside a surface
+  // at its depth, through the empty part of a voxel the surface may cross only in a corner
+  // (a bilge, a sloped bottom). A miss in front of the frame's surface still clears it.
+  bool keep_grazed = false;
+  double octomap_prob_hit = 0.7;   // `octomap` mode only (OctoMap's defaults)
+  double octomap_prob_miss = 0.4;  // `octomap` mode only
+  double clamp_min = 0.12;         // occupancy probability clamping (paper)
   double clamp_max = 0.97;
   double occupied_threshold = 0.7;  // P_occ: "occupied" above it (paper)
   // Lower bound of every stored class probability, so the map can change its mind.

@@ -19,9 +19,14 @@ namespace semex {
 
 // One voxel's change in a batch (SemanticOcTree::apply_sorted_updates).
 struct VoxelUpdate {
-  std::uint64_t morton = 0;     // morton_code(key) of the voxel (semex/mapping/voxel_key.hpp)
-  float log_odds = 0.0f;        // added to the voxel's occupancy log-odds, then clamped
-  std::int32_t class_row = -1;  // row of K class log-likelihoods to fuse; -1 = none
+  // class_row of a miss that a voxel occupied before it ignores (MappingConfig::keep_grazed).
+  static constexpr std::int32_t kMissUnlessOccupied = -2;
+
+  std::uint64_t morton = 0;  // morton_code(key) of the voxel (semex/mapping/voxel_key.hpp)
+  float log_odds = 0.0f;     // added to the voxel's occupancy log-odds, then clamped
+  // Row of K class log-likelihoods to fuse; -1 = none; kMissUnlessOccupied: no classes, and
+  // no change at all to a voxel the tree holds as occupied (isNodeOccupied).
+  std::int32_t class_row = -1;
 };
 
 class SemanticOcTree : public octomap::OccupancyOcTreeBase<SemanticOcTreeNode> {
@@ -84,7 +89,8 @@ class SemanticOcTree : public octomap::OccupancyOcTreeBase<SemanticOcTreeNode> {
   // code with each voxel once (throws std::invalid_argument otherwise, changing nothing);
   // class_rows holds K floats per class_row index (log-likelihoods, as
   // integrate_class_log_likelihood takes). Equivalent to calling updateNode(key, log_odds)
-  // and then integrate_class_log_likelihood for each update in turn.
+  // and then integrate_class_log_likelihood for each update in turn (an update marked
+  // kMissUnlessOccupied is skipped where the voxel is occupied).
   void apply_sorted_updates(std::span<const VoxelUpdate> updates,
                             std::span<const float> class_rows);
 

@@ -105,6 +105,26 @@ TEST(BatchUpdate, InnerNodesFollowTheMostOccupiedChild) {
   EXPECT_FLOAT_EQ(tree.getRoot()->getLogOdds(), 2.0f);
 }
 
+TEST(BatchUpdate, AMissUnlessOccupiedLeavesAnOccupiedVoxelAndUpdatesTheRest) {
+  SemanticOcTree tree(1.0, 3);
+  tree.setOccupancyThres(0.7);
+  const octomap::OcTreeKey occupied(kKeyOffset, kKeyOffset, kKeyOffset);
+  const octomap::OcTreeKey weak(kKeyOffset + 1, kKeyOffset, kKeyOffset);  // 0.62: not occupied
+  const octomap::OcTreeKey fresh(kKeyOffset + 2, kKeyOffset, kKeyOffset);
+  tree.updateNode(occupied, 2.0f);
+  tree.updateNode(weak, 0.5f);
+  constexpr std::int32_t kUnless = VoxelUpdate::kMissUnlessOccupied;
+  std::vector<VoxelUpdate> updates = {{morton_code(occupied), -0.4f, kUnless},
+                                      {morton_code(weak), -0.4f, kUnless},
+                                      {morton_code(fresh), -0.4f, kUnless}};
+  std::sort(updates.begin(), updates.end(),
+            [](const VoxelUpdate& a, const VoxelUpdate& b) { return a.morton < b.morton; });
+  tree.apply_sorted_updates(updates, {});
+  EXPECT_FLOAT_EQ(tree.search(occupied)->getLogOdds(), 2.0f);
+  EXPECT_FLOAT_EQ(tree.search(weak)->getLogOdds(), 0.1f);
+  EXPECT_FLOAT_EQ(tree.search(fresh)->getLogOdds(), -0.4f);
+}
+
 TEST(BatchUpdate, RefusesUnsortedOrDuplicateUpdates) {
   SemanticOcTree tree(1.0, 3);
   std::vector<VoxelUpdate> unsorted = {{9, 1.0f, -1}, {3, 1.0f, -1}};

@@ -354,6 +354,40 @@ TEST(MapFuser, ARayToTheVoxelCentreIsOctomapsAndTheOctomapModeKeepsIt) {
   }
 }
 
+// keep_grazed: a ray from (0.2, 0.2, 0.2) to a return at (8.0, 0.75, 0.2) crosses the voxels
+// of keys (9, 1), (10, 1) and (11, 1); a second return at (4.05, 0.3, 0.2), 3.85 m away, lies in
+// key (10, 0), a neighbour of all three. Key (10, 1)'s centre (4.2, 0.6) is 4.02 m away and
+// (11, 1)'s 4.44 m: beside the return at its depth. Key (9, 1)'s centre is 3.62 m away: in
+// front of it.
+void expect_grazed_voxels(bool keep_grazed) {
+  MappingConfig c = config_for(FusionMode::kGeometric);
+  c.ray_end = RayEnd::kNearestReturn;
+  c.keep_grazed = keep_grazed;
+  MapFuser fuser(c, 3);
+  auto tree = make_semantic_octree(fuser.config(), 3);
+  const auto key = [](int i, int j) {
+    return octomap::OcTreeKey(static_cast<octomap::key_type>(kKeyOffset + i),
+                              static_cast<octomap::key_type>(kKeyOffset + j), kKeyOffset);
+  };
+  tree->updateNode(key(9, 1), 2.0f);   // occupied, in front of the return
+  tree->updateNode(key(10, 1), 2.0f);  // occupied, beside it
+  const FusionResult r =
+      fuser.fuse(cloud_of({0.2f, 0.2f, 0.2f}, {{8.0f, 0.75f, 0.2f}, {4.05f, 0.3f, 0.2f}}), *tree);
+  ASSERT_TRUE(r.ok()) << r.detail;
+  EXPECT_FLOAT_EQ(plane_voxel(*tree, 9, 1)->getLogOdds(), 2.0f + kMiss);
+  EXPECT_FLOAT_EQ(plane_voxel(*tree, 10, 1)->getLogOdds(), keep_grazed ? 2.0f : 2.0f + kMiss);
+  // Never occupied: beside the return, and still cleared.
+  EXPECT_FLOAT_EQ(plane_voxel(*tree, 11, 1)->getLogOdds(), kMiss);
+  EXPECT_GE(r.stats.grazed_updates, keep_grazed ? 2u : 0u);
+  if (!keep_grazed) EXPECT_EQ(r.stats.grazed_updates, 0u);
+}
+
+TEST(MapFuser, KeepGrazedLetsAnOccupiedVoxelBesideAReturnIgnoreTheMiss) {
+  expect_grazed_voxels(true);
+}
+
+TEST(MapFuser, WithoutKeepGrazedEveryCrossedVoxelIsMissed) { expect_grazed_voxels(false); }
+
 TEST(MapFuser, FreeRaysEndingInOneVoxelAreCastOnce) {
   MapFuser fuser(config_for(FusionMode::kGeometric), 3);
   auto tree = make_semantic_octree(fuser.config(), 3);

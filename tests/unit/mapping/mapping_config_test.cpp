@@ -40,7 +40,7 @@ TEST(MappingConfigTest, ReadsEveryKeyAndTheCameraNoise) {
       "  octomap_prob_hit: 0.75\n  octomap_prob_miss: 0.35\n  clamp_min: 0.1\n  clamp_max: 0.95\n"
       "  occupied_threshold: 0.6\n  class_probability_floor: 0.01\n"
       "  class_measurement_mixing: 0.25\n  free_ray_margin_sigmas: 1.5\n"
-      "  ray_end: nearest_return\n",
+      "  ray_end: nearest_return\n  keep_grazed: true\n",
       0.01);
   EXPECT_DOUBLE_EQ(c.resolution, 0.2);
   EXPECT_EQ(c.mode, FusionMode::kGeometric);
@@ -55,6 +55,7 @@ TEST(MappingConfigTest, ReadsEveryKeyAndTheCameraNoise) {
   EXPECT_DOUBLE_EQ(c.class_measurement_mixing, 0.25);
   EXPECT_DOUBLE_EQ(c.free_ray_margin_sigmas, 1.5);
   EXPECT_EQ(c.ray_end, RayEnd::kNearestReturn);
+  EXPECT_TRUE(c.keep_grazed);
   EXPECT_EQ(load("mapping: {}\n").ray_end, RayEnd::kVoxelCentre);
   EXPECT_EQ(to_string(RayEnd::kNearestReturn), "nearest_return");
   EXPECT_DOUBLE_EQ(c.depth_noise_lambda_a, 0.01);
