@@ -3,8 +3,10 @@
 planner:
   # The mission: the most planning iterations flown (`semex run --iterations N` overrides)
   # and, optionally, the start pose, e.g. start: {position: [13, 3, 3], yaw_deg: 30}
-  # (without it: the scene's default_viewpoint, by the vessel's stern quarter).
-  iterations: 300
+  # (without it: the scene's default_viewpoint, by the vessel's stern quarter). 500 edges of
+  # at most 1.5 m fly about 720 m, 1.6 x the hand-made survey's L*: the vessel weights cover
+  # 0.87 of the observable vessel by 460 iterations and about 0.89 at 700 (docs/exploration.md).
+  iterations: 500
   # Per-voxel information gain: bircher (unknown voxels), occupancy (entropy),
   # semantic (the paper: H_o * sum_k w_k H_s,k) or semantic_frontier (ours, the default:
   # Bircher's gain with each unknown voxel weighted by the class of the mapped surface it

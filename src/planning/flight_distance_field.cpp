@@ -8,12 +8,63 @@
 
 namespace semex {
 
+void FlightDistanceField::build_blocked_prefix() {
+  const Eigen::Vector3i d = grid_->dims();
+  const std::size_t px = static_cast<std::size_t>(d.x()) + 1;
+  const std::size_t py = static_cast<std::size_t>(d.y()) + 1;
+  blocked_prefix_.assign(px * py * (static_cast<std::size_t>(d.z()) + 1), 0);
+  const bool unknown_blocks = planner_->config().unknown_is_obstacle;
+  const auto at = [&](std::size_t x, std::size_t y, std::size_t z) -> std::uint32_t& {
+    return blocked_prefix_[(z * py + y) * px + x];
+  };
+  for (int z = 0; z < d.z(); ++z) {
+    for (int y = 0; y < d.y(); ++y) {
+      std::size_t i = grid_->index({0, y, z});
+      for (int x = 0; x < d.x(); ++x, ++i) {
+        const std::size_t X = x + 1, Y = y + 1, Z = z + 1;
+        at(X, Y, Z) = (grid_->blocks_flight(i, unknown_blocks) ? 1u : 0u) + at(X - 1, Y, Z) +
+                      at(X, Y - 1, Z) + at(X, Y, Z - 1) - at(X - 1, Y - 1, Z) -
+                      at(X - 1, Y, Z - 1) - at(X, Y - 1, Z - 1) + at(X - 1, Y - 1, Z - 1);
+      }
+    }
+  }
+}
+
+std::uint32_t FlightDistanceField::blocked_in(const Eigen::Vector3i& lo,
+                                              const Eigen::Vector3i& hi) const {
+  const Eigen::Vector3i d = grid_->dims();
+  const std::size_t px = static_cast<std::size_t>(d.x()) + 1;
+  const std::size_t py = static_cast<std::size_t>(d.y()) + 1;
+  const auto at = [&](int x, int y, int z) {
+    return blocked_prefix_[(static_cast<std::size_t>(z) * py + static_cast<std::size_t>(y)) * px +
+                           static_cast<std::size_t>(x)];
+  };
+  const int x0 = lo.x(), y0 = lo.y(), z0 = lo.z();
+  const int x1 = hi.x() + 1, y1 = hi.y() + 1, z1 = hi.z() + 1;
+  // Unsigned wrap-around cancels: the sum is exact modulo 2^32 and never negative.
+  return at(x1, y1, z1) - at(x0, y1, z1) - at(x1, y0, z1) - at(x1, y1, z0) + at(x0, y0, z1) +
+         at(x0, y1, z0) + at(x1, y0, z0) - at(x0, y0, z0);
+}
+
+bool FlightDistanceField::box_is_free_at(const Eigen::Vector3i& c) const {
+  if (grid_ == nullptr || !grid_->in_grid(c)) return false;
+  const Eigen::Vector3d centre = grid_->centre_of(c);
+  const PlannerConfig& pc = planner_->config();
+  if ((centre.array() < pc.bounds_min.array()).any() ||
+      (centre.array() > pc.bounds_max.array()).any()) {
+    return false;
+  }
+  const Eigen::Vector3d& h = planner_->check_half_extents();
+  Eigen::Vector3i lo;
+  Eigen::Vector3i hi;
+  if (!grid_->overlapping_cells(centre - h, centre + h, lo, hi, /*whole_box=*/true)) return false;
+  return blocked_in(lo, hi) == 0;
+}
+
 bool FlightDistanceField::free_at(const Eigen::Vector3i& c) {
   if (!grid_->in_grid(c)) return false;
   const std::size_t i = grid_->index(c);
-  if (box_state_[i] == kUntested) {
-    box_state_[i] = planner_->box_is_free(*grid_, grid_->centre_of(c)) ? kFree : kBlocked;
-  }
+  if (box_state_[i] == kUntested) box_state_[i] = box_is_free_at(c) ? kFree : kBlocked;
   return box_state_[i] == kFree;
 }
 
@@ -27,6 +78,7 @@ void FlightDistanceField::compute(const ExplorationGrid& grid, const NbvPlanner&
   parent_.assign(n, -1);
   box_state_.assign(n, kUntested);
   settled_ = 0;
+  build_blocked_prefix();
 
   using Entry = std::pair<float, std::uint32_t>;
   std::priority_queue<Entry, std::vector<Entry>, std::greater<>> open;

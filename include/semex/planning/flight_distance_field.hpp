@@ -13,7 +13,9 @@
 // exactly checked edges (NbvPlanner::edge_is_free) to the centres around it.
 //
 // Deterministic: ties in the queue break on the cell index. Box tests are made lazily and
-// cached for one compute().
+// cached for one compute(); each is one lookup in a summed-volume table of the cells that
+// block flight, built once per compute(), and answers exactly as NbvPlanner::box_is_free
+// does for a box centred on a cell (the cells the box overlaps, none blocking).
 
 #include <Eigen/Core>
 #include <cstddef>
@@ -42,6 +44,9 @@ class FlightDistanceField {
   // The graph's path start -> the cell's centre (start first); empty when unreachable.
   [[nodiscard]] std::vector<Eigen::Vector3d> path_to(std::size_t cell) const;
   [[nodiscard]] std::size_t settled() const { return settled_; }
+  // Whether the vehicle's box centred on cell c is free on the grid of the last compute()
+  // (NbvPlanner::box_is_free at the cell's centre); false off the grid or before compute().
+  [[nodiscard]] bool box_is_free_at(const Eigen::Vector3i& c) const;
 
  private:
   enum : std::int8_t { kUntested = 0, kFree = 1, kBlocked = 2 };
@@ -53,7 +58,13 @@ class FlightDistanceField {
   std::vector<float> distance_;
   std::vector<std::int32_t> parent_;  // -1: reached straight from the start
   std::vector<std::int8_t> box_state_;
+  // Blocking cells in [0, x) x [0, y) x [0, z), (dims + 1) per axis.
+  std::vector<std::uint32_t> blocked_prefix_;
   std::size_t settled_ = 0;
+
+  void build_blocked_prefix();
+  [[nodiscard]] std::uint32_t blocked_in(const Eigen::Vector3i& lo,
+                                         const Eigen::Vector3i& hi) const;
 };
 
 // The polyline `path` with every vertex dropped that a straight, free edge can skip

@@ -90,6 +90,43 @@ TEST(FlightDistanceFieldTest, DistancesFollowTheFreeSpaceAroundAWall) {
   EXPECT_EQ(field.distance(m.grid.index(c)), FlightDistanceField::kUnreachable);
 }
 
+TEST(FlightDistanceFieldTest, ItsBoxTestIsThePlannersOnEveryCell) {
+  // Random occupied and unknown cells over a known free world, a margin so the box spans
+  // several cells, and bounds that cut the grid: the summed-volume lookup must answer as
+  // NbvPlanner::box_is_free does, cell by cell.
+  std::unique_ptr<SemanticOcTree> tree = test::empty_tree();
+  ExplorationGrid grid = test::bircher_grid({10, 6, 4});
+  test::set_free_box(*tree, {0.25, 0.25, 0.25}, {8.75, 5.75, 3.75});
+  std::uint32_t state = 12345;
+  const auto next = [&state] { return state = state * 1664525u + 1013904223u; };
+  for (int k = 0; k < 60; ++k) {
+    const double x = 0.25 + kRes * static_cast<double>(next() % 18);
+    const double y = 0.25 + kRes * static_cast<double>(next() % 12);
+    const double z = 0.25 + kRes * static_cast<double>(next() % 8);
+    test::set_occupied(*tree, {x, y, z});
+  }
+  grid.rebuild(*tree);
+  for (const double margin : {0.0, 0.3}) {
+    PlannerConfig c = frontier_test_config();
+    c.safety_margin = margin;
+    c.bounds_min = {0.6, 0.6, 0.6};
+    c.bounds_max = {9.0, 5.4, 3.4};
+    c.start_position = {1.25, 1.25, 1.25};
+    const NbvPlanner planner(c, frontier_test_frustum(), kFrontierTestBody, 1);
+    FlightDistanceField field;
+    field.compute(grid, planner, {1.25, 1.25, 1.25});
+    std::size_t free = 0;
+    for (std::size_t i = 0; i < grid.cell_count(); ++i) {
+      const Eigen::Vector3i cell = grid.cell_at(i);
+      const bool expected = planner.box_is_free(grid, grid.centre_of(cell));
+      ASSERT_EQ(field.box_is_free_at(cell), expected) << margin << " " << cell.transpose();
+      free += expected ? 1 : 0;
+    }
+    EXPECT_GT(free, 50u) << margin;  // the test sees both answers
+    EXPECT_LT(free, grid.cell_count() / 2) << margin;
+  }
+}
+
 TEST(FlightDistanceFieldTest, DiagonalMovesNeedEveryCornerBoxFree) {
   auto tree = test::empty_tree();
   ExplorationGrid grid = test::bircher_grid({20, 10, 5});
