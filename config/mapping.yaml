@@ -19,6 +19,12 @@ mapping:
   # nearest_return (the voxel's nearest return, the line of a real pixel ray: it clears no
   # neighbouring surface voxel that no ray of the frame crossed). The octomap mode keeps the centre.
   ray_end: nearest_return
+  # An occupied voxel ignores a frame's miss when the frame has a return in a neighbouring voxel
+  # at most as far from the camera as its centre: that ray grazes a surface at its depth, through
+  # the empty part of a voxel the surface clips. Misses in front of the frame's surface still
+  # clear. Seeds 0-2, 700 iterations: 0.923 of the observable vessel against 0.892 without,
+  # for about 15 % more occupied voxels off the ground-truth surface (docs/exploration.md).
+  keep_grazed: true
   octomap_prob_hit: 0.7         # octomap mode only
   octomap_prob_miss: 0.4        # octomap mode only
   clamp_min: 0.12               # occupancy probability clamping (paper)

@@ -552,13 +552,21 @@ void MapFuser::mark_rays(const VoxelGrid& grid, const float (&origin)[3], Fusion
 void MapFuser::mark_grazed(const VoxelGrid& grid, const float (&origin)[3]) {
   Scratch& s = *scratch_;
   s.grazed_set.resize(s.window.num_blocks());
-  const Eigen::Vector3f o(origin[0], origin[1], origin[2]);
+  const auto res = static_cast<float>(config_.resolution);
   for (const Endpoint& ep : s.endpoints) {
     const octomap::OcTreeKey k = unpack(ep.key);
+    // The endpoint's centre relative to the camera; a neighbour's is one voxel step away.
+    float e[3];
+    for (int a = 0; a < 3; ++a) e[a] = static_cast<float>(grid.key_to_coord(k[a])) - origin[a];
+    const float r2 = ep.min_range * ep.min_range;
     for (int dz = -1; dz <= 1; ++dz) {
       for (int dy = -1; dy <= 1; ++dy) {
         for (int dx = -1; dx <= 1; ++dx) {
           if (dx == 0 && dy == 0 && dz == 0) continue;
+          const float cx = e[0] + res * static_cast<float>(dx);
+          const float cy = e[1] + res * static_cast<float>(dy);
+          const float cz = e[2] + res * static_cast<float>(dz);
+          if (cx * cx + cy * cy + cz * cz < r2) continue;  // in front of the return: a plain miss
           const int n[3] = {k[0] + dx, k[1] + dy, k[2] + dz};
           if (n[0] < 0 || n[1] < 0 || n[2] < 0 || n[0] > 0xFFFF || n[1] > 0xFFFF || n[2] > 0xFFFF) {
             continue;
@@ -566,12 +574,7 @@ void MapFuser::mark_grazed(const VoxelGrid& grid, const float (&origin)[3]) {
           const octomap::OcTreeKey nk(static_cast<octomap::key_type>(n[0]),
                                       static_cast<octomap::key_type>(n[1]),
                                       static_cast<octomap::key_type>(n[2]));
-          if (!s.window.contains(nk)) continue;
-          const Eigen::Vector3f c(static_cast<float>(grid.key_to_coord(nk[0])),
-                                  static_cast<float>(grid.key_to_coord(nk[1])),
-                                  static_cast<float>(grid.key_to_coord(nk[2])));
-          if ((c - o).norm() < ep.min_range) continue;  // in front of the return: a plain miss
-          s.grazed_set.insert(s.window.index(nk));
+          if (s.window.contains(nk)) s.grazed_set.insert(s.window.index(nk));
         }
       }
     }
