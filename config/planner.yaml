@@ -51,5 +51,5 @@ planner:
     # Also plan globally every N local steps, and fly the global goal when it beats the local
     # tree (0: only when the tree finds nothing). The RRT's random samples seldom land where a
     # frontier cluster's viewpoints are; at 5 the vessel weights cover 0.772 of the observable
-    # vessel in 300 iterations against 0.59 without (docs/exploration.md).
+    # vessel in 300 iterations against 0.598 without (docs/exploration.md).
     compare_every: 5
