@@ -355,7 +355,7 @@ FusionResult MapFuser::prepare(const SemanticCloud& cloud) {
   if (!collect_keys(cloud, grid, origin_key, result)) return result;
   merge_endpoints((cloud.points.size() + kPointChunk - 1) / kPointChunk, stats);
   mark_rays(grid, origin, stats);
-  if (config_.keep_grazed && config_.mode != FusionMode::kOctomap) mark_grazed(grid, origin);
+  if (keeps_grazed()) mark_grazed(grid, origin);
   list_updates(stats);
   s.stats = stats;
   s.prepared = true;
@@ -603,7 +603,7 @@ void MapFuser::list_updates(FusionStats& stats) {
   std::sort(s.block_order.begin(), s.block_order.end());
 
   const bool octomap_mode = config_.mode == FusionMode::kOctomap;
-  const bool keep_grazed = config_.keep_grazed && !octomap_mode;
+  const bool keep_grazed = keeps_grazed();
   const float miss = log_odds(octomap_mode ? config_.octomap_prob_miss : config_.p_free);
   const float octomap_hit = log_odds(config_.octomap_prob_hit);
   const auto mixing = static_cast<float>(config_.class_measurement_mixing);

@@ -49,16 +49,9 @@ std::uint32_t FlightDistanceField::blocked_in(const Eigen::Vector3i& lo,
 bool FlightDistanceField::box_is_free_at(const Eigen::Vector3i& c) const {
   if (grid_ == nullptr || !grid_->in_grid(c)) return false;
   const Eigen::Vector3d centre = grid_->centre_of(c);
-  const PlannerConfig& pc = planner_->config();
-  if ((centre.array() < pc.bounds_min.array()).any() ||
-      (centre.array() > pc.bounds_max.array()).any()) {
-    return false;
-  }
-  const Eigen::Vector3d& h = planner_->check_half_extents();
   Eigen::Vector3i lo;
   Eigen::Vector3i hi;
-  if (!grid_->overlapping_cells(centre - h, centre + h, lo, hi, /*whole_box=*/true)) return false;
-  return blocked_in(lo, hi) == 0;
+  return planner_->sweep_cells(*grid_, centre, centre, lo, hi) && blocked_in(lo, hi) == 0;
 }
 
 bool FlightDistanceField::free_at(const Eigen::Vector3i& c) {

@@ -78,24 +78,28 @@ bool NbvPlanner::box_is_free(const ExplorationGrid& grid, const Eigen::Vector3d&
   return sweep_is_free(grid, centre, centre);
 }
 
-bool NbvPlanner::sweep_is_free(const ExplorationGrid& grid, const Eigen::Vector3d& p,
-                               const Eigen::Vector3d& q) const {
-  // The bounds hold the vehicle's centre; its box must lie on the grid (checked below).
+bool NbvPlanner::sweep_cells(const ExplorationGrid& grid, const Eigen::Vector3d& p,
+                             const Eigen::Vector3d& q, Eigen::Vector3i& lo,
+                             Eigen::Vector3i& hi) const {
   for (const Eigen::Vector3d* centre : {&p, &q}) {
     if (!centre->allFinite() || (centre->array() < config_.bounds_min.array()).any() ||
         (centre->array() > config_.bounds_max.array()).any()) {
       return false;
     }
   }
-  // Candidates: the cells of the box spanning the vehicle's box at both ends, which holds
-  // the swept volume (and, on a diagonal, corners the sweep never reaches).
+  // The cells of the box spanning the vehicle's box at both ends, which holds the swept
+  // volume (and, on a diagonal, corners the sweep never reaches). The box must lie on the
+  // grid: beyond it nothing is known.
+  return grid.overlapping_cells(p.cwiseMin(q) - check_half_, p.cwiseMax(q) + check_half_, lo, hi,
+                                /*whole_box=*/true);
+}
+
+bool NbvPlanner::sweep_is_free(const ExplorationGrid& grid, const Eigen::Vector3d& p,
+                               const Eigen::Vector3d& q) const {
+  // The bounds hold the vehicle's centre; its box must lie on the grid (checked below).
   Eigen::Vector3i c0;
   Eigen::Vector3i c1;
-  // The box must lie on the grid: beyond it nothing is known.
-  if (!grid.overlapping_cells(p.cwiseMin(q) - check_half_, p.cwiseMax(q) + check_half_, c0, c1,
-                              /*whole_box=*/true)) {
-    return false;
-  }
+  if (!sweep_cells(grid, p, q, c0, c1)) return false;
   // A blocking candidate is hit when the centre's segment p -> q crosses the cell grown by
   // the box's half sizes (slab test): exact, so the corners do not block. At p == q it is
   // every candidate, as for one box.

@@ -136,6 +136,10 @@ class MapFuser {
   void merge_endpoints(std::size_t num_chunks, FusionStats& stats);
   void mark_rays(const VoxelGrid& grid, const float (&origin)[3], FusionStats& stats);
   void mark_grazed(const VoxelGrid& grid, const float (&origin)[3]);
+  // keep_grazed applies (not in the `octomap` parity mode).
+  [[nodiscard]] bool keeps_grazed() const {
+    return config_.keep_grazed && config_.mode != FusionMode::kOctomap;
+  }
   void list_updates(FusionStats& stats);
 
   MappingConfig config_;

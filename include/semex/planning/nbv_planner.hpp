@@ -90,6 +90,13 @@ class NbvPlanner {
   [[nodiscard]] const ViewFrustum& frustum() const { return frustum_; }
   // The yaw-independent box used for collision checks (half sizes, m; margin included).
   [[nodiscard]] const Eigen::Vector3d& check_half_extents() const { return check_half_; }
+  // The grid cells [lo, hi] a box check from centre p to centre q examines: the box spanning
+  // the collision box at both ends. False (a collision) when a centre is outside the bounds
+  // or not finite, or the box leaves the grid. At p == q, the box is free exactly when none
+  // of these cells blocks flight.
+  [[nodiscard]] bool sweep_cells(const ExplorationGrid& grid, const Eigen::Vector3d& p,
+                                 const Eigen::Vector3d& q, Eigen::Vector3i& lo,
+                                 Eigen::Vector3i& hi) const;
 
  private:
   // Whether the vehicle's box moved straight from centre p to centre q (one step of an

@@ -378,8 +378,11 @@ void expect_grazed_voxels(bool keep_grazed) {
   EXPECT_FLOAT_EQ(plane_voxel(*tree, 10, 1)->getLogOdds(), keep_grazed ? 2.0f : 2.0f + kMiss);
   // Never occupied: beside the return, and still cleared.
   EXPECT_FLOAT_EQ(plane_voxel(*tree, 11, 1)->getLogOdds(), kMiss);
-  EXPECT_GE(r.stats.grazed_updates, keep_grazed ? 2u : 0u);
-  if (!keep_grazed) EXPECT_EQ(r.stats.grazed_updates, 0u);
+  if (keep_grazed) {
+    EXPECT_GE(r.stats.grazed_updates, 2u);  // keys (10, 1) and (11, 1) at least
+  } else {
+    EXPECT_EQ(r.stats.grazed_updates, 0u);
+  }
 }
 
 TEST(MapFuser, KeepGrazedLetsAnOccupiedVoxelBesideAReturnIgnoreTheMiss) {
